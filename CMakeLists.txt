@@ -1,0 +1,38 @@
+cmake_minimum_required(VERSION 3.25)
+project(mortise VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(MORTISE_WERROR "Treat warnings as errors (CI)" OFF)
+option(MORTISE_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(MORTISE_BUILD_TESTS "Build the tests" ON)
+option(MORTISE_BUILD_BENCH "Build the benchmarks in bench/" ON)
+
+add_library(mortise_warnings INTERFACE)
+target_compile_options(mortise_warnings INTERFACE -Wall -Wextra -Wpedantic
+                       $<$<BOOL:${MORTISE_WERROR}>:-Werror>)
+if(MORTISE_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer
+                      -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+
+# Layers (style.md rule 1): geometry <- analysis <- contact <- cli. Each folder is one target.
+add_subdirectory(geometry)
+add_subdirectory(cli)
+
+if(MORTISE_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(MORTISE_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()

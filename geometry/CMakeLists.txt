@@ -1,0 +1,11 @@
+# The numerical core: Eigen only.
+add_library(mortise_geometry
+  knot_vector.cpp
+  bspline_basis.cpp
+  nurbs_patch.cpp
+  refinement.cpp
+  bezier_extraction.cpp
+  quadrature.cpp
+)
+target_include_directories(mortise_geometry PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(mortise_geometry PUBLIC Eigen3::Eigen PRIVATE mortise_warnings)

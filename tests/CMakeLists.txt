@@ -1,0 +1,15 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+function(mortise_test name)
+  add_executable(${name} ${ARGN})
+  target_link_libraries(${name} PRIVATE GTest::gtest_main mortise_warnings ${MORTISE_TEST_LIBS})
+  target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/tests)
+  target_compile_definitions(${name} PRIVATE
+    MORTISE_GISMO_DATA_DIR="${PROJECT_SOURCE_DIR}/../shared/data/gismo"
+    MORTISE_SAMPLES_DIR="${PROJECT_SOURCE_DIR}/samples"
+    MORTISE_BINARY="$<TARGET_FILE:mortise>")
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
+endfunction()
+
+add_subdirectory(geometry)

@@ -1,0 +1,3 @@
+set(MORTISE_TEST_LIBS mortise_geometry)
+mortise_test(test_knot_vector test_knot_vector.cpp)
+mortise_test(test_bspline_basis test_bspline_basis.cpp)
