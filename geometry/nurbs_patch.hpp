@@ -17,6 +17,7 @@
 #include "geometry/knot_vector.hpp"
 
 #include <Eigen/Core>
+#include <Eigen/Geometry>
 
 #include <array>
 #include <string>

@@ -106,7 +106,7 @@ std::pair<std::vector<double>, Fibers> refine_knot_vector_curve(const KnotVector
       if (alpha == 0.0) {
         Qw.row(ind - 1) = Qw.row(ind);
       } else {
-        alpha /= Ubar[k + l] - U[i - l];
+        alpha /= Ubar[k + l] - U[i - p + l];
         Qw.row(ind - 1) = alpha * Qw.row(ind - 1) + (1.0 - alpha) * Qw.row(ind);
       }
     }

@@ -1,3 +1,6 @@
 set(MORTISE_TEST_LIBS mortise_geometry)
 mortise_test(test_knot_vector test_knot_vector.cpp)
 mortise_test(test_bspline_basis test_bspline_basis.cpp)
+mortise_test(test_refinement test_refinement.cpp)
+mortise_test(test_bezier_extraction test_bezier_extraction.cpp)
+mortise_test(test_quadrature test_quadrature.cpp)
