@@ -6,6 +6,8 @@ add_library(mortise_geometry
   refinement.cpp
   bezier_extraction.cpp
   quadrature.cpp
+  multipatch.cpp
+  constructors.cpp
 )
 target_include_directories(mortise_geometry PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(mortise_geometry PUBLIC Eigen3::Eigen PRIVATE mortise_warnings)
