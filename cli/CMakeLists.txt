@@ -1,2 +1,3 @@
-add_executable(mortise main.cpp)
-target_link_libraries(mortise PRIVATE mortise_geometry mortise_warnings)
+find_package(CLI11 REQUIRED)
+add_executable(mortise main.cpp geometry_commands.cpp refinement_options.cpp)
+target_link_libraries(mortise PRIVATE mortise_geometry_io CLI11::CLI11 mortise_warnings)

@@ -11,3 +11,4 @@ add_library(mortise_geometry
 )
 target_include_directories(mortise_geometry PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(mortise_geometry PUBLIC Eigen3::Eigen PRIVATE mortise_warnings)
+add_subdirectory(io)

@@ -1,8 +1,8 @@
 #pragma once
 // Bezier extraction (Borden, Scott, Evans, Hughes 2011): on every element e the B-spline functions
-// are N_e = C_e B, with B the Bernstein polynomials of the element mapped to [0, 1]. C_e is computed
-// here by knot insertion (A5.4) up to multiplicity p at every interior knot, which is how Borden
-// et al. derive it.
+// are N_e = C_e B, with B the Bernstein polynomials of the element mapped to [0, 1]. C_e is
+// computed here by knot insertion (A5.4) up to multiplicity p at every interior knot, which is how
+// Borden et al. derive it.
 
 #include "geometry/nurbs_patch.hpp"
 
@@ -40,8 +40,8 @@ struct BezierExtraction {
 
 BezierExtraction bezier_extraction(const NurbsPatch& patch);
 
-/// The element's rational Bezier control points in homogeneous form, (n_local x 4): Qw = C_e^T Pw_e,
-/// ordered as the Bernstein polynomials (first direction fastest). `homogeneous` is
+/// The element's rational Bezier control points in homogeneous form, (n_local x 4): Qw = C_e^T
+/// Pw_e, ordered as the Bernstein polynomials (first direction fastest). `homogeneous` is
 /// patch.homogeneous(), passed in so that a loop over elements computes it once.
 HomogeneousNet element_bezier_points(const NurbsPatch& patch, const HomogeneousNet& homogeneous,
                                      const BezierExtraction& extraction, int element);

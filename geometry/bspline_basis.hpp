@@ -15,8 +15,8 @@ constexpr int max_degree = 15;
 void bspline_basis_values(const KnotVector& knots, int span, double u, double* values);
 
 /// Derivatives of order 0..n_derivatives of the p + 1 non-zero basis functions on span s at u.
-/// Output: (n_derivatives + 1) x (p + 1); row k holds the k-th derivatives, column j function s-p+j.
-/// Derivatives above the degree are zero. The NURBS Book A2.3.
+/// Output: (n_derivatives + 1) x (p + 1); row k holds the k-th derivatives, column j function
+/// s-p+j. Derivatives above the degree are zero. The NURBS Book A2.3.
 void bspline_basis_derivatives(const KnotVector& knots, int span, double u, int n_derivatives,
                                Eigen::Ref<Eigen::MatrixXd> derivatives);
 

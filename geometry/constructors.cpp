@@ -20,8 +20,10 @@ struct UnitArc {
 UnitArc unit_arc(double start_angle, double end_angle) {
   const double theta = end_angle - start_angle;
   MORTISE_CHECK(theta > 0.0 && theta <= 2.0 * std::numbers::pi + 1e-14,
-                "an arc needs an angle in (0, 360] degrees, got " << theta * 180 / std::numbers::pi);
-  const int n_arcs = std::max(1, static_cast<int>(std::ceil(theta / (std::numbers::pi / 2) - 1e-12)));
+                "an arc needs an angle in (0, 360] degrees, got "
+                    << theta * 180 / std::numbers::pi);
+  const int n_arcs =
+      std::max(1, static_cast<int>(std::ceil(theta / (std::numbers::pi / 2) - 1e-12)));
   const double dtheta = theta / n_arcs;
   const double w1 = std::cos(dtheta / 2);
   UnitArc arc;
@@ -167,8 +169,8 @@ NurbsPatch ruled(const NurbsPatch& a, const NurbsPatch& b) {
 }
 
 MultiPatch box(const Eigen::Vector3d& origin, const Eigen::Vector3d& size) {
-  MORTISE_CHECK((size.array() > 0.0).all(), "a box needs positive edge lengths, got "
-                                                << size.transpose());
+  MORTISE_CHECK((size.array() > 0.0).all(),
+                "a box needs positive edge lengths, got " << size.transpose());
   const NurbsPatch x = line_segment(origin, origin + Eigen::Vector3d(size.x(), 0, 0));
   MultiPatch body;
   body.patches = {extrude(extrude(x, {0, size.y(), 0}), {0, 0, size.z()})};
@@ -181,13 +183,13 @@ MultiPatch box(const Eigen::Vector3d& origin, const Eigen::Vector3d& size) {
 
 MultiPatch spherical_shell_octant(const Eigen::Vector3d& center, double r_inner, double r_outer) {
   MORTISE_CHECK(r_inner > 0.0 && r_outer > r_inner,
-                "a spherical shell needs 0 < inner radius < outer radius, got " << r_inner << " and "
-                                                                                << r_outer);
+                "a spherical shell needs 0 < inner radius < outer radius, got "
+                    << r_inner << " and " << r_outer);
   // Profile: quarter circle in the xz-plane from the equator (r, 0, 0) down to the pole (0, 0, -r),
   // revolved by 90 degrees about +z from the xz- to the yz-plane.
   auto octant = [&](double r) {
-    const NurbsPatch profile = circular_arc(center, {1, 0, 0}, {0, 0, -1}, r, 0.0,
-                                            std::numbers::pi / 2);
+    const NurbsPatch profile =
+        circular_arc(center, {1, 0, 0}, {0, 0, -1}, r, 0.0, std::numbers::pi / 2);
     return revolve(profile, center, {0, 0, 1}, std::numbers::pi / 2);
   };
   MultiPatch body;
@@ -218,13 +220,14 @@ MultiPatch cylindrical_shell_sector(const Eigen::Vector3d& center, double inner_
     const NurbsPatch outer = circular_arc(front, {1, 0, 0}, {0, 0, 1}, r + t, start, stop);
     body.patches.push_back(extrude(ruled(inner, outer), {0, width, 0}));
     body.patch_names.push_back("layer" + std::to_string(l));
-    for (const auto& [name, side] :
-         {std::pair<const char*, Side>{"end_start", Side::u_min}, {"end_stop", Side::u_max},
-          {"front", Side::w_min}, {"back", Side::w_max}})
+    for (const auto& [name, side] : {std::pair<const char*, Side>{"end_start", Side::u_min},
+                                     {"end_stop", Side::u_max},
+                                     {"front", Side::w_min},
+                                     {"back", Side::w_max}})
       body.boundaries[name].push_back({l, side});
     if (l > 0)
-      body.interfaces.push_back({{l - 1, Side::v_max}, {l, Side::v_min}, {0, 1, 2},
-                                 {true, true, true}});
+      body.interfaces.push_back(
+          {{l - 1, Side::v_max}, {l, Side::v_min}, {0, 1, 2}, {true, true, true}});
     r += t;
   }
   body.boundaries["inner"] = {{0, Side::v_min}};

@@ -1,8 +1,10 @@
 #pragma once
 // The two error tiers of mortise (style.md, rule 7):
 // - MORTISE_ASSERT: a debug-only invariant check, for programming errors.
-// - MORTISE_CHECK: always on; throws mortise::Error with a message that names the file, key or value
-//   and what was expected. User input and I/O use this tier; cli/main.cpp prints it and exits non-zero.
+// - MORTISE_CHECK: always on; throws mortise::Error with a message that names the file, key or
+// value
+//   and what was expected. User input and I/O use this tier; cli/main.cpp prints it and exits
+//   non-zero.
 
 #include <cassert>
 #include <sstream>

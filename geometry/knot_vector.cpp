@@ -13,17 +13,16 @@ KnotVector::KnotVector(int degree, std::vector<double> knots)
   const int p = degree_;
   const int m = size();
   MORTISE_CHECK(m >= 2 * (p + 1), "a knot vector of degree " << p << " needs at least "
-                                                              << 2 * (p + 1) << " knots, got " << m);
+                                                             << 2 * (p + 1) << " knots, got " << m);
   for (int i = 0; i < m; ++i) {
     MORTISE_CHECK(std::isfinite(knots_[i]), "knot " << i << " is not a finite number");
-    MORTISE_CHECK(i == 0 || knots_[i - 1] <= knots_[i], "knots must not decrease: knot "
-                                                            << i - 1 << " = " << knots_[i - 1]
-                                                            << " > knot " << i << " = "
-                                                            << knots_[i]);
+    MORTISE_CHECK(i == 0 || knots_[i - 1] <= knots_[i],
+                  "knots must not decrease: knot " << i - 1 << " = " << knots_[i - 1] << " > knot "
+                                                   << i << " = " << knots_[i]);
   }
-  MORTISE_CHECK(knots_.front() < knots_.back(),
-                "the knot vector spans a domain of zero length [" << knots_.front() << ", "
-                                                                  << knots_.back() << "]");
+  MORTISE_CHECK(knots_.front() < knots_.back(), "the knot vector spans a domain of zero length ["
+                                                    << knots_.front() << ", " << knots_.back()
+                                                    << "]");
   MORTISE_CHECK(multiplicity(knots_.front()) == p + 1 && multiplicity(knots_.back()) == p + 1,
                 "the knot vector is not open: the first and the last knot must each appear exactly "
                     << p + 1 << " times for degree " << p << " (they appear "
@@ -42,8 +41,8 @@ KnotVector::KnotVector(int degree, std::vector<double> knots)
 }
 
 KnotVector KnotVector::uniform(int degree, int n_elements, double a, double b) {
-  MORTISE_CHECK(n_elements >= 1, "a uniform knot vector needs at least one element, got "
-                                     << n_elements);
+  MORTISE_CHECK(n_elements >= 1,
+                "a uniform knot vector needs at least one element, got " << n_elements);
   std::vector<double> knots(degree + 1, a);
   for (int e = 1; e < n_elements; ++e)
     knots.push_back(a + (b - a) * e / n_elements);

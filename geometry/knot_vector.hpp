@@ -2,7 +2,8 @@
 // KnotVector: an open, non-uniform knot vector with multiplicities.
 //
 // Terminology (used throughout mortise)
-// - degree p: the polynomial degree of the B-spline basis. mortise always says "degree"; the paper's
+// - degree p: the polynomial degree of the B-spline basis. mortise always says "degree"; the
+// paper's
 //   "order p" (N2, L2) means degree p as well. Order, where it is used at all, is p + 1.
 // - knots: the non-decreasing sequence xi_0 <= xi_1 <= ... <= xi_{m}, m + 1 = n + p + 1 entries,
 //   where n is the number of basis functions (control points in this direction).
@@ -27,8 +28,8 @@ public:
   KnotVector() = default;
 
   /// Validates and stores: degree >= 0, at least 2 (p + 1) knots, non-decreasing, finite, open
-  /// (end knots repeated p + 1 times, no more), interior multiplicities <= max(p, 1), a domain of non-zero
-  /// length. Throws mortise::Error naming what is wrong.
+  /// (end knots repeated p + 1 times, no more), interior multiplicities <= max(p, 1), a domain of
+  /// non-zero length. Throws mortise::Error naming what is wrong.
   KnotVector(int degree, std::vector<double> knots);
 
   /// The open knot vector on [a, b] with interior knots uniformly spaced: n_elements spans.

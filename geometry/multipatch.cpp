@@ -40,8 +40,8 @@ bool same_knots(const KnotVector& a, const KnotVector& b, bool same_way, double 
   const double scale_b = b.last() - b.first();
   for (int i = 0; i < a.size(); ++i) {
     const double ta = (a[i] - a.first()) / scale_a;
-    const double tb = same_way ? (b[i] - b.first()) / scale_b
-                               : (b.last() - b[b.size() - 1 - i]) / scale_b;
+    const double tb =
+        same_way ? (b[i] - b.first()) / scale_b : (b.last() - b[b.size() - 1 - i]) / scale_b;
     if (std::abs(ta - tb) > tolerance)
       return false;
   }
@@ -101,10 +101,9 @@ void check_multipatch(const MultiPatch& multipatch, double tolerance) {
     MORTISE_CHECK(multipatch.patches[p].parametric_dimension() == dim,
                   "patch " << p << " has " << multipatch.patches[p].parametric_dimension()
                            << " parametric directions; patch 0 has " << dim);
-  MORTISE_CHECK(multipatch.patch_names.empty() ||
-                    static_cast<int>(multipatch.patch_names.size()) == n,
-                "there are " << multipatch.patch_names.size() << " patch names for " << n
-                             << " patches");
+  MORTISE_CHECK(
+      multipatch.patch_names.empty() || static_cast<int>(multipatch.patch_names.size()) == n,
+      "there are " << multipatch.patch_names.size() << " patch names for " << n << " patches");
   auto check_side = [&](const PatchSide& s, const std::string& where) {
     MORTISE_CHECK(s.patch >= 0 && s.patch < n,
                   where << " names patch " << s.patch << "; the model has patches 0.." << n - 1);

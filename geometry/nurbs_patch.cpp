@@ -16,7 +16,8 @@ Side side_from_name(const std::string& name) {
   for (int s = 1; s <= 6; ++s)
     if (side_name(static_cast<Side>(s)) == name)
       return static_cast<Side>(s);
-  throw Error("unknown side \"" + name + "\"; expected one of u_min, u_max, v_min, v_max, w_min, "
+  throw Error("unknown side \"" + name +
+              "\"; expected one of u_min, u_max, v_min, v_max, w_min, "
               "w_max");
 }
 
@@ -30,12 +31,12 @@ NurbsPatch::NurbsPatch(std::vector<KnotVector> knot_vectors, ControlNet control_
   long expected = 1;
   for (int d = 0; d < dim; ++d)
     expected *= knot_vectors_[d].n_basis();
-  MORTISE_CHECK(control_points_.rows() == expected,
-                "the knot vectors and degrees call for " << expected << " control points, got "
-                                                         << control_points_.rows());
-  MORTISE_CHECK(weights_.size() == expected,
-                "expected " << expected << " weights (one per control point), got "
-                            << weights_.size());
+  MORTISE_CHECK(control_points_.rows() == expected, "the knot vectors and degrees call for "
+                                                        << expected << " control points, got "
+                                                        << control_points_.rows());
+  MORTISE_CHECK(weights_.size() == expected, "expected " << expected
+                                                         << " weights (one per control point), got "
+                                                         << weights_.size());
   for (int a = 0; a < expected; ++a) {
     MORTISE_CHECK(control_points_.row(a).allFinite(),
                   "control point " << a << " has a coordinate that is not a finite number");
@@ -103,9 +104,8 @@ void nurbs_basis(const NurbsPatch& patch, const ParametricPoint& xi, int n_deriv
     const double u = std::clamp(xi[d], kv.first(), kv.last());
     const int span = kv.find_span(u);
     const int p = kv.degree();
-    Eigen::Map<Eigen::MatrixXd, 0, Eigen::OuterStride<3>> ders(univariate[d].data(),
-                                                               n_derivatives + 1, p + 1,
-                                                               Eigen::OuterStride<3>(3));
+    Eigen::Map<Eigen::MatrixXd, 0, Eigen::OuterStride<3>> ders(
+        univariate[d].data(), n_derivatives + 1, p + 1, Eigen::OuterStride<3>(3));
     bspline_basis_derivatives(kv, span, u, n_derivatives, ders);
     first_index[d] = span - p;
     n_local[d] = p + 1;
@@ -294,9 +294,8 @@ std::vector<KnotVector> layout_knots(const NurbsPatch& patch, const std::vector<
 
 NurbsPatch permute_directions(const NurbsPatch& patch, const std::vector<int>& order) {
   const int dim = patch.parametric_dimension();
-  MORTISE_CHECK(static_cast<int>(order.size()) == dim, "a permutation of " << dim
-                                                                            << " directions needs "
-                                                                            << dim << " entries");
+  MORTISE_CHECK(static_cast<int>(order.size()) == dim,
+                "a permutation of " << dim << " directions needs " << dim << " entries");
   const std::vector<bool> backwards(dim, false);
   return pick(patch, layout_knots(patch, order, backwards), gather(patch, order, backwards, {}));
 }

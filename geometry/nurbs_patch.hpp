@@ -34,8 +34,12 @@ using ParametricPoint = std::array<double, 3>;
 /// The sides of a parametric box, numbered as in G+Smo (west, east, south, north, front, back).
 enum class Side { u_min = 1, u_max = 2, v_min = 3, v_max = 4, w_min = 5, w_max = 6 };
 
-inline int side_direction(Side side) { return (static_cast<int>(side) - 1) / 2; }
-inline bool side_is_max(Side side) { return (static_cast<int>(side) - 1) % 2 == 1; }
+inline int side_direction(Side side) {
+  return (static_cast<int>(side) - 1) / 2;
+}
+inline bool side_is_max(Side side) {
+  return (static_cast<int>(side) - 1) % 2 == 1;
+}
 inline Side make_side(int direction, bool is_max) {
   return static_cast<Side>(2 * direction + (is_max ? 2 : 1));
 }
@@ -74,7 +78,9 @@ public:
   HomogeneousNet homogeneous() const;
 
   /// Global control point index of the tensor index (i_0, i_1, i_2).
-  int index(int i0, int i1 = 0, int i2 = 0) const { return i0 + n_basis(0) * (i1 + n_basis(1) * i2); }
+  int index(int i0, int i1 = 0, int i2 = 0) const {
+    return i0 + n_basis(0) * (i1 + n_basis(1) * i2);
+  }
 
   bool operator==(const NurbsPatch& other) const;
 
@@ -87,17 +93,17 @@ private:
 /// Rational basis functions R_A and their parametric derivatives at one point
 /// (paper eq. (22)-(23); quotient rule of The NURBS Book eq. (4.8), generalised to 3 directions).
 struct NurbsBasisValues {
-  /// Global control point index of each of the n_local non-zero functions (first direction fastest).
+  /// Global control point index of each of the n_local non-zero functions (first direction
+  /// fastest).
   std::vector<int> indices;
-  Eigen::VectorXd values;  ///< (n_local) R_A
-  Eigen::MatrixXd first;   ///< (n_local x dim) dR_A / dxi_d
-  Eigen::MatrixXd second;  ///< (n_local x dim*dim) d2R_A / dxi_d dxi_e in column d*dim + e
+  Eigen::VectorXd values; ///< (n_local) R_A
+  Eigen::MatrixXd first;  ///< (n_local x dim) dR_A / dxi_d
+  Eigen::MatrixXd second; ///< (n_local x dim*dim) d2R_A / dxi_d dxi_e in column d*dim + e
 };
 
 /// Evaluates the non-zero rational basis functions and derivatives of order <= n_derivatives
 /// (0, 1 or 2) at xi. Points outside the domain are clamped to it.
-NurbsBasisValues nurbs_basis(const NurbsPatch& patch, const ParametricPoint& xi,
-                             int n_derivatives);
+NurbsBasisValues nurbs_basis(const NurbsPatch& patch, const ParametricPoint& xi, int n_derivatives);
 /// As above, into a caller-owned result (no allocation once it is sized).
 void nurbs_basis(const NurbsPatch& patch, const ParametricPoint& xi, int n_derivatives,
                  NurbsBasisValues& result);

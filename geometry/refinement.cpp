@@ -70,9 +70,8 @@ void check_direction(const NurbsPatch& patch, int direction) {
 }
 
 /// A5.4 (RefineKnotVectCurve) on the rows of Pw: inserts the sorted knots X into U.
-std::pair<std::vector<double>, Fibers> refine_knot_vector_curve(const KnotVector& kv,
-                                                                const Fibers& Pw,
-                                                                const std::vector<double>& X) {
+std::pair<std::vector<double>, Fibers>
+refine_knot_vector_curve(const KnotVector& kv, const Fibers& Pw, const std::vector<double>& X) {
   const int p = kv.degree();
   const std::span<const double> U = kv.knots();
   const int n = kv.n_basis() - 1; // last control point index, as in the book
@@ -300,9 +299,9 @@ NurbsPatch insert_knot(const NurbsPatch& patch, int direction, double u, int tim
   MORTISE_CHECK(times >= 0, "cannot insert a knot " << times << " times");
   if (times == 0)
     return patch;
-  MORTISE_CHECK(u > kv.first() && u < kv.last(),
-                "knot " << u << " lies outside the interior (" << kv.first() << ", " << kv.last()
-                        << ") of direction " << direction);
+  MORTISE_CHECK(u > kv.first() && u < kv.last(), "knot " << u << " lies outside the interior ("
+                                                         << kv.first() << ", " << kv.last()
+                                                         << ") of direction " << direction);
   MORTISE_CHECK(kv.multiplicity(u) + times <= kv.degree(),
                 "inserting knot " << u << " " << times << " times would give it multiplicity "
                                   << kv.multiplicity(u) + times << " > degree " << kv.degree());
@@ -318,9 +317,9 @@ NurbsPatch insert_knots(const NurbsPatch& patch, int direction, std::vector<doub
   std::sort(knots.begin(), knots.end());
   for (size_t i = 0; i < knots.size(); ++i) {
     const double u = knots[i];
-    MORTISE_CHECK(u > kv.first() && u < kv.last(),
-                  "knot " << u << " lies outside the interior (" << kv.first() << ", " << kv.last()
-                          << ") of direction " << direction);
+    MORTISE_CHECK(u > kv.first() && u < kv.last(), "knot " << u << " lies outside the interior ("
+                                                           << kv.first() << ", " << kv.last()
+                                                           << ") of direction " << direction);
     const int added = static_cast<int>(std::count(knots.begin(), knots.end(), u));
     MORTISE_CHECK(kv.multiplicity(u) + added <= kv.degree(),
                   "inserting knot " << u << " would give it multiplicity "
@@ -358,7 +357,8 @@ std::vector<double> uniform_split_knots(const KnotVector& kv, int n_splits) {
 
 NurbsPatch refine_uniformly(const NurbsPatch& patch, int direction, int n_splits) {
   check_direction(patch, direction);
-  return insert_knots(patch, direction, uniform_split_knots(patch.knot_vector(direction), n_splits));
+  return insert_knots(patch, direction,
+                      uniform_split_knots(patch.knot_vector(direction), n_splits));
 }
 
 NurbsPatch elevate_degree(const NurbsPatch& patch, int direction, int t) {
@@ -367,9 +367,9 @@ NurbsPatch elevate_degree(const NurbsPatch& patch, int direction, int t) {
   if (t == 0)
     return patch;
   const KnotVector& kv = patch.knot_vector(direction);
-  MORTISE_CHECK(kv.degree() + t <= max_degree,
-                "elevating degree " << kv.degree() << " by " << t << " exceeds the maximum degree "
-                                    << max_degree);
+  MORTISE_CHECK(kv.degree() + t <= max_degree, "elevating degree " << kv.degree() << " by " << t
+                                                                   << " exceeds the maximum degree "
+                                                                   << max_degree);
   auto [knots, fibers] = elevate_degree_curve(kv, fibers_along(patch, direction), t);
   return patch_from_fibers(patch, direction, KnotVector(kv.degree() + t, std::move(knots)), fibers);
 }

@@ -4,7 +4,7 @@ include(GoogleTest)
 function(mortise_test name)
   add_executable(${name} ${ARGN})
   target_link_libraries(${name} PRIVATE GTest::gtest_main mortise_warnings ${MORTISE_TEST_LIBS})
-  target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/tests)
+  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/tests)
   target_compile_definitions(${name} PRIVATE
     MORTISE_GISMO_DATA_DIR="${PROJECT_SOURCE_DIR}/../shared/data/gismo"
     MORTISE_SAMPLES_DIR="${PROJECT_SOURCE_DIR}/samples"

@@ -1,7 +1,7 @@
 #include "geometry/bezier_extraction.hpp"
 #include "geometry/bspline_basis.hpp"
-#include "random_patches.hpp"
-#include "tolerances.hpp"
+#include "support/random_patches.hpp"
+#include "support/tolerances.hpp"
 
 #include <gtest/gtest.h>
 
@@ -43,7 +43,8 @@ TEST(BezierExtraction, ReproducesNurbsPatchPoints) {
         Eigen::VectorXd bernstein = Eigen::VectorXd::Ones(1);
         for (int d = 0; d < dim; ++d) {
           const BezierExtraction1D& ed = ext.directions[d];
-          xi[d] = ed.breakpoints[idx[d]] + t[d] * (ed.breakpoints[idx[d] + 1] - ed.breakpoints[idx[d]]);
+          xi[d] =
+              ed.breakpoints[idx[d]] + t[d] * (ed.breakpoints[idx[d] + 1] - ed.breakpoints[idx[d]]);
           Eigen::MatrixXd B(1, ed.degree + 1);
           bernstein_derivatives(ed.degree, t[d], 0, B);
           Eigen::VectorXd next(bernstein.size() * B.cols());

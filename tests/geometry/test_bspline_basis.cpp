@@ -1,7 +1,7 @@
 #include "geometry/bspline_basis.hpp"
 #include "geometry/nurbs_patch.hpp"
-#include "random_patches.hpp"
-#include "tolerances.hpp"
+#include "support/random_patches.hpp"
+#include "support/tolerances.hpp"
 
 #include <gtest/gtest.h>
 

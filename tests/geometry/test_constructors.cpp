@@ -1,8 +1,8 @@
 #include "geometry/constructors.hpp"
 #include "geometry/quadrature.hpp"
 #include "geometry/refinement.hpp"
-#include "random_patches.hpp"
-#include "tolerances.hpp"
+#include "support/random_patches.hpp"
+#include "support/tolerances.hpp"
 
 #include <gtest/gtest.h>
 
@@ -101,7 +101,8 @@ TEST(Constructors, SphericalShellIsExact) {
 
 TEST(Constructors, CylindricalShellSector) {
   const double angle = 160 * pi / 180;
-  const MultiPatch ring = cylindrical_shell_sector({0, 0, 0.525}, 0.475, {0.025, 0.025}, angle, 0.8);
+  const MultiPatch ring =
+      cylindrical_shell_sector({0, 0, 0.525}, 0.475, {0.025, 0.025}, angle, 0.8);
   ASSERT_EQ(ring.patches.size(), 2u);
   ASSERT_EQ(ring.interfaces.size(), 1u);
   check_multipatch(ring, 1e-12);

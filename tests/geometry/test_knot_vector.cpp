@@ -31,12 +31,12 @@ TEST(KnotVector, Uniform) {
 }
 
 TEST(KnotVector, RejectsInvalid) {
-  EXPECT_THROW(KnotVector(2, {0, 0, 1, 1}), Error);                  // too few knots
-  EXPECT_THROW(KnotVector(1, {0, 0, 0.6, 0.4, 1, 1}), Error);        // decreasing
-  EXPECT_THROW(KnotVector(2, {0, 0, 0.5, 1, 1, 1}), Error);          // not open at the start
-  EXPECT_THROW(KnotVector(1, {0, 0, 0.5, 0.5, 0.5, 1, 1}), Error);   // multiplicity > degree
-  EXPECT_THROW(KnotVector(1, {1, 1, 1, 1}), Error);                  // zero-length domain
-  EXPECT_THROW(KnotVector(-1, {0, 1}), Error);                       // negative degree
+  EXPECT_THROW(KnotVector(2, {0, 0, 1, 1}), Error);                // too few knots
+  EXPECT_THROW(KnotVector(1, {0, 0, 0.6, 0.4, 1, 1}), Error);      // decreasing
+  EXPECT_THROW(KnotVector(2, {0, 0, 0.5, 1, 1, 1}), Error);        // not open at the start
+  EXPECT_THROW(KnotVector(1, {0, 0, 0.5, 0.5, 0.5, 1, 1}), Error); // multiplicity > degree
+  EXPECT_THROW(KnotVector(1, {1, 1, 1, 1}), Error);                // zero-length domain
+  EXPECT_THROW(KnotVector(-1, {0, 1}), Error);                     // negative degree
   try {
     KnotVector(1, {0, 0, 0.6, 0.4, 1, 1});
   } catch (const Error& e) {

@@ -1,5 +1,5 @@
 #include "geometry/quadrature.hpp"
-#include "tolerances.hpp"
+#include "support/tolerances.hpp"
 
 #include <gtest/gtest.h>
 

@@ -1,7 +1,7 @@
 #include "geometry/error.hpp"
 #include "geometry/refinement.hpp"
-#include "random_patches.hpp"
-#include "tolerances.hpp"
+#include "support/random_patches.hpp"
+#include "support/tolerances.hpp"
 
 #include <gtest/gtest.h>
 
@@ -83,8 +83,7 @@ TEST(Refinement, DegreeElevationKeepsGeometryAndContinuity) {
             EXPECT_EQ(after.multiplicity(u), before.multiplicity(u) + t);
           EXPECT_EQ(after.n_basis(), before.n_basis() + t * before.n_elements());
           EXPECT_LT(max_relative_distance(patch, elevated, rng), test::round_off)
-              << "dim " << dim << " direction " << d << " t " << t << " degree "
-              << before.degree();
+              << "dim " << dim << " direction " << d << " t " << t << " degree " << before.degree();
         }
     }
 }

@@ -1,0 +1,248 @@
+#include "cli/geometry_commands.hpp"
+
+#include "cli/refinement_options.hpp"
+#include "geometry/constructors.hpp"
+#include "geometry/error.hpp"
+#include "geometry/io/file_utilities.hpp"
+#include "geometry/io/geometry_file.hpp"
+#include "geometry/quadrature.hpp"
+
+#include <cmath>
+#include <iomanip>
+#include <iostream>
+#include <memory>
+#include <numbers>
+#include <sstream>
+
+namespace mortise {
+namespace {
+
+std::string join(std::span<const double> values) {
+  std::ostringstream out;
+  out << std::setprecision(10);
+  for (std::size_t i = 0; i < values.size(); ++i)
+    out << (i ? " " : "") << values[i];
+  return out.str();
+}
+
+/// Lowest continuity C^k over the interior knots of kv ("C^inf" without interior knots: the
+/// patch is one polynomial piece there).
+std::string continuity(const KnotVector& kv) {
+  const std::vector<double> unique = kv.unique_knots();
+  if (unique.size() <= 2)
+    return "no interior knots";
+  int lowest = kv.degree();
+  for (std::size_t i = 1; i + 1 < unique.size(); ++i)
+    lowest = std::min(lowest, kv.continuity_at(unique[i]));
+  return "C^" + std::to_string(lowest) + " at the weakest of " + std::to_string(unique.size() - 2) +
+         " interior knots";
+}
+
+void print_info(const MultiPatch& model, const std::string& file, std::ostream& out) {
+  const int dim = model.parametric_dimension();
+  out << file << ": " << model.patches.size() << " patch" << (model.patches.size() == 1 ? "" : "es")
+      << " with " << dim << " parametric direction" << (dim == 1 ? "" : "s") << ", "
+      << model.n_control_points() << " control points, " << model.n_elements() << " elements\n";
+  Eigen::Vector3d lo = Eigen::Vector3d::Constant(1e300), hi = -lo;
+  for (std::size_t p = 0; p < model.patches.size(); ++p) {
+    const NurbsPatch& patch = model.patches[p];
+    out << "patch " << p;
+    if (!model.patch_names.empty() && !model.patch_names[p].empty())
+      out << " \"" << model.patch_names[p] << "\"";
+    out << ": " << (patch.is_rational() ? "NURBS" : "B-spline") << ", " << patch.n_control_points()
+        << " control points, " << patch.n_elements() << " elements\n";
+    for (int d = 0; d < dim; ++d) {
+      const KnotVector& kv = patch.knot_vector(d);
+      out << "  "
+          << "uvw"[d] << ": degree " << kv.degree() << ", " << kv.n_basis() << " control points, "
+          << kv.n_elements() << " elements, " << continuity(kv) << "\n     knots ["
+          << join(kv.knots()) << "]\n";
+    }
+    // Bounding box of the geometry itself: sample every element at its Gauss points and corners.
+    const auto [a, b] = bounding_box(patch);
+    lo = lo.cwiseMin(a);
+    hi = hi.cwiseMax(b);
+  }
+  for (const auto& [name, sides] : model.boundaries) {
+    out << "boundary \"" << name << "\":";
+    for (const PatchSide& s : sides)
+      out << " patch " << s.patch << " " << side_name(s.side) << ";";
+    out << "\n";
+  }
+  for (const Interface& f : model.interfaces)
+    out << "interface: patch " << f.first.patch << " " << side_name(f.first.side) << " = patch "
+        << f.second.patch << " " << side_name(f.second.side) << "\n";
+  out << std::setprecision(10) << "bounding box of the control points: [" << lo.transpose()
+      << "] to [" << hi.transpose() << "]\n";
+  int p_max = 0;
+  for (const NurbsPatch& patch : model.patches)
+    for (int d = 0; d < dim; ++d)
+      p_max = std::max(p_max, patch.degree(d));
+  // Gauss rules integrate rational integrands only approximately: two rules estimate the error.
+  const int n_points = std::min(2 * p_max + 2, 60);
+  double coarse = 0.0, fine = 0.0;
+  for (const NurbsPatch& patch : model.patches) {
+    coarse += measure(patch, n_points);
+    fine += measure(patch, n_points + 4);
+  }
+  const char* what = dim == 3 ? "volume" : dim == 2 ? "area" : "length";
+  out << std::setprecision(12) << what << ": " << fine << " (Gauss quadrature, " << n_points + 4
+      << " points per direction per element; " << n_points << " points differ by "
+      << std::setprecision(2) << std::abs(fine - coarse) << ")\n";
+}
+
+Eigen::Vector3d parse_vector(const std::vector<double>& values, const std::string& option) {
+  MORTISE_CHECK(values.size() == 3, option << " expects 3 numbers x,y,z, got " << values.size());
+  return {values[0], values[1], values[2]};
+}
+
+void check_output(const std::string& output) {
+  const std::string extension = file_extension(output);
+  MORTISE_CHECK(extension == ".json" || extension == ".xml" || extension == ".vtu",
+                output << ": unknown output file type \"" << extension
+                       << "\"; expected .json, .xml (G+Smo) or .vtu (VTK)");
+}
+
+} // namespace
+
+void add_geometry_commands(CLI::App& app, std::function<int()>& run) {
+  // mortise info FILE
+  {
+    auto file = std::make_shared<std::string>();
+    CLI::App* info = app.add_subcommand(
+        "info", "Describe a geometry file: patches, degrees, knot vectors, control point and "
+                "element counts, continuity, boundaries, interfaces, bounding box, volume.");
+    info->add_option("file", *file, "Geometry file (.json or G+Smo .xml)")->required();
+    info->callback([&run, file] {
+      run = [file] {
+        print_info(read_geometry(*file), *file, std::cout);
+        return 0;
+      };
+    });
+  }
+  // mortise refine FILE -o OUT [--elevate ...] [--h ...] [--insert ...] [--grade ...]
+  {
+    struct Options {
+      std::string file, output, order = "elevate-first";
+      std::vector<std::string> elevate, split, insert, grade;
+    };
+    auto o = std::make_shared<Options>();
+    CLI::App* refine = app.add_subcommand(
+        "refine", "Refine a geometry exactly (the geometry does not change, only its basis) and "
+                  "write it. In every direction: order elevation first, then graded knots, then "
+                  "explicit knots, then the uniform split of every span: k-refinement.");
+    refine->add_option("file", o->file, "Geometry file (.json or G+Smo .xml)")->required();
+    refine
+        ->add_option("-o,--output", o->output,
+                     "Output file: .json, .xml (G+Smo) or .vtu (VTK Bezier cells, plus the "
+                     "control net in NAME.net.vtu)")
+        ->required();
+    refine
+        ->add_option("--elevate", o->elevate,
+                     "Raise the degree by T in every direction (T) or one (u=T, v=T, w=T). "
+                     "Example: --elevate 1 --elevate w=1")
+        ->take_all();
+    refine
+        ->add_option("--h", o->split,
+                     "Split every knot span into K equal spans, in every direction (K) or one "
+                     "(u=K). Example: --h u=4 --h v=4")
+        ->take_all();
+    refine
+        ->add_option("--insert", o->insert,
+                     "Insert the given knots in one direction. Example: --insert u=0.25,0.5")
+        ->take_all();
+    refine
+        ->add_option(
+            "--grade", o->grade,
+            "Knot redistribution in one direction: DIR=SIDE:N:F:L puts F of N elements in the "
+            "fraction L of the parameter range next to SIDE (min or max), uniform in each zone; "
+            "DIR=SIDE:N:geometric:R grows element lengths by R away from SIDE. The paper's Hertz "
+            "mesh: --grade u=max:20:0.75:0.1")
+        ->take_all();
+    refine->add_option("--order", o->order,
+                       "elevate-first (default: k-refinement, new knots get continuity C^{p-1} of "
+                       "the raised degree) or insert-first (h- then p-refinement)");
+    refine->callback([&run, o] {
+      run = [o] {
+        check_output(o->output);
+        const RefinementOptions options =
+            parse_refinement_options(o->elevate, o->split, o->insert, o->grade, o->order);
+        const MultiPatch refined = apply_refinement(read_geometry(o->file), options);
+        write_geometry(refined, o->output);
+        std::cout << o->output << ": " << refined.patches.size() << " patches, "
+                  << refined.n_control_points() << " control points, " << refined.n_elements()
+                  << " elements\n";
+        return 0;
+      };
+    });
+  }
+  // mortise create KIND ... -o OUT
+  {
+    struct Options {
+      std::string output;
+      std::vector<double> origin{0, 0, 0}, size{1, 1, 1}, center{0, 0, 0}, layers{0.1};
+      double r_inner = 0.8, r_outer = 1.0, inner_radius = 0.5, angle = 180.0, width = 1.0;
+    };
+    auto o = std::make_shared<Options>();
+    CLI::App* create = app.add_subcommand(
+        "create", "Build one of the bodies of the paper's examples as exact NURBS and write it.");
+    create->require_subcommand(1);
+    auto output_option = [&](CLI::App* command) {
+      command->add_option("-o,--output", o->output, "Output file: .json, .xml or .vtu")->required();
+    };
+    CLI::App* box_command = create->add_subcommand("box", "Axis-parallel box (a slab or a block)");
+    box_command->add_option("--origin", o->origin, "Lowest corner x,y,z")
+        ->delimiter(',')
+        ->expected(3);
+    box_command->add_option("--size", o->size, "Edge lengths x,y,z")->delimiter(',')->expected(3);
+    output_option(box_command);
+    box_command->callback([&run, o] {
+      run = [o] {
+        check_output(o->output);
+        write_geometry(box(parse_vector(o->origin, "--origin"), parse_vector(o->size, "--size")),
+                       o->output);
+        return 0;
+      };
+    });
+    CLI::App* shell = create->add_subcommand(
+        "sphere-shell", "One eighth of a spherical shell: the lower hemisphere cut by x = 0 and "
+                        "y = 0 about the centre (the Hertz body)");
+    shell->add_option("--center", o->center, "Centre x,y,z")->delimiter(',')->expected(3);
+    shell->add_option("--r-inner", o->r_inner, "Inner radius (default 0.8)");
+    shell->add_option("--r-outer", o->r_outer, "Outer radius (default 1)");
+    output_option(shell);
+    shell->callback([&run, o] {
+      run = [o] {
+        check_output(o->output);
+        write_geometry(
+            spherical_shell_octant(parse_vector(o->center, "--center"), o->r_inner, o->r_outer),
+            o->output);
+        return 0;
+      };
+    });
+    CLI::App* cylinder = create->add_subcommand(
+        "cylinder-shell", "Sector of a cylindrical shell about an axis along y, convex side down, "
+                          "one patch per layer (the elastic ring, the cylinder die)");
+    cylinder->add_option("--center", o->center, "A point of the axis, mid-width: x,y,z")
+        ->delimiter(',')
+        ->expected(3);
+    cylinder->add_option("--inner-radius", o->inner_radius, "Inner radius");
+    cylinder->add_option("--layers", o->layers, "Layer thicknesses, inside out: t1,t2,...")
+        ->delimiter(',');
+    cylinder->add_option("--angle", o->angle, "Enclosed angle in degrees (default 180)");
+    cylinder->add_option("--width", o->width, "Width along the axis");
+    output_option(cylinder);
+    cylinder->callback([&run, o] {
+      run = [o] {
+        check_output(o->output);
+        write_geometry(cylindrical_shell_sector(parse_vector(o->center, "--center"),
+                                                o->inner_radius, o->layers,
+                                                o->angle * std::numbers::pi / 180.0, o->width),
+                       o->output);
+        return 0;
+      };
+    });
+  }
+}
+
+} // namespace mortise

@@ -1,0 +1,15 @@
+# File adapters of the geometry stage: each third-party library stays in its own files.
+find_package(nlohmann_json 3 REQUIRED)
+find_package(pugixml REQUIRED)
+find_package(VTK REQUIRED COMPONENTS CommonCore CommonDataModel IOXML)
+
+add_library(mortise_geometry_io
+  file_utilities.cpp
+  json_geometry.cpp
+  gismo_xml.cpp
+  vtk_bezier.cpp
+  geometry_file.cpp
+)
+target_link_libraries(mortise_geometry_io
+  PUBLIC mortise_geometry
+  PRIVATE nlohmann_json::nlohmann_json pugixml::pugixml ${VTK_LIBRARIES} mortise_warnings)

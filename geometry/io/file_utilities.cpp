@@ -1,0 +1,59 @@
+#include "geometry/io/file_utilities.hpp"
+
+#include "geometry/error.hpp"
+
+#include <algorithm>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <unistd.h>
+
+namespace mortise {
+
+std::string read_text_file(const std::string& path) {
+  MORTISE_CHECK(std::filesystem::exists(path), path << ": no such file");
+  MORTISE_CHECK(!std::filesystem::is_directory(path), path << ": is a directory, expected a file");
+  std::ifstream in(path, std::ios::binary);
+  MORTISE_CHECK(in, path << ": cannot be opened for reading");
+  std::ostringstream buffer;
+  buffer << in.rdbuf();
+  return buffer.str();
+}
+
+void write_text_file_atomically(const std::string& path, const std::string& content) {
+  const std::string temporary = path + ".tmp-" + std::to_string(::getpid());
+  {
+    std::ofstream out(temporary, std::ios::binary);
+    MORTISE_CHECK(out, path << ": cannot be opened for writing");
+    out << content;
+    out.close();
+    if (!out) {
+      std::remove(temporary.c_str());
+      throw Error(path + ": writing failed");
+    }
+  }
+  std::error_code error;
+  std::filesystem::rename(temporary, path, error);
+  if (error) {
+    std::remove(temporary.c_str());
+    throw Error(path + ": cannot be written (" + error.message() + ")");
+  }
+}
+
+std::string file_extension(const std::string& path) {
+  std::string extension = std::filesystem::path(path).extension().string();
+  std::transform(extension.begin(), extension.end(), extension.begin(),
+                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  return extension;
+}
+
+std::string line_and_column(const std::string& text, std::size_t offset) {
+  offset = std::min(offset, text.size());
+  const std::size_t line = 1 + std::count(text.begin(), text.begin() + offset, '\n');
+  const std::size_t last_newline = text.rfind('\n', offset == 0 ? 0 : offset - 1);
+  const std::size_t column = last_newline == std::string::npos ? offset + 1 : offset - last_newline;
+  return "line " + std::to_string(line) + ", column " + std::to_string(column);
+}
+
+} // namespace mortise

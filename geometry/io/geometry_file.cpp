@@ -1,0 +1,42 @@
+#include "geometry/io/geometry_file.hpp"
+
+#include "geometry/error.hpp"
+#include "geometry/io/file_utilities.hpp"
+#include "geometry/io/gismo_xml.hpp"
+#include "geometry/io/json_geometry.hpp"
+#include "geometry/io/vtk_bezier.hpp"
+
+#include <cstdio>
+
+namespace mortise {
+
+MultiPatch read_geometry(const std::string& path) {
+  const std::string extension = file_extension(path);
+  if (extension == ".json")
+    return read_geometry_json(path);
+  if (extension == ".xml")
+    return read_gismo_xml(path);
+  throw Error(path + ": unknown geometry file type \"" + extension +
+              "\"; expected .json (mortise) or .xml (G+Smo)");
+}
+
+void write_geometry(const MultiPatch& multipatch, const std::string& path) {
+  const std::string extension = file_extension(path);
+  if (extension == ".json")
+    write_geometry_json(multipatch, path);
+  else if (extension == ".xml")
+    write_gismo_xml(multipatch, path);
+  else if (extension == ".vtu") {
+    write_bezier_vtu(multipatch, path);
+    try {
+      write_control_net_vtu(multipatch, control_net_path(path));
+    } catch (const Error&) {
+      std::remove(path.c_str()); // both files or none
+      throw;
+    }
+  } else
+    throw Error(path + ": unknown output file type \"" + extension +
+                "\"; expected .json, .xml (G+Smo) or .vtu (VTK)");
+}
+
+} // namespace mortise

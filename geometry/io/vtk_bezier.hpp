@@ -1,0 +1,23 @@
+#pragma once
+// VTK output of the exact NURBS geometry (.vtu, VTK 9.1): every element becomes a rational Bezier
+// cell (VTK_BEZIER_HEXAHEDRON, VTK_BEZIER_QUADRILATERAL or VTK_BEZIER_CURVE) whose control points
+// come from the Bezier extraction, Qw = C_e^T Pw_e, with the point array "RationalWeights" and the
+// cell array "HigherOrderDegrees", so that ParaView draws the true curved geometry. Bezier points
+// are shared between the elements of a patch. Cell arrays "patch" and "element" number them.
+
+#include "geometry/multipatch.hpp"
+
+#include <string>
+
+namespace mortise {
+
+void write_bezier_vtu(const MultiPatch& multipatch, const std::string& path);
+
+/// The control net as line cells (the polygon along every parametric direction), with a point
+/// array "weight" and a cell array "patch".
+void write_control_net_vtu(const MultiPatch& multipatch, const std::string& path);
+
+/// "out.vtu" -> "out.net.vtu": where `mortise refine -o out.vtu` puts the control net.
+std::string control_net_path(const std::string& vtu_path);
+
+} // namespace mortise

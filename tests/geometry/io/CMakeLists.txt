@@ -1,0 +1,2 @@
+set(MORTISE_TEST_LIBS mortise_geometry_io)
+mortise_test(test_geometry_files test_geometry_files.cpp)
