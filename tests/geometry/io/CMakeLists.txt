@@ -1,2 +1,6 @@
 set(MORTISE_TEST_LIBS mortise_geometry_io)
 mortise_test(test_geometry_files test_geometry_files.cpp)
+
+find_package(VTK REQUIRED COMPONENTS CommonCore CommonDataModel IOXML)
+set(MORTISE_TEST_LIBS mortise_geometry_io ${VTK_LIBRARIES})
+mortise_test(test_vtk_bezier test_vtk_bezier.cpp)
