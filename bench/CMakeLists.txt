@@ -1,1 +1,3 @@
-
+find_package(benchmark REQUIRED)
+add_executable(bench_geometry bench_geometry.cpp)
+target_link_libraries(bench_geometry PRIVATE mortise_geometry benchmark::benchmark mortise_warnings)

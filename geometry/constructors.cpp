@@ -17,6 +17,15 @@ struct UnitArc {
   KnotVector knots;
 };
 
+/// cos and sin with the round-off of angles at multiples of 90 degrees removed (cos(pi/2) = 0).
+Eigen::Vector2d unit_direction(double angle) {
+  Eigen::Vector2d d(std::cos(angle), std::sin(angle));
+  for (int c = 0; c < 2; ++c)
+    if (std::abs(d[c]) < 1e-15)
+      d[c] = 0.0;
+  return d;
+}
+
 UnitArc unit_arc(double start_angle, double end_angle) {
   const double theta = end_angle - start_angle;
   MORTISE_CHECK(theta > 0.0 && theta <= 2.0 * std::numbers::pi + 1e-14,
@@ -27,15 +36,15 @@ UnitArc unit_arc(double start_angle, double end_angle) {
   const double dtheta = theta / n_arcs;
   const double w1 = std::cos(dtheta / 2);
   UnitArc arc;
-  arc.points.push_back({std::cos(start_angle), std::sin(start_angle)});
+  arc.points.push_back(unit_direction(start_angle));
   arc.weights.push_back(1.0);
   std::vector<double> knots(3, 0.0);
   for (int i = 1; i <= n_arcs; ++i) {
     const double angle = start_angle + i * dtheta;
     const double mid = angle - dtheta / 2;
-    arc.points.push_back(Eigen::Vector2d(std::cos(mid), std::sin(mid)) / w1);
+    arc.points.push_back(unit_direction(mid) / w1);
     arc.weights.push_back(w1);
-    arc.points.push_back({std::cos(angle), std::sin(angle)});
+    arc.points.push_back(unit_direction(angle));
     arc.weights.push_back(1.0);
     if (i < n_arcs) {
       knots.push_back(static_cast<double>(i) / n_arcs);

@@ -1,0 +1,157 @@
+// The mortise executable: good runs and every kind of bad input (message, exit status, no output).
+#include "geometry/io/json_geometry.hpp"
+#include "geometry/quadrature.hpp"
+#include "support/tolerances.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <numbers>
+#include <sys/wait.h>
+
+using namespace mortise;
+namespace fs = std::filesystem;
+
+namespace {
+
+struct Result {
+  int status;
+  std::string output; // stdout and stderr together
+};
+
+Result run(const std::string& arguments) {
+  const std::string command = std::string(MORTISE_BINARY) + " " + arguments + " 2>&1";
+  FILE* pipe = ::popen(command.c_str(), "r");
+  std::string output;
+  char buffer[4096];
+  while (std::fgets(buffer, sizeof buffer, pipe))
+    output += buffer;
+  const int status = ::pclose(pipe);
+  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, output};
+}
+
+class Cli : public ::testing::Test {
+protected:
+  void SetUp() override {
+    dir = fs::temp_directory_path() /
+          ("mortise_cli_" + std::to_string(::getpid()) + "_" +
+           ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    fs::create_directories(dir);
+  }
+  void TearDown() override { fs::remove_all(dir); }
+  std::string path(const std::string& name) const { return (dir / name).string(); }
+  std::string write(const std::string& name, const std::string& content) const {
+    std::ofstream(path(name)) << content;
+    return path(name);
+  }
+  /// Runs a command that must fail: exit status 1, the message on one line, no output file.
+  void expect_failure(const std::string& arguments, const std::string& message,
+                      const std::string& output_file) {
+    const Result r = run(arguments);
+    EXPECT_EQ(r.status, 1) << r.output;
+    EXPECT_NE(r.output.find(message), std::string::npos) << "expected \"" << message << "\" in:\n"
+                                                         << r.output;
+    EXPECT_EQ(std::count(r.output.begin(), r.output.end(), '\n'), 1) << r.output;
+    EXPECT_FALSE(fs::exists(output_file)) << output_file;
+  }
+  fs::path dir;
+};
+
+const std::string good_box = R"({
+ "mortise_geometry": 1,
+ "patches": [{"degrees": [1,1,1], "knots": [[0,0,1,1],[0,0,1,1],[0,0,1,1]],
+   "control_points": [[0,0,0],[1,0,0],[0,1,0],[1,1,0],[0,0,1],[1,0,1],[0,1,1],[1,1,1]]}]
+})";
+
+} // namespace
+
+TEST_F(Cli, CreateRefineAndInfo) {
+  const std::string shell = path("shell.json");
+  ASSERT_EQ(run("create sphere-shell --r-inner 0.8 --r-outer 1 -o " + shell).status, 0);
+  const std::string refined = path("refined.json");
+  const Result r =
+      run("refine " + shell + " --elevate 1 --h v=2 --grade u=max:8:0.75:0.1 -o " + refined);
+  ASSERT_EQ(r.status, 0) << r.output;
+  const MultiPatch model = read_geometry_json(refined);
+  const NurbsPatch& patch = model.patches[0];
+  EXPECT_EQ(patch.degree(0), 3);
+  EXPECT_EQ(patch.degree(2), 2);
+  EXPECT_EQ(patch.n_elements(0), 8);
+  EXPECT_EQ(patch.n_elements(1), 2);
+  EXPECT_EQ(patch.knot_vector(1).continuity_at(0.5), 2); // k-refinement: C^{p-1}
+  // 6 of 8 elements within 10% of the pole side u = 1
+  EXPECT_NEAR(patch.knot_vector(0).unique_knots()[2], 0.9, 1e-15);
+  EXPECT_NEAR(measure(patch, 8), std::numbers::pi / 6 * (1 - 0.512), test::quadrature_measure);
+  const Result info = run("info " + refined);
+  EXPECT_EQ(info.status, 0);
+  EXPECT_NE(info.output.find("u: degree 3"), std::string::npos) << info.output;
+  EXPECT_NE(info.output.find("volume: 0.2555162"), std::string::npos) << info.output;
+  // G+Smo and VTK outputs
+  EXPECT_EQ(run("refine " + refined + " -o " + path("refined.xml")).status, 0);
+  EXPECT_EQ(run("info " + path("refined.xml")).status, 0);
+  EXPECT_EQ(run("refine " + path("refined.xml") + " --order insert-first --elevate w=1 -o " +
+                path("refined.vtu"))
+                .status,
+            0);
+  EXPECT_TRUE(fs::exists(path("refined.vtu")));
+  EXPECT_TRUE(fs::exists(path("refined.net.vtu")));
+}
+
+TEST_F(Cli, HelpExplainsEveryOption) {
+  const Result r = run("refine --help");
+  EXPECT_EQ(r.status, 0);
+  for (const char* option : {"--elevate", "--h", "--insert", "--grade", "--order", "Example"})
+    EXPECT_NE(r.output.find(option), std::string::npos) << option;
+}
+
+TEST_F(Cli, BadInput) {
+  const std::string out = path("out.json");
+  expect_failure("info " + path("missing.json"), "missing.json: no such file", out);
+  expect_failure("refine " + path("missing.json") + " -o " + out, "missing.json: no such file",
+                 out);
+  expect_failure("refine " + write("malformed.json", "{\"patches\": [") + " -o " + out,
+                 "malformed.json: malformed JSON at line 1", out);
+  expect_failure("refine " + write("malformed.xml", "<xml><Geometry type=\"TensorBSpline3\">") +
+                     " -o " + out,
+                 "malformed.xml: malformed XML at line 1", out);
+  std::string text = good_box;
+  expect_failure(
+      "refine " + write("decreasing.json", text.replace(text.find("[0,0,1,1]"), 9, "[0,1,0,1]")) +
+          " -o " + out,
+      "decreasing.json: patches[0].knots[0]: knots must not decrease", out);
+  text = good_box;
+  expect_failure(
+      "refine " + write("misfit.json", text.replace(text.find("[1,1,1]"), 7, "[2,1,1]")) + " -o " +
+          out,
+      "misfit.json: patches[0].knots[0]: a knot vector of degree 2 needs at least 6 knots", out);
+  text = good_box;
+  text.replace(text.find("\"degrees\""), 0, "\"weights\": [1,1,1,0,1,1,1,1], ");
+  expect_failure("refine " + write("weights.json", text) + " -o " + out,
+                 "weights.json: patches[0].weights[3]: weight 0", out);
+  text = good_box;
+  text.replace(text.find("\"degrees\""), 0, "\"colour\": \"red\", ");
+  expect_failure("refine " + write("unknown.json", text) + " -o " + out,
+                 "unknown.json: patches[0]: unknown key \"colour\"", out);
+  text = good_box;
+  text.replace(text.find(",[1,1,1]]"), 9, "]");
+  expect_failure("info " + write("count.json", text),
+                 "count.json: patches[0].control_points: the degrees and knot vectors call for 8 "
+                 "control points, got 7",
+                 out);
+  const std::string good = write("good.json", good_box);
+  expect_failure("refine " + good + " --h u=x -o " + out, "--h u=x: \"x\" is not an integer", out);
+  expect_failure("refine " + good + " --insert u=2 -o " + out, "knot 2 lies outside", out);
+  expect_failure("refine " + good + " --grade q=min:4:0.5:0.1 -o " + out, "unknown direction \"q\"",
+                 out);
+  expect_failure("refine " + good + " -o " + path("out.stl"), "unknown output file type \".stl\"",
+                 path("out.stl"));
+  expect_failure("info " + write("geometry.iges", "x"), "unknown geometry file type \".iges\"",
+                 out);
+  // CLI11's own errors: non-zero, with a message
+  const Result r = run("refine " + good);
+  EXPECT_NE(r.status, 0);
+  EXPECT_NE(r.output.find("--output is required"), std::string::npos) << r.output;
+  EXPECT_FALSE(fs::exists(out));
+}
