@@ -17,6 +17,11 @@
 namespace mortise {
 namespace {
 
+/// "1 element", "2 elements".
+std::string count(long n, const std::string& noun) {
+  return std::to_string(n) + " " + noun + (n == 1 ? "" : "s");
+}
+
 std::string join(std::span<const double> values) {
   std::ostringstream out;
   out << std::setprecision(10);
@@ -34,23 +39,25 @@ std::string continuity(const KnotVector& kv) {
   int lowest = kv.degree();
   for (std::size_t i = 1; i + 1 < unique.size(); ++i)
     lowest = std::min(lowest, kv.continuity_at(unique[i]));
-  return "C^" + std::to_string(lowest) + " at the weakest of " + std::to_string(unique.size() - 2) +
-         " interior knots";
+  return "lowest continuity C^" + std::to_string(lowest) + " over " +
+         count(static_cast<long>(unique.size()) - 2, "interior knot");
 }
 
 void print_info(const MultiPatch& model, const std::string& file, std::ostream& out) {
   const int dim = model.parametric_dimension();
-  out << file << ": " << model.patches.size() << " patch" << (model.patches.size() == 1 ? "" : "es")
-      << " with " << dim << " parametric direction" << (dim == 1 ? "" : "s") << ", "
-      << model.n_control_points() << " control points, " << model.n_elements() << " elements\n";
+  out << file << ": " << model.patches.size() << (model.patches.size() == 1 ? " patch" : " patches")
+      << " with " << count(dim, "parametric direction") << ", "
+      << count(model.n_control_points(), "control point") << ", "
+      << count(model.n_elements(), "element") << "\n";
   Eigen::Vector3d lo = Eigen::Vector3d::Constant(1e300), hi = -lo;
   for (std::size_t p = 0; p < model.patches.size(); ++p) {
     const NurbsPatch& patch = model.patches[p];
     out << "patch " << p;
     if (!model.patch_names.empty() && !model.patch_names[p].empty())
       out << " \"" << model.patch_names[p] << "\"";
-    out << ": " << (patch.is_rational() ? "NURBS" : "B-spline") << ", " << patch.n_control_points()
-        << " control points, " << patch.n_elements() << " elements\n";
+    out << ": " << (patch.is_rational() ? "NURBS" : "B-spline") << ", "
+        << count(patch.n_control_points(), "control point") << ", "
+        << count(patch.n_elements(), "element") << "\n";
     for (int d = 0; d < dim; ++d) {
       const KnotVector& kv = patch.knot_vector(d);
       out << "  "
@@ -58,10 +65,26 @@ void print_info(const MultiPatch& model, const std::string& file, std::ostream& 
           << kv.n_elements() << " elements, " << continuity(kv) << "\n     knots ["
           << join(kv.knots()) << "]\n";
     }
-    // Bounding box of the geometry itself: sample every element at its Gauss points and corners.
-    const auto [a, b] = bounding_box(patch);
-    lo = lo.cwiseMin(a);
-    hi = hi.cwiseMax(b);
+    // The geometry's bounding box, sampled at 5 points per direction of every element (the
+    // control points' box contains the geometry, but can be larger).
+    std::array<std::vector<double>, 3> samples;
+    for (int d = 0; d < 3; ++d) {
+      if (d >= dim) {
+        samples[d] = {0.0};
+        continue;
+      }
+      const std::vector<double> breaks = patch.knot_vector(d).unique_knots();
+      for (std::size_t e = 0; e + 1 < breaks.size(); ++e)
+        for (int q = 0; q < 5; ++q)
+          samples[d].push_back(breaks[e] + (breaks[e + 1] - breaks[e]) * q / 4.0);
+    }
+    for (const double w : samples[2])
+      for (const double v : samples[1])
+        for (const double u : samples[0]) {
+          const Eigen::Vector3d x = evaluate(patch, {u, v, w});
+          lo = lo.cwiseMin(x);
+          hi = hi.cwiseMax(x);
+        }
   }
   for (const auto& [name, sides] : model.boundaries) {
     out << "boundary \"" << name << "\":";
@@ -72,8 +95,8 @@ void print_info(const MultiPatch& model, const std::string& file, std::ostream& 
   for (const Interface& f : model.interfaces)
     out << "interface: patch " << f.first.patch << " " << side_name(f.first.side) << " = patch "
         << f.second.patch << " " << side_name(f.second.side) << "\n";
-  out << std::setprecision(10) << "bounding box of the control points: [" << lo.transpose()
-      << "] to [" << hi.transpose() << "]\n";
+  out << std::setprecision(10) << "bounding box (sampled): [" << lo.transpose() << "] to ["
+      << hi.transpose() << "]\n";
   int p_max = 0;
   for (const NurbsPatch& patch : model.patches)
     for (int d = 0; d < dim; ++d)
@@ -169,9 +192,12 @@ void add_geometry_commands(CLI::App& app, std::function<int()>& run) {
             parse_refinement_options(o->elevate, o->split, o->insert, o->grade, o->order);
         const MultiPatch refined = apply_refinement(read_geometry(o->file), options);
         write_geometry(refined, o->output);
-        std::cout << o->output << ": " << refined.patches.size() << " patches, "
-                  << refined.n_control_points() << " control points, " << refined.n_elements()
-                  << " elements\n";
+        std::cout << o->output << ": "
+                  << (refined.patches.size() == 1
+                          ? "1 patch"
+                          : std::to_string(refined.patches.size()) + " patches")
+                  << ", " << count(refined.n_control_points(), "control point") << ", "
+                  << count(refined.n_elements(), "element") << "\n";
         return 0;
       };
     });

@@ -1,4 +1,5 @@
 #include "geometry/constructors.hpp"
+#include "geometry/error.hpp"
 #include "geometry/quadrature.hpp"
 #include "geometry/refinement.hpp"
 #include "support/random_patches.hpp"
@@ -144,6 +145,24 @@ TEST(Constructors, BoxAndClosedRing) {
   EXPECT_EQ(found[0].first, (PatchSide{0, Side::u_min}));
   EXPECT_EQ(found[0].second, (PatchSide{0, Side::u_max}));
   EXPECT_NEAR(measure(full.patches[0], 16), pi * (1.44 - 1.0), test::quadrature_measure);
+}
+
+TEST(NurbsPatch, EdgesOfAVolumeAreBoundaryCurvesOfItsFaces) {
+  const NurbsPatch block = box({0, 0, 0}, {1, 2, 3}).patches[0];
+  // The bottom face (normal -z) has directions (v, u); its boundary curves run counter-clockwise
+  // about that normal.
+  const NurbsPatch bottom = boundary(block, Side::w_min);
+  const PatchDerivatives f = evaluate_derivatives(bottom, {0.5, 0.5, 0}, 1);
+  EXPECT_LT((f.first.col(0).cross(f.first.col(1)).normalized() - Eigen::Vector3d(0, 0, -1)).norm(),
+            test::tight_round_off);
+  const NurbsPatch edge = boundary(bottom, Side::u_min); // face u = 0 is the volume's v = 0: y = 0
+  EXPECT_EQ(edge.parametric_dimension(), 1);
+  EXPECT_LT((evaluate(edge, {0, 0, 0}) - Eigen::Vector3d(1, 0, 0)).norm(), test::tight_round_off);
+  EXPECT_LT((evaluate(edge, {1, 0, 0}) - Eigen::Vector3d(0, 0, 0)).norm(), test::tight_round_off);
+  // Region on the left: (normal x tangent) points into the face.
+  const Eigen::Vector3d tangent = jacobian(edge, {0.5, 0, 0}).col(0);
+  EXPECT_GT(Eigen::Vector3d(0, 0, -1).cross(tangent).dot(Eigen::Vector3d(0, 1, 0)), 0.0);
+  EXPECT_THROW(boundary(edge, Side::u_min), Error);
 }
 
 TEST(NurbsPatch, BoundaryExtractionAndIndices) {

@@ -112,6 +112,22 @@ TEST(GismoXml, RoundTripIsExact) {
   EXPECT_EQ(gismo_xml(back), xml);
 }
 
+TEST(GismoXml, RoundTripOfCurvesAndSurfaces) {
+  std::mt19937 rng(42);
+  for (int dim = 1; dim <= 2; ++dim)
+    for (const bool rational : {false, true}) {
+      MultiPatch model;
+      model.patches = {test::random_patch(rng, dim, rational),
+                       test::random_patch(rng, dim, rational)};
+      const std::string xml = gismo_xml(model);
+      EXPECT_NE(xml.find(dim == 1 ? (rational ? "\"Nurbs\"" : "\"BSpline\"")
+                                  : (rational ? "\"TensorNurbs2\"" : "\"TensorBSpline2\"")),
+                std::string::npos)
+          << xml;
+      expect_same_model(model, parse_gismo_xml(xml, "model.xml"));
+    }
+}
+
 TEST(GismoXml, ReadsTheGismoSampleFiles) {
   const std::string dir = MORTISE_GISMO_DATA_DIR;
   const MultiPatch fichera = read_gismo_xml(dir + "/fichera.xml");
