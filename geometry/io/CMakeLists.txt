@@ -8,6 +8,7 @@ add_library(mortise_geometry_io
   json_geometry.cpp
   gismo_xml.cpp
   vtk_bezier.cpp
+  vtk_lagrange.cpp
   geometry_file.cpp
 )
 target_link_libraries(mortise_geometry_io

@@ -1,5 +1,7 @@
 #include "geometry/io/vtk_bezier.hpp"
 
+#include "geometry/io/vtk_writer.hpp"
+
 #include "geometry/bezier_extraction.hpp"
 #include "geometry/error.hpp"
 
@@ -32,7 +34,9 @@ int vtk_point_index(int dim, const std::array<int, 3>& ijk, const std::array<int
   return ijk[0] == 0 ? 0 : ijk[0] == degree[0] ? 1 : ijk[0] + 1;
 }
 
-void write_grid(vtkUnstructuredGrid* grid, const std::string& path) {
+} // namespace
+
+void write_vtu_atomically(vtkUnstructuredGrid* grid, const std::string& path) {
   const std::string temporary = path + ".tmp-" + std::to_string(::getpid()) + ".vtu";
   vtkNew<vtkXMLUnstructuredGridWriter> writer;
   writer->SetFileName(temporary.c_str());
@@ -50,8 +54,6 @@ void write_grid(vtkUnstructuredGrid* grid, const std::string& path) {
     throw Error(path + ": cannot be written (" + error.message() + ")");
   }
 }
-
-} // namespace
 
 void write_bezier_vtu(const MultiPatch& multipatch, const std::string& path) {
   const int dim = multipatch.parametric_dimension();
@@ -120,7 +122,7 @@ void write_bezier_vtu(const MultiPatch& multipatch, const std::string& path) {
   grid->GetCellData()->SetHigherOrderDegrees(degrees);
   grid->GetCellData()->AddArray(patch_ids);
   grid->GetCellData()->AddArray(element_ids);
-  write_grid(grid, path);
+  write_vtu_atomically(grid, path);
 }
 
 void write_control_net_vtu(const MultiPatch& multipatch, const std::string& path) {
@@ -158,7 +160,7 @@ void write_control_net_vtu(const MultiPatch& multipatch, const std::string& path
   grid->SetPoints(points);
   grid->GetPointData()->AddArray(weights);
   grid->GetCellData()->AddArray(patch_ids);
-  write_grid(grid, path);
+  write_vtu_atomically(grid, path);
 }
 
 std::string control_net_path(const std::string& vtu_path) {

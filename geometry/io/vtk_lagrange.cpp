@@ -1,0 +1,92 @@
+#include "geometry/io/vtk_lagrange.hpp"
+
+#include "geometry/io/vtk_writer.hpp"
+
+#include <vtkCellData.h>
+#include <vtkCellType.h>
+#include <vtkFieldData.h>
+#include <vtkHigherOrderHexahedron.h>
+#include <vtkHigherOrderQuadrilateral.h>
+#include <vtkIntArray.h>
+#include <vtkNew.h>
+#include <vtkPoints.h>
+#include <vtkStringArray.h>
+#include <vtkUnstructuredGrid.h>
+
+#include <filesystem>
+
+namespace mortise {
+namespace {
+
+vtkNew<vtkPoints> mesh_points(const LagrangeMesh& mesh) {
+  vtkNew<vtkPoints> points;
+  points->SetDataTypeToDouble();
+  points->SetNumberOfPoints(mesh.n_nodes());
+  for (int a = 0; a < mesh.n_nodes(); ++a)
+    points->SetPoint(a, mesh.nodes(a, 0), mesh.nodes(a, 1), mesh.nodes(a, 2));
+  return points;
+}
+
+} // namespace
+
+void write_lagrange_vtu(const LagrangeMesh& mesh, const std::string& path) {
+  const int p = mesh.order;
+  const int order[3] = {p, p, p};
+  // position in VTK's order of the node with mortise's tensor index a
+  std::vector<int> vtk_index(mesh.nodes_per_element());
+  for (int k = 0, a = 0; k <= p; ++k)
+    for (int j = 0; j <= p; ++j)
+      for (int i = 0; i <= p; ++i, ++a)
+        vtk_index[a] = vtkHigherOrderHexahedron::PointIndexFromIJK(i, j, k, order);
+  vtkNew<vtkUnstructuredGrid> grid;
+  grid->SetPoints(mesh_points(mesh));
+  vtkNew<vtkIntArray> regions;
+  regions->SetName("region");
+  std::vector<vtkIdType> cell(mesh.nodes_per_element());
+  for (int e = 0; e < mesh.n_elements(); ++e) {
+    const int* nodes = mesh.element_nodes(e);
+    for (int a = 0; a < mesh.nodes_per_element(); ++a)
+      cell[vtk_index[a]] = nodes[a];
+    grid->InsertNextCell(VTK_LAGRANGE_HEXAHEDRON, mesh.nodes_per_element(), cell.data());
+    regions->InsertNextValue(mesh.element_patch[e]);
+  }
+  grid->GetCellData()->AddArray(regions);
+  write_vtu_atomically(grid, path);
+}
+
+void write_lagrange_boundary_vtu(const LagrangeMesh& mesh, const std::string& path) {
+  const int p = mesh.order;
+  const int order[2] = {p, p};
+  std::vector<int> vtk_index(mesh.nodes_per_face());
+  for (int j = 0, a = 0; j <= p; ++j)
+    for (int i = 0; i <= p; ++i, ++a)
+      vtk_index[a] = vtkHigherOrderQuadrilateral::PointIndexFromIJK(i, j, order);
+  vtkNew<vtkUnstructuredGrid> grid;
+  grid->SetPoints(mesh_points(mesh));
+  vtkNew<vtkIntArray> boundary;
+  boundary->SetName("boundary");
+  vtkNew<vtkStringArray> names;
+  names->SetName("boundary_names");
+  std::vector<vtkIdType> cell(mesh.nodes_per_face());
+  int index = 0;
+  for (const auto& [name, quads] : mesh.boundaries) {
+    names->InsertNextValue(name);
+    for (int q = 0; q < quads.size(); ++q) {
+      for (int a = 0; a < mesh.nodes_per_face(); ++a)
+        cell[vtk_index[a]] = quads.connectivity[q * mesh.nodes_per_face() + a];
+      grid->InsertNextCell(VTK_LAGRANGE_QUADRILATERAL, mesh.nodes_per_face(), cell.data());
+      boundary->InsertNextValue(index);
+    }
+    ++index;
+  }
+  grid->GetCellData()->AddArray(boundary);
+  grid->GetFieldData()->AddArray(names);
+  write_vtu_atomically(grid, path);
+}
+
+std::string boundary_path(const std::string& vtu_path) {
+  std::filesystem::path p(vtu_path);
+  return (p.parent_path() / (p.stem().string() + ".boundary.vtu")).string();
+}
+
+} // namespace mortise

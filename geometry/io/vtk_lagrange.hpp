@@ -1,0 +1,22 @@
+#pragma once
+// VTK output of a LagrangeMesh (.vtu, VTK 9.1): VTK_LAGRANGE_HEXAHEDRON cells in VTK's point order
+// (vtkHigherOrderHexahedron::PointIndexFromIJK), with a cell array "region" (source patch), so that
+// ParaView shows the curved elements. VTK's Lagrange cells assume equispaced nodes: a mesh with
+// Gauss-Lobatto nodes is shown through its nodes but interpolated as if equispaced.
+
+#include "geometry/lagrange_mesh.hpp"
+
+#include <string>
+
+namespace mortise {
+
+void write_lagrange_vtu(const LagrangeMesh& mesh, const std::string& path);
+
+/// The boundary quadrilaterals as VTK_LAGRANGE_QUADRILATERAL cells with a cell array "boundary"
+/// (the index of the boundary name in the mesh's sorted boundary list, names in field data).
+void write_lagrange_boundary_vtu(const LagrangeMesh& mesh, const std::string& path);
+
+/// "out.vtu" -> "out.boundary.vtu".
+std::string boundary_path(const std::string& vtu_path);
+
+} // namespace mortise

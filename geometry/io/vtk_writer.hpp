@@ -1,0 +1,14 @@
+#pragma once
+// Shared by the VTK adapters.
+
+#include <string>
+
+class vtkUnstructuredGrid;
+
+namespace mortise {
+
+/// Writes the grid as an XML .vtu (appended, uncompressed) to a temporary file and renames it into
+/// place: no half-written output. Throws mortise::Error naming the file.
+void write_vtu_atomically(vtkUnstructuredGrid* grid, const std::string& path);
+
+} // namespace mortise
