@@ -14,3 +14,12 @@ add_library(mortise_geometry_io
 target_link_libraries(mortise_geometry_io
   PUBLIC mortise_geometry
   PRIVATE nlohmann_json::nlohmann_json pugixml::pugixml ${VTK_LIBRARIES} mortise_warnings)
+
+# gmsh adapter (.msh, STEP, BREP): Debian's libgmsh-dev has no CMake package.
+find_path(GMSH_INCLUDE_DIR gmsh.h REQUIRED)
+find_library(GMSH_LIBRARY gmsh REQUIRED)
+add_library(mortise_geometry_gmsh gmsh_session.cpp gmsh_mesh.cpp)
+target_include_directories(mortise_geometry_gmsh SYSTEM PRIVATE ${GMSH_INCLUDE_DIR})
+target_link_libraries(mortise_geometry_gmsh
+  PUBLIC mortise_geometry
+  PRIVATE mortise_geometry_io ${GMSH_LIBRARY} mortise_warnings)

@@ -5,3 +5,8 @@ find_package(VTK REQUIRED COMPONENTS CommonCore CommonDataModel IOXML)
 set(MORTISE_TEST_LIBS mortise_geometry_io ${VTK_LIBRARIES})
 mortise_test(test_vtk_bezier test_vtk_bezier.cpp)
 mortise_test(test_vtk_lagrange test_vtk_lagrange.cpp)
+
+find_path(GMSH_INCLUDE_DIR gmsh.h REQUIRED)
+find_library(GMSH_LIBRARY gmsh REQUIRED)
+set(MORTISE_TEST_LIBS mortise_geometry_gmsh ${GMSH_LIBRARY})
+mortise_test(test_gmsh_mesh test_gmsh_mesh.cpp)
