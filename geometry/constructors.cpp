@@ -177,6 +177,45 @@ NurbsPatch ruled(const NurbsPatch& a, const NurbsPatch& b) {
   });
 }
 
+NurbsPatch thicken(const NurbsPatch& surface, double thickness) {
+  MORTISE_CHECK(surface.parametric_dimension() == 2,
+                "only surfaces can be thickened; the patch has " << surface.parametric_dimension()
+                                                                 << " parametric directions");
+  auto greville = [](const KnotVector& kv, int i) {
+    const int p = kv.degree();
+    if (p == 0)
+      return 0.5 * (kv[i] + kv[i + 1]);
+    double sum = 0.0;
+    for (int k = 1; k <= p; ++k)
+      sum += kv[i + k];
+    return sum / p;
+  };
+  ControlNet offset = surface.control_points();
+  for (int j = 0; j < surface.n_basis(1); ++j)
+    for (int i = 0; i < surface.n_basis(0); ++i) {
+      ParametricPoint xi{greville(surface.knot_vector(0), i), greville(surface.knot_vector(1), j),
+                         0.0};
+      Eigen::Matrix<double, 3, Eigen::Dynamic> J = jacobian(surface, xi);
+      Eigen::Vector3d normal = J.col(0).cross(J.col(1));
+      // At a collapsed edge (a pole) the normal is the limit from inside the domain.
+      const ParametricPoint center{
+          0.5 * (surface.knot_vector(0).first() + surface.knot_vector(0).last()),
+          0.5 * (surface.knot_vector(1).first() + surface.knot_vector(1).last()), 0.0};
+      for (double step = 1e-8; normal.norm() <= 1e-12 * (1.0 + J.squaredNorm()) && step < 1e-2;
+           step *= 10) {
+        const ParametricPoint inside{xi[0] + step * (center[0] - xi[0]),
+                                     xi[1] + step * (center[1] - xi[1]), 0.0};
+        J = jacobian(surface, inside);
+        normal = J.col(0).cross(J.col(1));
+      }
+      MORTISE_CHECK(normal.norm() > 1e-12 * (1.0 + J.squaredNorm()),
+                    "the surface has no normal at control point (" << i << ", " << j
+                                                                   << "): it is degenerate there");
+      offset.row(surface.index(i, j)) += thickness * normal.normalized().transpose();
+    }
+  return ruled(surface, NurbsPatch(surface.knot_vectors(), offset, surface.weights()));
+}
+
 MultiPatch box(const Eigen::Vector3d& origin, const Eigen::Vector3d& size) {
   MORTISE_CHECK((size.array() > 0.0).all(),
                 "a box needs positive edge lengths, got " << size.transpose());

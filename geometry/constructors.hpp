@@ -36,6 +36,12 @@ std::pair<NurbsPatch, NurbsPatch> make_compatible(const NurbsPatch& a, const Nur
 /// coordinates along the new direction. a and b are made compatible first.
 NurbsPatch ruled(const NurbsPatch& a, const NurbsPatch& b);
 
+/// A volume of thickness t on a surface: the control points moved by t along the surface's unit
+/// normal (x_u x x_v) at their Greville abscissae, ruled with the surface (new last direction: 0 on
+/// the surface, 1 on the offset). Exact for planar surfaces; for curved ones an approximation of
+/// the offset surface that converges under refinement.
+NurbsPatch thicken(const NurbsPatch& surface, double thickness);
+
 /// Axis-parallel box [origin, origin + size], trilinear, one element. Boundaries xmin, xmax, ymin,
 /// ymax, zmin, zmax (u = x, v = y, w = z).
 MultiPatch box(const Eigen::Vector3d& origin, const Eigen::Vector3d& size);

@@ -1,0 +1,118 @@
+#include "geometry/io/gmsh_cad.hpp"
+
+#include "geometry/error.hpp"
+#include "geometry/io/brep_surfaces.hpp"
+#include "geometry/io/file_utilities.hpp"
+#include "geometry/io/gmsh_session.hpp"
+#include "geometry/quadrature.hpp"
+
+#include <gmsh.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <unistd.h>
+
+namespace mortise {
+namespace {
+
+std::vector<NurbsPatch> surfaces_of(const MultiPatch& multipatch) {
+  if (multipatch.parametric_dimension() == 2)
+    return multipatch.patches;
+  MORTISE_CHECK(multipatch.parametric_dimension() == 3,
+                "CAD export needs surface or volume patches; the model has curves");
+  const double size = model_size(multipatch);
+  std::vector<NurbsPatch> surfaces;
+  for (const PatchSide& s : free_sides(multipatch)) {
+    NurbsPatch face = boundary(multipatch.patches[s.patch], s.side);
+    if (measure(face, 4) > 1e-12 * size * size) // a collapsed face (a pole) is no CAD surface
+      surfaces.push_back(std::move(face));
+  }
+  return surfaces;
+}
+
+std::string temporary_name(const std::string& path, const std::string& extension) {
+  return path + ".tmp-" + std::to_string(::getpid()) + extension;
+}
+
+} // namespace
+
+int export_cad(const MultiPatch& multipatch, const std::string& path) {
+  const std::string extension = file_extension(path);
+  MORTISE_CHECK(extension == ".step" || extension == ".stp" || extension == ".brep",
+                path << ": CAD export writes .step, .stp or .brep, not \"" << extension << "\"");
+  const std::vector<NurbsPatch> surfaces = surfaces_of(multipatch);
+  MORTISE_CHECK(!surfaces.empty(), path << ": the model has no surfaces to export");
+  const GmshSession session;
+  gmsh::model::add("mortise");
+  for (const NurbsPatch& s : surfaces) {
+    std::vector<int> points;
+    for (int a = 0; a < s.n_control_points(); ++a)
+      points.push_back(gmsh::model::occ::addPoint(
+          s.control_points()(a, 0), s.control_points()(a, 1), s.control_points()(a, 2)));
+    std::array<std::vector<double>, 2> knots;
+    std::array<std::vector<int>, 2> multiplicities;
+    for (int d = 0; d < 2; ++d)
+      for (const double u : s.knot_vector(d).unique_knots()) {
+        knots[d].push_back(u);
+        multiplicities[d].push_back(s.knot_vector(d).multiplicity(u));
+      }
+    const std::vector<double> weights(s.weights().data(), s.weights().data() + s.weights().size());
+    // Control points [P_u1v1, ..., P_unv1, P_u1v2, ...]: mortise's order, u fastest.
+    gmsh::model::occ::addBSplineSurface(points, s.n_basis(0), -1, s.degree(0), s.degree(1), weights,
+                                        knots[0], knots[1], multiplicities[0], multiplicities[1]);
+  }
+  gmsh::model::occ::synchronize();
+  const std::string temporary = temporary_name(path, extension);
+  {
+    const QuietStdout quiet;
+    gmsh::write(temporary);
+  }
+  std::error_code error;
+  std::filesystem::rename(temporary, path, error);
+  if (error) {
+    std::remove(temporary.c_str());
+    throw Error(path + ": cannot be written (" + error.message() + ")");
+  }
+  return static_cast<int>(surfaces.size());
+}
+
+ImportedSurfaces import_cad(const std::string& path) {
+  const std::string extension = file_extension(path);
+  MORTISE_CHECK(extension == ".step" || extension == ".stp" || extension == ".iges" ||
+                    extension == ".igs" || extension == ".brep",
+                path << ": CAD import reads .step, .stp, .iges, .igs or .brep, not \"" << extension
+                     << "\"");
+  MORTISE_CHECK(std::filesystem::exists(path), path << ": no such file");
+  const GmshSession session;
+  gmsh::model::add("import");
+  gmsh::vectorpair entities;
+  {
+    const QuietStdout quiet;
+    try {
+      gmsh::model::occ::importShapes(path, entities);
+    } catch (...) {
+      throw Error(path + ": OpenCASCADE cannot read the file");
+    }
+  }
+  MORTISE_CHECK(!entities.empty(), path << ": the file holds no shapes");
+  gmsh::model::occ::synchronize();
+  const std::string brep = temporary_name(
+      (std::filesystem::temp_directory_path() / std::filesystem::path(path).filename()).string(),
+      ".brep");
+  {
+    const QuietStdout quiet;
+    gmsh::write(brep);
+  }
+  std::string text;
+  try {
+    text = read_text_file(brep);
+  } catch (...) {
+    std::remove(brep.c_str());
+    throw;
+  }
+  std::remove(brep.c_str());
+  BrepSurfaces parsed = parse_brep_surfaces(text, path);
+  return {std::move(parsed.surfaces), std::move(parsed.skipped)};
+}
+
+} // namespace mortise
