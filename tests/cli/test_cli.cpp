@@ -155,3 +155,53 @@ TEST_F(Cli, BadInput) {
   EXPECT_NE(r.output.find("--output is required"), std::string::npos) << r.output;
   EXPECT_FALSE(fs::exists(out));
 }
+
+TEST_F(Cli, ConvertAndImport) {
+  const std::string shell = path("shell.json");
+  ASSERT_EQ(run("create sphere-shell -o " + shell).status, 0);
+  ASSERT_EQ(run("refine " + shell + " --h 2 -o " + shell).status, 0);
+  Result r = run("convert " + shell + " --to lagrange --order 3 --nodes gll -o " + path("s.msh"));
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_NE(r.output.find("8 Lagrange hexahedra of order 3, 343 nodes"), std::string::npos)
+      << r.output;
+  r = run("convert " + shell + " --to lagrange --order 2 --msh-version 2.2 -o " + path("q.msh"));
+  ASSERT_EQ(r.status, 0) << r.output;
+  r = run("convert " + path("q.msh") + " -o " + path("q.vtu")); // gmsh file back to VTK
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_NE(r.output.find("8 Lagrange hexahedra of order 2, 125 nodes"), std::string::npos)
+      << r.output;
+  EXPECT_TRUE(fs::exists(path("q.boundary.vtu")));
+  r = run("convert " + shell + " --to lagrange --matched outer -o " + path("m.vtu"));
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_NE(r.output.find("2 Lagrange hexahedra"), std::string::npos) << r.output; // 1 x 1 x 2
+  // STEP out and back in, as surfaces and as a volume ruled between two of them
+  ASSERT_EQ(run("convert " + shell + " -o " + path("s.step")).status, 0);
+  r = run("import " + path("s.step") + " -o " + path("surfaces.json"));
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_EQ(read_geometry_json(path("surfaces.json")).patches.size(), 5u);
+  expect_failure("import " + path("s.step") + " --ruled -o " + path("v.json"),
+                 "--ruled needs exactly 2 surfaces, the file has 5", path("v.json"));
+  r = run("import " + path("s.step") + " --thicken 0.05 -o " + path("t.json"));
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_EQ(read_geometry_json(path("t.json")).parametric_dimension(), 3);
+}
+
+TEST_F(Cli, ConvertBadInput) {
+  const std::string good = write("good.json", good_box);
+  expect_failure("convert " + good + " -o " + path("out.msh"), "(add --to lagrange)",
+                 path("out.msh"));
+  expect_failure("convert " + good + " --to lagrange --order 5 -o " + path("out.msh"),
+                 "--order 5: Lagrange orders 1 to 4", path("out.msh"));
+  expect_failure("convert " + good + " --to lagrange --nodes chebyshev -o " + path("out.msh"),
+                 "--nodes chebyshev: expected equispaced or gll", path("out.msh"));
+  expect_failure("convert " + good + " --to lagrange -o " + path("out.json"),
+                 "a Lagrange mesh is written as .msh or .vtu", path("out.json"));
+  expect_failure("convert " + good + " --to lagrange --matched top -o " + path("out.vtu"),
+                 "no boundary named \"top\"", path("out.vtu"));
+  expect_failure("convert " + path("missing.msh") + " -o " + path("out.vtu"),
+                 "missing.msh: no such file", path("out.vtu"));
+  expect_failure("import " + path("missing.step") + " -o " + path("out.json"),
+                 "missing.step: no such file", path("out.json"));
+  expect_failure("import " + good + " -o " + path("out.json"), "CAD import reads .step",
+                 path("out.json"));
+}

@@ -1,0 +1,183 @@
+#include "cli/exchange_commands.hpp"
+
+#include "geometry/constructors.hpp"
+#include "geometry/error.hpp"
+#include "geometry/io/file_utilities.hpp"
+#include "geometry/io/geometry_file.hpp"
+#include "geometry/io/gmsh_cad.hpp"
+#include "geometry/io/gmsh_mesh.hpp"
+#include "geometry/io/vtk_lagrange.hpp"
+#include "geometry/lagrange_mesh.hpp"
+
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+#include <memory>
+#include <optional>
+
+namespace mortise {
+namespace {
+
+bool is_cad(const std::string& extension) {
+  return extension == ".step" || extension == ".stp" || extension == ".brep";
+}
+
+void write_nurbs(const MultiPatch& model, const std::string& output) {
+  const std::string extension = file_extension(output);
+  if (is_cad(extension)) {
+    const int n = export_cad(model, output);
+    std::cout << output << ": " << n << " NURBS surface" << (n == 1 ? "" : "s") << "\n";
+    return;
+  }
+  MORTISE_CHECK(extension == ".json" || extension == ".xml" || extension == ".vtu",
+                output << ": a NURBS model is written as .json, .xml, .vtu, .step or .brep; for \""
+                       << extension << "\" convert it first"
+                       << (extension == ".msh" ? " (add --to lagrange)" : ""));
+  write_geometry(model, output);
+  std::cout << output << ": " << model.patches.size() << " NURBS patch"
+            << (model.patches.size() == 1 ? "" : "es") << ", " << model.n_control_points()
+            << " control points\n";
+}
+
+void write_lagrange(const LagrangeMesh& mesh, const std::string& output, const std::string& name,
+                    MshVersion version) {
+  const std::string extension = file_extension(output);
+  if (extension == ".msh") {
+    write_msh(mesh, output, name, version);
+  } else if (extension == ".vtu") {
+    write_lagrange_vtu(mesh, output);
+    try {
+      write_lagrange_boundary_vtu(mesh, boundary_path(output));
+    } catch (const Error&) {
+      std::remove(output.c_str());
+      throw;
+    }
+  } else {
+    throw Error(output + ": a Lagrange mesh is written as .msh or .vtu, not \"" + extension + "\"");
+  }
+  std::cout << output << ": " << mesh.n_elements() << " Lagrange hexahedra of order " << mesh.order
+            << ", " << mesh.n_nodes() << " nodes\n";
+}
+
+} // namespace
+
+void add_exchange_commands(CLI::App& app, std::function<int()>& run) {
+  {
+    struct Options {
+      std::string input, output, to = "nurbs", nodes = "equispaced", msh_version = "4.1", name;
+      int order = 2;
+      std::optional<std::string> matched;
+    };
+    auto o = std::make_shared<Options>();
+    CLI::App* convert = app.add_subcommand(
+        "convert", "Convert a model between formats, and NURBS to Lagrange elements. Formats by "
+                   "extension: .json (mortise), .xml (G+Smo), .vtu (VTK: Bezier cells for NURBS, "
+                   "Lagrange cells for Lagrange), .msh (gmsh, Lagrange), .step/.brep (NURBS "
+                   "surfaces: the boundary of a volume model). Example: mortise convert shell.json "
+                   "--to lagrange --order 2 -o shell.msh");
+    convert->add_option("input", o->input, "Model: .json, .xml (NURBS) or .msh (Lagrange)")
+        ->required();
+    convert->add_option("-o,--output", o->output, "Output file")->required();
+    convert->add_option("--to", o->to,
+                        "nurbs (keep the model as it is, default) or lagrange: every element "
+                        "becomes a C0 Lagrange hexahedron with nodes on the exact NURBS map");
+    convert->add_option("--order", o->order, "Lagrange order 1..4 (default 2)");
+    convert->add_option("--nodes", o->nodes,
+                        "equispaced (default; what VTK and gmsh assume) or gll (Gauss-Lobatto)");
+    convert
+        ->add_option("--matched", o->matched,
+                     "Matched resolution for comparisons: about as many nodes per direction as "
+                     "the NURBS model has control points (m = floor((n - 1) / order) elements; "
+                     "N2 -> L2 halves the elements). Give a boundary name to apply it only "
+                     "along that surface, e.g. --matched outer")
+        ->expected(0, 1)
+        ->default_str("");
+    convert->add_option("--msh-version", o->msh_version, "4.1 (default) or 2.2 for older readers");
+    convert->add_option("--name", o->name,
+                        "Body name for the .msh physical volume (default: the input file's stem)");
+    convert->callback([&run, o] {
+      run = [o] {
+        MORTISE_CHECK(o->to == "nurbs" || o->to == "lagrange",
+                      "--to " << o->to << ": expected nurbs or lagrange");
+        MORTISE_CHECK(o->nodes == "equispaced" || o->nodes == "gll",
+                      "--nodes " << o->nodes << ": expected equispaced or gll");
+        MORTISE_CHECK(o->msh_version == "4.1" || o->msh_version == "2.2",
+                      "--msh-version " << o->msh_version << ": expected 4.1 or 2.2");
+        MORTISE_CHECK(o->order >= 1 && o->order <= 4,
+                      "--order " << o->order << ": Lagrange orders 1 to 4 are supported");
+        const MshVersion version = o->msh_version == "4.1" ? MshVersion::v41 : MshVersion::v22;
+        const std::string name =
+            o->name.empty() ? std::filesystem::path(o->input).stem().string() : o->name;
+        const std::string in = file_extension(o->input);
+        if (in == ".msh") {
+          MORTISE_CHECK(o->to != "nurbs" || file_extension(o->output) == ".msh" ||
+                            file_extension(o->output) == ".vtu",
+                        o->input << ": a Lagrange mesh converts to .msh or .vtu only");
+          write_lagrange(read_msh(o->input), o->output, name, version);
+          return 0;
+        }
+        const MultiPatch model = read_geometry(o->input);
+        if (o->to == "nurbs") {
+          MORTISE_CHECK(!o->matched, "--matched applies with --to lagrange");
+          write_nurbs(model, o->output);
+          return 0;
+        }
+        LagrangeConversion conversion;
+        conversion.order = o->order;
+        conversion.placement =
+            o->nodes == "gll" ? NodePlacement::gauss_lobatto : NodePlacement::equispaced;
+        conversion.matched = o->matched.has_value();
+        conversion.matched_surface = o->matched.value_or("");
+        write_lagrange(to_lagrange(model, conversion), o->output, name, version);
+        return 0;
+      };
+    });
+  }
+  {
+    struct Options {
+      std::string input, output;
+      std::optional<double> thicken;
+      bool ruled = false;
+    };
+    auto o = std::make_shared<Options>();
+    CLI::App* import = app.add_subcommand(
+        "import", "Read the B-spline and NURBS surfaces of a CAD file (.step, .iges, .brep) "
+                  "exactly: control nets, knots and weights. They become a surface model, or "
+                  "volumes with --thicken or --ruled. Example: mortise import part.step "
+                  "--thicken 0.1 -o part.json");
+    import->add_option("file", o->input, "CAD file: .step, .stp, .iges, .igs or .brep")->required();
+    import->add_option("-o,--output", o->output, "Output: .json, .xml, .vtu, .step or .brep")
+        ->required();
+    import->add_option("--thicken", o->thicken,
+                       "Make each surface a volume of this thickness along its normal (exact for "
+                       "planes, second-order accurate for curved surfaces)");
+    import->add_flag("--ruled", o->ruled, "Make one volume, ruled between the file's two surfaces");
+    import->callback([&run, o] {
+      run = [o] {
+        MORTISE_CHECK(!(o->thicken && o->ruled), "--thicken and --ruled exclude each other");
+    const ImportedSurfaces imported = import_cad(o->input);
+    for (const std::string& s : imported.skipped)
+      std::cout << o->input << ": note: " << s
+                << " is not a B-spline or Bezier surface and is not imported\n";
+    MORTISE_CHECK(!imported.surfaces.empty(),
+                  o->input << ": no B-spline or Bezier surfaces in the file");
+    MultiPatch model;
+    if (o->ruled) {
+      MORTISE_CHECK(imported.surfaces.size() == 2,
+                    o->input << ": --ruled needs exactly 2 surfaces, the file has "
+                             << imported.surfaces.size());
+      model.patches = {ruled(imported.surfaces[0], imported.surfaces[1])};
+    } else if (o->thicken) {
+      for (const NurbsPatch& s : imported.surfaces)
+        model.patches.push_back(thicken(s, *o->thicken));
+    } else {
+      model.patches = imported.surfaces;
+    }
+    write_nurbs(model, o->output);
+    return 0;
+  };
+});
+} // namespace mortise
+}
+
+} // namespace mortise

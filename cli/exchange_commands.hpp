@@ -1,0 +1,13 @@
+#pragma once
+// The exchange commands of the mortise executable: convert (NURBS and Lagrange, all formats) and
+// import (CAD files).
+
+#include <CLI/CLI.hpp>
+
+#include <functional>
+
+namespace mortise {
+
+void add_exchange_commands(CLI::App& app, std::function<int()>& run);
+
+} // namespace mortise
