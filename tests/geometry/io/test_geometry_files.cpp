@@ -2,6 +2,7 @@
 #include "geometry/error.hpp"
 #include "geometry/io/gismo_xml.hpp"
 #include "geometry/io/json_geometry.hpp"
+#include "geometry/lagrange_mesh.hpp"
 #include "geometry/quadrature.hpp"
 #include "geometry/refinement.hpp"
 #include "support/random_patches.hpp"
@@ -191,4 +192,21 @@ TEST(GismoXml, ClosedRingWithRepeatedKnots) {
   EXPECT_EQ(back.patches[0].knot_vector(0).multiplicity(0.5), 2);
   EXPECT_NEAR(measure(back.patches[0], 16), std::numbers::pi * (1.5625 - 1.0),
               test::quadrature_measure);
+}
+
+TEST(GismoXml, FicheraCornerConvertsWithSharedNodes) {
+  // The G+Smo Fichera corner: 7 unit cubes with 9 declared interfaces (some of them with reversed
+  // normal orientation). Converted to Lagrange elements, the nodes on the interfaces are shared.
+  MultiPatch fichera = read_gismo_xml(std::string(MORTISE_GISMO_DATA_DIR) + "/fichera.xml");
+  for (NurbsPatch& cube : fichera.patches)
+    for (int d = 0; d < 3; ++d)
+      cube = refine_uniformly(cube, d, 2);
+  check_multipatch(fichera, 1e-12);
+  for (int p = 1; p <= 3; ++p) {
+    const LagrangeMesh mesh = to_lagrange(fichera, {p, NodePlacement::equispaced, false, ""});
+    const int n = 2 * p; // node intervals per unit cube edge
+    // the node grid of [-1, 1]^3 less the nodes inside the missing octant
+    EXPECT_EQ(mesh.n_nodes(), (2 * n + 1) * (2 * n + 1) * (2 * n + 1) - n * n * n) << "p = " << p;
+    EXPECT_EQ(mesh.n_elements(), 7 * 8);
+  }
 }
