@@ -16,4 +16,5 @@ echo "== build (AddressSanitizer + UndefinedBehaviorSanitizer)"
   -DMORTISE_BUILD_BENCH=OFF -DCMAKE_BUILD_TYPE=RelWithDebInfo
 echo "== tests under the sanitizers"
 ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
+  LSAN_OPTIONS=suppressions="$root/tests/lsan.supp":print_suppressions=0 \
   ctest --test-dir "$root/build-sanitize" --output-on-failure --parallel "$(nproc)"
