@@ -180,6 +180,58 @@ std::vector<Interface> detect_interfaces(const MultiPatch& multipatch, double to
   return found;
 }
 
+std::vector<std::vector<int>> global_control_points(const MultiPatch& multipatch, int& n_global) {
+  const int n_patches = static_cast<int>(multipatch.patches.size());
+  std::vector<int> offset(n_patches + 1, 0);
+  for (int p = 0; p < n_patches; ++p)
+    offset[p + 1] = offset[p] + multipatch.patches[p].n_control_points();
+  std::vector<int> parent(offset.back());
+  for (int a = 0; a < offset.back(); ++a)
+    parent[a] = a;
+  auto root = [&](int a) {
+    while (parent[a] != a)
+      a = parent[a] = parent[parent[a]];
+    return a;
+  };
+  const int dim = multipatch.parametric_dimension();
+  for (const Interface& f : multipatch.interfaces) {
+    const NurbsPatch& a = multipatch.patches[f.first.patch];
+    const NurbsPatch& b = multipatch.patches[f.second.patch];
+    const int na = side_direction(f.first.side);
+    const int nb = side_direction(f.second.side);
+    std::array<int, 3> count{1, 1, 1};
+    for (int d = 0; d < dim; ++d)
+      if (d != na)
+        count[d] = a.n_basis(d);
+    for (int i2 = 0; i2 < count[2]; ++i2)
+      for (int i1 = 0; i1 < count[1]; ++i1)
+        for (int i0 = 0; i0 < count[0]; ++i0) {
+          std::array<int, 3> ia{i0, i1, i2};
+          ia[na] = side_is_max(f.first.side) ? a.n_basis(na) - 1 : 0;
+          std::array<int, 3> ib{0, 0, 0};
+          ib[nb] = side_is_max(f.second.side) ? b.n_basis(nb) - 1 : 0;
+          for (int d = 0; d < dim; ++d)
+            if (d != na)
+              ib[f.direction_map[d]] =
+                  f.orientation[d] ? ia[d] : b.n_basis(f.direction_map[d]) - 1 - ia[d];
+          const int ra = root(offset[f.first.patch] + a.index(ia[0], ia[1], ia[2]));
+          const int rb = root(offset[f.second.patch] + b.index(ib[0], ib[1], ib[2]));
+          parent[std::max(ra, rb)] = std::min(ra, rb);
+        }
+  }
+  std::vector<int> number(offset.back(), -1);
+  n_global = 0;
+  std::vector<std::vector<int>> result(n_patches);
+  for (int p = 0; p < n_patches; ++p)
+    for (int a = 0; a < multipatch.patches[p].n_control_points(); ++a) {
+      const int r = root(offset[p] + a);
+      if (number[r] < 0)
+        number[r] = n_global++;
+      result[p].push_back(number[r]);
+    }
+  return result;
+}
+
 std::vector<PatchSide> free_sides(const MultiPatch& multipatch) {
   std::vector<PatchSide> result;
   const int dim = multipatch.parametric_dimension();

@@ -58,6 +58,11 @@ std::vector<Interface> detect_interfaces(const MultiPatch& multipatch, double to
 /// A length scale of the model (bounding box diagonal of all control points) for tolerances.
 double model_size(const MultiPatch& multipatch);
 
+/// One number per distinct control point of the model: control points joined by an interface get
+/// the same number. Returns, per patch, the global number of each local control point; numbers
+/// run 0..n_global-1 in order of first appearance (patch by patch, first direction fastest).
+std::vector<std::vector<int>> global_control_points(const MultiPatch& multipatch, int& n_global);
+
 /// Sides that are in no interface.
 std::vector<PatchSide> free_sides(const MultiPatch& multipatch);
 

@@ -14,3 +14,4 @@ endfunction()
 
 add_subdirectory(geometry)
 add_subdirectory(cli)
+add_subdirectory(analysis)

@@ -1,0 +1,290 @@
+#include "analysis/discretization.hpp"
+
+#include "geometry/bezier_extraction.hpp"
+#include "geometry/bspline_basis.hpp"
+#include "geometry/error.hpp"
+#include "geometry/quadrature.hpp"
+
+#include <algorithm>
+
+namespace mortise {
+
+int quadrature_points(QuadratureChoice choice, int degree) {
+  return choice == QuadratureChoice::p_plus_1 ? degree + 1 : std::max(2 * degree, 2);
+}
+
+int LocalBasis::n_local() const {
+  int n = 1;
+  for (int d = 0; d < dimension; ++d)
+    n *= degree[d] + 1;
+  return n;
+}
+
+void evaluate_local_basis(const LocalBasis& basis, const ParametricPoint& t,
+                          Eigen::VectorXd& values, Eigen::MatrixXd& derivatives) {
+  const int dim = basis.dimension;
+  std::array<Eigen::MatrixXd, 3> univariate;
+  for (int d = 0; d < 3; ++d) {
+    if (d >= dim) {
+      univariate[d] = Eigen::MatrixXd::Ones(2, 1);
+      univariate[d](1, 0) = 0.0;
+      continue;
+    }
+    univariate[d].resize(2, basis.degree[d] + 1);
+    if (basis.is_nurbs())
+      bernstein_derivatives(basis.degree[d], t[d], 1, univariate[d]);
+    else
+      lagrange_basis(basis.lagrange_nodes, t[d], 1, univariate[d]);
+  }
+  const int n = basis.n_local();
+  values.resize(n);
+  derivatives.resize(n, dim);
+  int a = 0;
+  for (int k = 0; k < univariate[2].cols(); ++k)
+    for (int j = 0; j < univariate[1].cols(); ++j)
+      for (int i = 0; i < univariate[0].cols(); ++i, ++a) {
+        const std::array<int, 3> local{i, j, k};
+        values[a] = univariate[0](0, i) * univariate[1](0, j) * univariate[2](0, k);
+        for (int d = 0; d < dim; ++d) {
+          double product = 1.0;
+          for (int e = 0; e < 3; ++e)
+            product *= univariate[e](e == d ? 1 : 0, local[e]);
+          derivatives(a, d) = product;
+        }
+      }
+  if (!basis.is_nurbs())
+    return;
+  // N = C B; R = w N / W, dR = (w dN - R dW) / W with W = w . N (eq. (22)-(23) on the element).
+  const Eigen::VectorXd N = basis.extraction * values;
+  const Eigen::MatrixXd dN = basis.extraction * derivatives;
+  const double W = basis.weights.dot(N);
+  const Eigen::RowVectorXd dW = basis.weights.transpose() * dN;
+  values = basis.weights.cwiseProduct(N) / W;
+  derivatives = (basis.weights.asDiagonal() * dN - values * dW) / W;
+}
+
+namespace {
+
+/// Tensor Gauss rule on [0, 1]^dim with n[d] points in direction d: points and weights.
+void tensor_rule(int dim, const std::array<int, 3>& n, std::vector<ParametricPoint>& points,
+                 std::vector<double>& weights) {
+  std::array<QuadratureRule, 3> rules;
+  for (int d = 0; d < 3; ++d)
+    rules[d] = d < dim ? gauss_legendre(n[d]) : QuadratureRule{{0.0}, {1.0}};
+  points.clear();
+  weights.clear();
+  for (int k = 0; k < rules[2].size(); ++k)
+    for (int j = 0; j < rules[1].size(); ++j)
+      for (int i = 0; i < rules[0].size(); ++i) {
+        points.push_back({rules[0].points[i], rules[1].points[j], rules[2].points[k]});
+        weights.push_back(rules[0].weights[i] * rules[1].weights[j] * rules[2].weights[k]);
+      }
+}
+
+ElementGeometry element_geometry(std::vector<int> nodes, LocalBasis basis, int region,
+                                 const ControlNet& X, QuadratureChoice choice) {
+  ElementGeometry g;
+  g.nodes = std::move(nodes);
+  g.basis = std::move(basis);
+  g.region = region;
+  std::array<int, 3> n;
+  for (int d = 0; d < 3; ++d)
+    n[d] = quadrature_points(choice, g.basis.degree[d]);
+  std::vector<ParametricPoint> points;
+  std::vector<double> weights;
+  tensor_rule(3, n, points, weights);
+  const int n_q = static_cast<int>(points.size());
+  const int n_local = g.basis.n_local();
+  Eigen::MatrixXd Xe(n_local, 3);
+  for (int a = 0; a < n_local; ++a)
+    Xe.row(a) = X.row(g.nodes[a]);
+  g.values.resize(n_q, n_local);
+  g.gradients.resize(n_q);
+  g.weights.resize(n_q);
+  g.points.resize(n_q, 3);
+  Eigen::VectorXd R;
+  Eigen::MatrixXd dR;
+  for (int q = 0; q < n_q; ++q) {
+    evaluate_local_basis(g.basis, points[q], R, dR);
+    const Eigen::Matrix3d J = Xe.transpose() * dR; // dX/dt
+    const double det = J.determinant();
+    MORTISE_CHECK(det > 0.0, "element with det(dX/dt) = "
+                                 << det
+                                 << " <= 0 at a quadrature point: the geometry is inverted "
+                                    "or its patch is left-handed");
+    g.values.row(q) = R.transpose();
+    g.gradients[q] = dR * J.inverse();
+    g.weights[q] = weights[q] * det;
+    g.points.row(q) = (Xe.transpose() * R).transpose();
+  }
+  return g;
+}
+
+FaceGeometry face_geometry(std::vector<int> nodes, LocalBasis basis, int element,
+                           const ControlNet& X, QuadratureChoice choice) {
+  FaceGeometry g;
+  g.nodes = std::move(nodes);
+  g.basis = std::move(basis);
+  g.element = element;
+  std::array<int, 3> n{quadrature_points(choice, g.basis.degree[0]),
+                       quadrature_points(choice, g.basis.degree[1]), 1};
+  std::vector<ParametricPoint> points;
+  std::vector<double> weights;
+  tensor_rule(2, n, points, weights);
+  const int n_q = static_cast<int>(points.size());
+  const int n_local = g.basis.n_local();
+  Eigen::MatrixXd Xe(n_local, 3);
+  for (int a = 0; a < n_local; ++a)
+    Xe.row(a) = X.row(g.nodes[a]);
+  g.values.resize(n_q, n_local);
+  g.normals.resize(n_q, 3);
+  g.points.resize(n_q, 3);
+  g.tangents.resize(n_q, 6);
+  Eigen::VectorXd R;
+  Eigen::MatrixXd dR;
+  for (int q = 0; q < n_q; ++q) {
+    evaluate_local_basis(g.basis, points[q], R, dR);
+    const Eigen::Matrix<double, 3, 2> T = Xe.transpose() * dR;
+    g.values.row(q) = R.transpose();
+    g.normals.row(q) = weights[q] * T.col(0).cross(T.col(1)).transpose();
+    g.points.row(q) = (Xe.transpose() * R).transpose();
+    g.tangents.row(q) << T.col(0).transpose(), T.col(1).transpose();
+  }
+  return g;
+}
+
+LocalBasis nurbs_local_basis(const BezierExtraction& extraction, const NurbsPatch& patch,
+                             int element, const std::vector<int>& local_indices) {
+  LocalBasis basis;
+  basis.dimension = patch.parametric_dimension();
+  for (int d = 0; d < basis.dimension; ++d)
+    basis.degree[d] = patch.degree(d);
+  basis.extraction = extraction.element_operator(element);
+  basis.weights.resize(static_cast<int>(local_indices.size()));
+  for (std::size_t a = 0; a < local_indices.size(); ++a)
+    basis.weights[a] = patch.weights()[local_indices[a]];
+  return basis;
+}
+
+} // namespace
+
+std::vector<int> BodyDiscretization::boundary_nodes(const std::string& name) const {
+  const auto found = faces.find(name);
+  if (found == faces.end()) {
+    std::string known;
+    for (const auto& [n, f] : faces)
+      known += (known.empty() ? "" : ", ") + n;
+    throw Error("no boundary named \"" + name + "\"; the body has " +
+                (known.empty() ? std::string("none") : known));
+  }
+  std::vector<int> nodes;
+  for (const FaceGeometry& f : found->second)
+    nodes.insert(nodes.end(), f.nodes.begin(), f.nodes.end());
+  std::sort(nodes.begin(), nodes.end());
+  nodes.erase(std::unique(nodes.begin(), nodes.end()), nodes.end());
+  return nodes;
+}
+
+BodyDiscretization discretize(const MultiPatch& multipatch, QuadratureChoice choice) {
+  MORTISE_CHECK(multipatch.parametric_dimension() == 3,
+                "the analysis needs volume patches; the model has "
+                    << multipatch.parametric_dimension() << " parametric directions");
+  BodyDiscretization body;
+  body.nurbs = true;
+  int n_nodes = 0;
+  const std::vector<std::vector<int>> global = global_control_points(multipatch, n_nodes);
+  body.reference_nodes.resize(n_nodes, 3);
+  std::vector<int> first_element(multipatch.patches.size());
+  std::vector<BezierExtraction> extractions;
+  for (std::size_t p = 0; p < multipatch.patches.size(); ++p) {
+    const NurbsPatch& patch = multipatch.patches[p];
+    for (int a = 0; a < patch.n_control_points(); ++a)
+      body.reference_nodes.row(global[p][a]) = patch.control_points().row(a);
+    extractions.push_back(bezier_extraction(patch));
+  }
+  for (std::size_t p = 0; p < multipatch.patches.size(); ++p) {
+    const NurbsPatch& patch = multipatch.patches[p];
+    const BezierExtraction& extraction = extractions[p];
+    first_element[p] = static_cast<int>(body.elements.size());
+    for (int e = 0; e < extraction.n_elements(); ++e) {
+      const std::vector<int> local = extraction.element_control_points(patch, e);
+      std::vector<int> nodes;
+      for (const int a : local)
+        nodes.push_back(global[p][a]);
+      try {
+        body.elements.push_back(
+            element_geometry(nodes, nurbs_local_basis(extraction, patch, e, local),
+                             static_cast<int>(p), body.reference_nodes, choice));
+      } catch (const Error& error) {
+        throw Error("patch " + std::to_string(p) + ", element " + std::to_string(e) + ": " +
+                    error.what());
+      }
+    }
+  }
+  // Faces of named boundaries: the elements of boundary(patch, side), whose control points are
+  // boundary_indices(patch, side) of the volume.
+  for (const auto& [name, sides] : multipatch.boundaries) {
+    std::vector<FaceGeometry>& faces = body.faces[name];
+    for (const PatchSide& s : sides) {
+      const NurbsPatch& patch = multipatch.patches[s.patch];
+      const NurbsPatch face = boundary(patch, s.side);
+      const std::vector<int> on_volume = boundary_indices(patch, s.side);
+      const BezierExtraction extraction = bezier_extraction(face);
+      const int d = side_direction(s.side);
+      const bool is_max = side_is_max(s.side);
+      const int f0 = is_max ? (d + 1) % 3 : (d + 2) % 3;
+      const int f1 = is_max ? (d + 2) % 3 : (d + 1) % 3;
+      for (int e = 0; e < extraction.n_elements(); ++e) {
+        const std::vector<int> local = extraction.element_control_points(face, e);
+        std::vector<int> nodes;
+        for (const int a : local)
+          nodes.push_back(global[s.patch][on_volume[a]]);
+        // the volume element behind the face element
+        const std::array<int, 3> fe = extraction.element_index(e);
+        std::array<int, 3> ve{0, 0, 0};
+        ve[d] = is_max ? patch.n_elements(d) - 1 : 0;
+        ve[f0] = fe[0];
+        ve[f1] = fe[1];
+        const int element = first_element[s.patch] + ve[0] +
+                            patch.n_elements(0) * (ve[1] + patch.n_elements(1) * ve[2]);
+        faces.push_back(face_geometry(nodes, nurbs_local_basis(extraction, face, e, local), element,
+                                      body.reference_nodes, choice));
+      }
+    }
+  }
+  return body;
+}
+
+BodyDiscretization discretize(const LagrangeMesh& mesh, QuadratureChoice choice) {
+  BodyDiscretization body;
+  body.nurbs = false;
+  body.reference_nodes = mesh.nodes;
+  LocalBasis volume;
+  volume.dimension = 3;
+  volume.degree = {mesh.order, mesh.order, mesh.order};
+  volume.lagrange_nodes = lagrange_nodes(mesh.order, mesh.placement);
+  LocalBasis face = volume;
+  face.dimension = 2;
+  face.degree = {mesh.order, mesh.order, 0};
+  for (int e = 0; e < mesh.n_elements(); ++e) {
+    const std::vector<int> nodes(mesh.element_nodes(e),
+                                 mesh.element_nodes(e) + mesh.nodes_per_element());
+    try {
+      body.elements.push_back(
+          element_geometry(nodes, volume, mesh.element_patch[e], body.reference_nodes, choice));
+    } catch (const Error& error) {
+      throw Error("element " + std::to_string(e) + ": " + error.what());
+    }
+  }
+  for (const auto& [name, quads] : mesh.boundaries) {
+    std::vector<FaceGeometry>& faces = body.faces[name];
+    for (int q = 0; q < quads.size(); ++q) {
+      const int* first = quads.connectivity.data() + q * mesh.nodes_per_face();
+      faces.push_back(face_geometry(std::vector<int>(first, first + mesh.nodes_per_face()), face,
+                                    quads.element[q], body.reference_nodes, choice));
+    }
+  }
+  return body;
+}
+
+} // namespace mortise

@@ -1,0 +1,54 @@
+#pragma once
+// Material laws (formulation.md sect. 2), total Lagrangian: each returns the first Piola-Kirchhoff
+// stress P(F) and its derivative A = dP/dF, stored as a 9 x 9 matrix with row 3i + J and column
+// 3k + L for A_iJkL = dP_iJ / dF_kL. Pure functions of F.
+
+#include <Eigen/Core>
+#include <Eigen/LU>
+
+#include <string>
+#include <variant>
+
+namespace mortise {
+
+using Matrix9d = Eigen::Matrix<double, 9, 9>;
+
+struct StressResponse {
+  Eigen::Matrix3d P = Eigen::Matrix3d::Zero(); ///< first Piola-Kirchhoff stress
+  Matrix9d A = Matrix9d::Zero();               ///< dP/dF
+  double energy = 0.0;                         ///< strain energy density W(F)
+  bool valid = true;                           ///< false if det F <= 0 (an inverted point)
+};
+
+/// Lame parameters from Young's modulus and Poisson's ratio:
+/// lambda = E nu / ((1 + nu)(1 - 2 nu)), mu = E / (2 (1 + nu)).
+struct LameParameters {
+  double lambda = 0.0;
+  double mu = 0.0;
+  static LameParameters from_young_poisson(double E, double nu);
+};
+
+/// Small-strain linear elasticity: sigma = lambda tr(eps) I + 2 mu eps, eps = sym(F - I); P = sigma
+/// and A the (constant) elasticity tensor. W = sigma : eps / 2.
+struct LinearElastic {
+  LameParameters lame;
+};
+
+/// Compressible neo-Hookean: W = mu/2 (tr C - 3) - mu ln J + lambda/2 (ln J)^2, C = F^T F,
+/// J = det F. S = mu (I - C^-1) + lambda ln J C^-1, P = F S; reduces to linear elasticity with the
+/// same lambda and mu for small strains.
+struct NeoHookean {
+  LameParameters lame;
+};
+
+using Material = std::variant<LinearElastic, NeoHookean>;
+
+StressResponse stress_response(const Material& material, const Eigen::Matrix3d& F);
+
+/// Cauchy stress sigma = P F^T / J.
+Eigen::Matrix3d cauchy_stress(const Eigen::Matrix3d& P, const Eigen::Matrix3d& F);
+double von_mises(const Eigen::Matrix3d& sigma);
+
+std::string material_name(const Material& material);
+
+} // namespace mortise

@@ -1,0 +1,160 @@
+#include "analysis/discretization.hpp"
+#include "analysis/element_kernel.hpp"
+#include "analysis/materials.hpp"
+#include "geometry/constructors.hpp"
+#include "geometry/refinement.hpp"
+#include "support/tolerances.hpp"
+
+#include <gtest/gtest.h>
+
+#include <Eigen/Geometry>
+#include <random>
+
+using namespace mortise;
+
+namespace {
+
+const LameParameters lame = LameParameters::from_young_poisson(10.0, 0.3);
+
+Eigen::Matrix3d random_F(std::mt19937& rng, double amplitude) {
+  std::uniform_real_distribution<double> unit(-1.0, 1.0);
+  Eigen::Matrix3d F = Eigen::Matrix3d::Identity();
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j)
+      F(i, j) += amplitude * unit(rng);
+  return F;
+}
+
+/// A distorted, rational two-patch block: the cylindrical shell sector, refined and elevated.
+BodyDiscretization curved_body(QuadratureChoice choice) {
+  MultiPatch ring = cylindrical_shell_sector({0, 0, 0}, 0.5, {0.1, 0.15}, 1.5, 0.4);
+  for (NurbsPatch& p : ring.patches)
+    p = refine_uniformly(elevate_degree(p, 1, 1), 0, 2);
+  return discretize(ring, choice);
+}
+
+} // namespace
+
+TEST(Materials, TangentsMatchCentralDifferences) {
+  std::mt19937 rng(90);
+  const double h = 1e-6;
+  for (const Material material : {Material{LinearElastic{lame}}, Material{NeoHookean{lame}}})
+    for (double amplitude : {0.05, 0.4}) {
+      const Eigen::Matrix3d F = random_F(rng, amplitude);
+      const StressResponse s = stress_response(material, F);
+      ASSERT_TRUE(s.valid);
+      Matrix9d fd;
+      Eigen::Matrix3d dW;
+      for (int k = 0; k < 3; ++k)
+        for (int L = 0; L < 3; ++L) {
+          Eigen::Matrix3d Fp = F, Fm = F;
+          Fp(k, L) += h;
+          Fm(k, L) -= h;
+          const StressResponse sp = stress_response(material, Fp);
+          const StressResponse sm = stress_response(material, Fm);
+          const Eigen::Matrix3d dP = (sp.P - sm.P) / (2 * h);
+          for (int i = 0; i < 3; ++i)
+            for (int J = 0; J < 3; ++J)
+              fd(3 * i + J, 3 * k + L) = dP(i, J);
+          dW(k, L) = (sp.energy - sm.energy) / (2 * h);
+        }
+      EXPECT_LT((fd - s.A).norm(), test::finite_difference * s.A.norm()) << material_name(material);
+      EXPECT_LT((dW - s.P).norm(), test::finite_difference * (1 + s.P.norm()))
+          << material_name(material) << ": P is not dW/dF";
+    }
+}
+
+TEST(Materials, NeoHookeanReducesToLinearElasticity) {
+  std::mt19937 rng(91);
+  const Eigen::Matrix3d H = random_F(rng, 1e-7) - Eigen::Matrix3d::Identity();
+  const Eigen::Matrix3d F = Eigen::Matrix3d::Identity() + H;
+  const StressResponse nh = stress_response(NeoHookean{lame}, F);
+  const StressResponse linear = stress_response(LinearElastic{lame}, F);
+  EXPECT_LT((nh.P - linear.P).norm(), 1e-6 * linear.P.norm());
+  EXPECT_LT((nh.A - linear.A).norm(), 1e-5 * linear.A.norm());
+  EXPECT_FALSE(stress_response(NeoHookean{lame}, -Eigen::Matrix3d::Identity()).valid);
+}
+
+TEST(ElementKernel, TangentMatchesCentralDifferences) {
+  std::mt19937 rng(92);
+  std::uniform_real_distribution<double> unit(-1.0, 1.0);
+  const BodyDiscretization body = curved_body(QuadratureChoice::two_p);
+  for (const Material material : {Material{LinearElastic{lame}}, Material{NeoHookean{lame}}})
+    for (const int e : {0, 3}) {
+      const ElementGeometry& element = body.elements[e];
+      const int n = element.basis.n_local();
+      Eigen::MatrixXd u(n, 3);
+      for (int a = 0; a < n; ++a)
+        for (int i = 0; i < 3; ++i)
+          u(a, i) = 0.03 * unit(rng);
+      Eigen::VectorXd R;
+      Eigen::MatrixXd K;
+      ASSERT_TRUE(element_residual_tangent(element, material, u, R, &K));
+      Eigen::MatrixXd fd(3 * n, 3 * n);
+      const double h = 1e-7;
+      for (int b = 0; b < n; ++b)
+        for (int k = 0; k < 3; ++k) {
+          Eigen::MatrixXd up = u, um = u;
+          up(b, k) += h;
+          um(b, k) -= h;
+          Eigen::VectorXd Rp, Rm;
+          element_residual_tangent(element, material, up, Rp, nullptr);
+          element_residual_tangent(element, material, um, Rm, nullptr);
+          fd.col(3 * b + k) = (Rp - Rm) / (2 * h);
+        }
+      EXPECT_LT((fd - K).norm(), test::finite_difference * K.norm()) << material_name(material);
+      // R is the gradient of the element energy
+      Eigen::VectorXd dE(3 * n);
+      for (int b = 0; b < n; ++b)
+        for (int k = 0; k < 3; ++k) {
+          Eigen::MatrixXd up = u, um = u;
+          up(b, k) += h;
+          um(b, k) -= h;
+          dE[3 * b + k] =
+              (element_energy(element, material, up) - element_energy(element, material, um)) /
+              (2 * h);
+        }
+      EXPECT_LT((dE - R).norm(), 1e-5 * (1 + R.norm())) << material_name(material);
+    }
+}
+
+TEST(ElementKernel, RigidMotionsGiveZeroStressAndResidual) {
+  const BodyDiscretization body = curved_body(QuadratureChoice::p_plus_1);
+  // A large rotation (60 degrees about a skew axis) plus a translation.
+  const Eigen::Matrix3d Q =
+      Eigen::AngleAxisd(1.047, Eigen::Vector3d(1, 2, 3).normalized()).toRotationMatrix();
+  const Eigen::Vector3d c(0.3, -0.2, 0.5);
+  for (const ElementGeometry& element : body.elements) {
+    const int n = element.basis.n_local();
+    Eigen::MatrixXd u(n, 3);
+    for (int a = 0; a < n; ++a) {
+      const Eigen::Vector3d X = body.reference_nodes.row(element.nodes[a]);
+      u.row(a) = (Q * X + c - X).transpose();
+    }
+    Eigen::VectorXd R;
+    Eigen::MatrixXd K;
+    ASSERT_TRUE(element_residual_tangent(element, NeoHookean{lame}, u, R, &K));
+    EXPECT_LT(R.norm(), 1e-12 * K.norm());
+    for (int q = 0; q < element.n_quadrature_points(); ++q) {
+      const Eigen::Matrix3d F = deformation_gradient(element, q, u);
+      EXPECT_LT((F - Q).norm(), test::round_off);
+      EXPECT_LT(stress_response(NeoHookean{lame}, F).P.norm(), 1e-12 * lame.mu);
+    }
+    // The six rigid modes are in the null space of the linear stiffness.
+    ASSERT_TRUE(
+        element_residual_tangent(element, LinearElastic{lame}, Eigen::MatrixXd::Zero(n, 3), R, &K));
+    for (int mode = 0; mode < 6; ++mode) {
+      Eigen::VectorXd v(3 * n);
+      for (int a = 0; a < n; ++a) {
+        const Eigen::Vector3d X = body.reference_nodes.row(element.nodes[a]);
+        Eigen::Vector3d m = Eigen::Vector3d::Zero();
+        if (mode < 3)
+          m[mode] = 1.0;
+        else
+          m = Eigen::Vector3d::Unit(mode - 3).cross(X);
+        v.segment<3>(3 * a) = m;
+      }
+      EXPECT_LT((K * v).norm(), 1e-11 * K.norm() * v.norm()) << "mode " << mode;
+    }
+  }
+}
