@@ -1,7 +1,27 @@
 # The analysis stage: knows geometry, not contact.
+find_package(OpenMP REQUIRED)
 add_library(mortise_analysis
   discretization.cpp
   materials.cpp
   element_kernel.cpp
+  assembly.cpp
+  suitesparse_solver.cpp
+  boundary_conditions.cpp
+  static_solver.cpp
 )
-target_link_libraries(mortise_analysis PUBLIC mortise_geometry PRIVATE mortise_warnings)
+target_link_libraries(mortise_analysis PUBLIC mortise_geometry OpenMP::OpenMP_CXX PRIVATE mortise_warnings)
+
+# SuiteSparse (CHOLMOD, UMFPACK) through Eigen; without it, Eigen's own solvers.
+find_path(SUITESPARSE_INCLUDE_DIR cholmod.h PATH_SUFFIXES suitesparse)
+find_library(CHOLMOD_LIBRARY cholmod)
+find_library(UMFPACK_LIBRARY umfpack)
+find_library(SUITESPARSE_CONFIG_LIBRARY suitesparseconfig)
+if(SUITESPARSE_INCLUDE_DIR AND CHOLMOD_LIBRARY AND UMFPACK_LIBRARY AND SUITESPARSE_CONFIG_LIBRARY)
+  message(STATUS "SuiteSparse: ${CHOLMOD_LIBRARY} ${UMFPACK_LIBRARY}")
+  target_compile_definitions(mortise_analysis PRIVATE MORTISE_HAVE_SUITESPARSE)
+  target_include_directories(mortise_analysis SYSTEM PRIVATE ${SUITESPARSE_INCLUDE_DIR})
+  target_link_libraries(mortise_analysis PRIVATE ${UMFPACK_LIBRARY} ${CHOLMOD_LIBRARY}
+                        ${SUITESPARSE_CONFIG_LIBRARY})
+else()
+  message(WARNING "SuiteSparse not found: the analysis uses Eigen's own sparse solvers")
+endif()

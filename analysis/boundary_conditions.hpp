@@ -1,0 +1,77 @@
+#pragma once
+// Boundary conditions and loads as functions of the run's pseudo-time t in [0, 1] (a step k of n
+// ends at t = k / n unless steps are cut back).
+
+#include "analysis/assembly.hpp"
+
+#include <Eigen/Geometry>
+
+#include <utility>
+#include <vector>
+
+namespace mortise {
+
+/// Piecewise linear in t through (t_k, f_k); constant beyond the ends. ramp(): 0 -> 1 on [0, 1].
+struct TimeFunction {
+  std::vector<std::pair<double, double>> points{{0.0, 0.0}, {1.0, 1.0}};
+  double operator()(double t) const;
+  static TimeFunction ramp() { return {}; }
+  static TimeFunction constant(double value) { return {{{0.0, value}, {1.0, value}}}; }
+};
+
+/// u_component = value f(t) at the given nodes of a body (a face, or every node).
+struct DisplacementCondition {
+  int body = 0;
+  std::vector<int> nodes;
+  int component = 0;
+  double value = 0.0;
+  TimeFunction f;
+};
+
+/// A rigid motion of the given nodes: x = c + Q(angle f_rotation(t)) (X - c) + f_translation(t) T,
+/// Q the rotation about `axis` through c (the paper's rotating block).
+struct RigidMotionCondition {
+  int body = 0;
+  std::vector<int> nodes;
+  Eigen::Vector3d translation = Eigen::Vector3d::Zero();
+  Eigen::Vector3d center = Eigen::Vector3d::Zero();
+  Eigen::Vector3d axis = Eigen::Vector3d::UnitZ();
+  double angle = 0.0;
+  TimeFunction f_translation, f_rotation;
+};
+
+/// Loads on a named face, dead (in the reference configuration):
+/// pressure p (traction -p N), traction t, or q per unit area projected on the plane normal to d
+/// (traction q |N . d| d: its resultant is q times the projected area, in direction d).
+struct FaceLoad {
+  enum class Kind { pressure, traction, projected } kind = Kind::pressure;
+  int body = 0;
+  std::string face;
+  double magnitude = 0.0;                           ///< p or q
+  Eigen::Vector3d vector = Eigen::Vector3d::Zero(); ///< t, or the direction d (unit)
+  TimeFunction f;
+};
+
+/// Body force per unit reference volume.
+struct BodyForce {
+  int body = 0;
+  Eigen::Vector3d force = Eigen::Vector3d::Zero();
+  TimeFunction f;
+};
+
+struct LoadCase {
+  std::vector<DisplacementCondition> displacements;
+  std::vector<RigidMotionCondition> rigid_motions;
+  std::vector<FaceLoad> face_loads;
+  std::vector<BodyForce> body_forces;
+};
+
+/// The prescribed dofs at time t: a flag per dof and the prescribed values (n_dofs each).
+void prescribed_dofs(const std::vector<Body>& bodies, const DofMap& dofs, const LoadCase& loads,
+                     double t, std::vector<char>& constrained, Eigen::VectorXd& values);
+
+/// External forces at time t (n_dofs).
+Eigen::VectorXd external_forces(const std::vector<Body>& bodies, const DofMap& dofs,
+                                const LoadCase& loads, double t);
+
+} // namespace mortise

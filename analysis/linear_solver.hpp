@@ -1,0 +1,33 @@
+#pragma once
+// Sparse direct solvers behind one small interface. The SuiteSparse adapters (CHOLMOD supernodal
+// Cholesky, UMFPACK LU) live in suitesparse_solver.cpp; a build without SuiteSparse falls back to
+// Eigen's own SimplicialLDLT and SparseLU. The symbolic analysis is done once per sparsity pattern
+// (on the first factorization) and reused across Newton iterations and steps.
+
+#include "analysis/assembly.hpp"
+
+#include <memory>
+#include <string>
+
+namespace mortise {
+
+enum class LinearSolverKind {
+  cholesky, ///< symmetric positive definite systems (the solid without contact)
+  lu        ///< general systems (the contact saddle point)
+};
+
+class LinearSolver {
+public:
+  virtual ~LinearSolver() = default;
+  /// Factorizes K (its pattern analyzed once, on the first call); throws mortise::Error if the
+  /// factorization fails (for Cholesky: K is not positive definite).
+  virtual void factorize(const SparseMatrix& K) = 0;
+  virtual Eigen::VectorXd solve(const Eigen::VectorXd& b) = 0;
+  virtual std::string name() const = 0;
+  /// Forget the analyzed pattern (call when the pattern changes).
+  virtual void reset() = 0;
+};
+
+std::unique_ptr<LinearSolver> make_linear_solver(LinearSolverKind kind);
+
+} // namespace mortise
