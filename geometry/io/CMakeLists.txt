@@ -5,6 +5,7 @@ find_package(VTK REQUIRED COMPONENTS CommonCore CommonDataModel IOXML)
 
 add_library(mortise_geometry_io
   file_utilities.cpp
+  json_reader.cpp
   json_geometry.cpp
   gismo_xml.cpp
   vtk_bezier.cpp
@@ -14,7 +15,8 @@ add_library(mortise_geometry_io
 )
 target_link_libraries(mortise_geometry_io
   PUBLIC mortise_geometry
-  PRIVATE nlohmann_json::nlohmann_json pugixml::pugixml ${VTK_LIBRARIES} mortise_warnings)
+  PUBLIC nlohmann_json::nlohmann_json
+  PRIVATE pugixml::pugixml ${VTK_LIBRARIES} mortise_warnings)
 
 # gmsh adapter (.msh, STEP, BREP): Debian's libgmsh-dev has no CMake package.
 find_path(GMSH_INCLUDE_DIR gmsh.h REQUIRED)

@@ -2,6 +2,7 @@
 
 #include "geometry/error.hpp"
 #include "geometry/io/file_utilities.hpp"
+#include "geometry/io/json_reader.hpp"
 
 #include <nlohmann/json.hpp>
 
@@ -11,64 +12,16 @@
 namespace mortise {
 namespace {
 
-using Json = nlohmann::json;
+using json::array_at;
+using json::Context;
+using json::expect_keys;
+using json::integer_at;
+using json::Json;
+using json::number_at;
 
 constexpr int format_version = 1;
 
-/// Where in the file an entry is, for error messages.
-struct Context {
-  std::string source;
-  std::string path;
-  Context operator[](const std::string& key) const {
-    return {source, path.empty() ? key : path + "." + key};
-  }
-  Context operator[](std::size_t index) const {
-    return {source, path + "[" + std::to_string(index) + "]"};
-  }
-  [[noreturn]] void fail(const std::string& what) const {
-    throw Error(source + ": " + (path.empty() ? std::string("top level") : path) + ": " + what);
-  }
-};
-
-std::string type_name(const Json& j) {
-  return j.type_name();
-}
-
-void expect_keys(const Json& j, const Context& at, std::set<std::string> required,
-                 std::set<std::string> optional) {
-  if (!j.is_object())
-    at.fail("expected an object, got " + type_name(j));
-  for (const auto& [key, value] : j.items()) {
-    if (!required.count(key) && !optional.count(key)) {
-      std::string known;
-      for (const std::set<std::string>* keys : {&required, &optional})
-        for (const std::string& k : *keys)
-          known += (known.empty() ? "" : ", ") + k;
-      at.fail("unknown key \"" + key + "\"; expected one of " + known);
-    }
-  }
-  for (const std::string& key : required)
-    if (!j.contains(key))
-      at.fail("missing key \"" + key + "\"");
-}
-
-const Json& array_at(const Json& j, const Context& at) {
-  if (!j.is_array())
-    at.fail("expected an array, got " + type_name(j));
-  return j;
-}
-
-double number_at(const Json& j, const Context& at) {
-  if (!j.is_number())
-    at.fail("expected a number, got " + type_name(j));
-  return j.get<double>();
-}
-
-int integer_at(const Json& j, const Context& at) {
-  if (!j.is_number_integer())
-    at.fail("expected an integer, got " + type_name(j));
-  return j.get<int>();
-}
+std::string type_name(const Json& j) { return j.type_name(); }
 
 PatchSide patch_side_at(const Json& j, const Context& at) {
   expect_keys(j, at, {"patch", "side"}, {});
@@ -149,13 +102,7 @@ NurbsPatch patch_at(const Json& j, const Context& at, std::string& name) {
 } // namespace
 
 MultiPatch parse_geometry_json(const std::string& text, const std::string& source) {
-  Json root;
-  try {
-    root = Json::parse(text);
-  } catch (const Json::parse_error& e) {
-    throw Error(source + ": malformed JSON at " +
-                line_and_column(text, e.byte == 0 ? 0 : e.byte - 1) + ": " + e.what());
-  }
+  const Json root = json::parse(text, source);
   const Context top{source, ""};
   expect_keys(root, top, {"mortise_geometry", "patches"}, {"boundaries", "interfaces"});
   if (integer_at(root["mortise_geometry"], top["mortise_geometry"]) != format_version)

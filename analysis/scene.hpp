@@ -1,0 +1,38 @@
+#pragma once
+// A scene: everything one analysis run needs (docs/scene-format.md). The bodies keep their source
+// model (the NURBS multipatch or the Lagrange mesh) for the output of the deformed geometry.
+
+#include "analysis/static_solver.hpp"
+
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace mortise {
+
+struct SceneBody {
+  std::optional<MultiPatch> nurbs;      ///< the refined NURBS model (NURBS bodies)
+  std::optional<LagrangeMesh> lagrange; ///< the Lagrange mesh (Lagrange bodies)
+  /// Per NURBS patch, the body node of each local control point.
+  std::vector<std::vector<int>> patch_nodes;
+};
+
+struct OutputSettings {
+  bool vtu = true; ///< deformed geometry and fields per body and step
+  int every = 1;   ///< write every this many steps (and always the last)
+};
+
+struct Scene {
+  std::string source;               ///< the scene file
+  std::vector<Body> bodies;
+  std::vector<SceneBody> models;    ///< one per body
+  LoadCase loads;
+  /// Faces with prescribed displacements whose reactions are reported: (body, face).
+  std::vector<std::pair<int, std::string>> reaction_faces;
+  int steps = 1;
+  NewtonSettings newton;
+  LinearSolverKind linear_solver = LinearSolverKind::cholesky;
+  OutputSettings output;
+};
+
+} // namespace mortise

@@ -1,0 +1,89 @@
+#include "geometry/io/json_reader.hpp"
+
+#include "geometry/io/file_utilities.hpp"
+
+namespace mortise::json {
+
+Json parse(const std::string& text, const std::string& source) {
+  try {
+    return Json::parse(text);
+  } catch (const Json::parse_error& e) {
+    throw Error(source + ": malformed JSON at " +
+                line_and_column(text, e.byte == 0 ? 0 : e.byte - 1) + ": " + e.what());
+  }
+}
+
+void expect_keys(const Json& j, const Context& at, const std::set<std::string>& required,
+                 const std::set<std::string>& optional) {
+  if (!j.is_object())
+    at.fail(std::string("expected an object, got ") + j.type_name());
+  for (const auto& [key, value] : j.items()) {
+    if (!required.count(key) && !optional.count(key)) {
+      std::string known;
+      for (const std::set<std::string>* keys : {&required, &optional})
+        for (const std::string& k : *keys)
+          known += (known.empty() ? "" : ", ") + k;
+      at.fail("unknown key \"" + key + "\"; expected one of " + known);
+    }
+  }
+  for (const std::string& key : required)
+    if (!j.contains(key))
+      at.fail("missing key \"" + key + "\"");
+}
+
+const Json& array_at(const Json& j, const Context& at) {
+  if (!j.is_array())
+    at.fail(std::string("expected an array, got ") + j.type_name());
+  return j;
+}
+
+double number_at(const Json& j, const Context& at) {
+  if (!j.is_number())
+    at.fail(std::string("expected a number, got ") + j.type_name());
+  return j.get<double>();
+}
+
+double positive_number_at(const Json& j, const Context& at) {
+  const double value = number_at(j, at);
+  if (!(value > 0.0))
+    at.fail("expected a positive number, got " + j.dump());
+  return value;
+}
+
+int integer_at(const Json& j, const Context& at) {
+  if (!j.is_number_integer())
+    at.fail(std::string("expected an integer, got ") + j.type_name());
+  return j.get<int>();
+}
+
+bool boolean_at(const Json& j, const Context& at) {
+  if (!j.is_boolean())
+    at.fail(std::string("expected true or false, got ") + j.type_name());
+  return j.get<bool>();
+}
+
+std::string string_at(const Json& j, const Context& at) {
+  if (!j.is_string())
+    at.fail(std::string("expected a string, got ") + j.type_name());
+  return j.get<std::string>();
+}
+
+std::vector<double> numbers_at(const Json& j, const Context& at, std::size_t n) {
+  const Json& a = array_at(j, at);
+  if (a.size() != n)
+    at.fail("expected " + std::to_string(n) + " numbers, got " + std::to_string(a.size()));
+  std::vector<double> values;
+  for (std::size_t i = 0; i < n; ++i)
+    values.push_back(number_at(a[i], at[i]));
+  return values;
+}
+
+std::vector<std::string> strings_at(const Json& j, const Context& at) {
+  const Json& a = array_at(j, at);
+  std::vector<std::string> values;
+  for (std::size_t i = 0; i < a.size(); ++i)
+    values.push_back(string_at(a[i], at[i]));
+  return values;
+}
+
+} // namespace mortise::json
