@@ -8,6 +8,7 @@ add_library(mortise_analysis
   suitesparse_solver.cpp
   boundary_conditions.cpp
   static_solver.cpp
+  postprocess.cpp
 )
 target_link_libraries(mortise_analysis PUBLIC mortise_geometry OpenMP::OpenMP_CXX PRIVATE mortise_warnings)
 
@@ -25,3 +26,9 @@ if(SUITESPARSE_INCLUDE_DIR AND CHOLMOD_LIBRARY AND UMFPACK_LIBRARY AND SUITESPAR
 else()
   message(WARNING "SuiteSparse not found: the analysis uses Eigen's own sparse solvers")
 endif()
+
+# Scene files and result files: the JSON, VTK and gmsh adapters of the analysis stage.
+add_library(mortise_analysis_io io/scene_file.cpp io/results.cpp)
+target_link_libraries(mortise_analysis_io
+  PUBLIC mortise_analysis
+  PRIVATE mortise_geometry_io mortise_geometry_gmsh mortise_warnings)

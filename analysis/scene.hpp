@@ -23,9 +23,9 @@ struct OutputSettings {
 };
 
 struct Scene {
-  std::string source;               ///< the scene file
+  std::string source; ///< the scene file
   std::vector<Body> bodies;
-  std::vector<SceneBody> models;    ///< one per body
+  std::vector<SceneBody> models; ///< one per body
   LoadCase loads;
   /// Faces with prescribed displacements whose reactions are reported: (body, face).
   std::vector<std::pair<int, std::string>> reaction_faces;

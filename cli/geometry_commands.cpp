@@ -1,11 +1,11 @@
 #include "cli/geometry_commands.hpp"
 
-#include "cli/refinement_options.hpp"
 #include "geometry/constructors.hpp"
 #include "geometry/error.hpp"
 #include "geometry/io/file_utilities.hpp"
 #include "geometry/io/geometry_file.hpp"
 #include "geometry/quadrature.hpp"
+#include "geometry/refinement_options.hpp"
 
 #include <cmath>
 #include <iomanip>

@@ -3,6 +3,7 @@
 // This file wires the command line together; the work happens in the libraries. Every
 // mortise::Error is printed as one line "mortise: error: ..." and the exit status is 1.
 
+#include "cli/analysis_command.hpp"
 #include "cli/exchange_commands.hpp"
 #include "cli/geometry_commands.hpp"
 #include "geometry/error.hpp"
@@ -17,6 +18,7 @@ int main(int argc, char** argv) {
   std::function<int()> run;
   mortise::add_geometry_commands(app, run);
   mortise::add_exchange_commands(app, run);
+  mortise::add_analysis_command(app, run);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

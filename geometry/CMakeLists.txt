@@ -9,6 +9,7 @@ add_library(mortise_geometry
   multipatch.cpp
   constructors.cpp
   lagrange_mesh.cpp
+  refinement_options.cpp
 )
 target_include_directories(mortise_geometry PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(mortise_geometry PUBLIC Eigen3::Eigen PRIVATE mortise_warnings)

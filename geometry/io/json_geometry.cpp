@@ -21,7 +21,9 @@ using json::number_at;
 
 constexpr int format_version = 1;
 
-std::string type_name(const Json& j) { return j.type_name(); }
+std::string type_name(const Json& j) {
+  return j.type_name();
+}
 
 PatchSide patch_side_at(const Json& j, const Context& at) {
   expect_keys(j, at, {"patch", "side"}, {});

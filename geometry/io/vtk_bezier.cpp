@@ -55,7 +55,8 @@ void write_vtu_atomically(vtkUnstructuredGrid* grid, const std::string& path) {
   }
 }
 
-void write_bezier_vtu(const MultiPatch& multipatch, const std::string& path) {
+void write_bezier_vtu(const MultiPatch& multipatch, const std::string& path,
+                      const std::vector<ControlPointField>& fields) {
   const int dim = multipatch.parametric_dimension();
   MORTISE_CHECK(dim >= 1 && dim <= 3, path << ": nothing to write");
   const int cell_type = dim == 3   ? VTK_BEZIER_HEXAHEDRON
@@ -73,6 +74,11 @@ void write_bezier_vtu(const MultiPatch& multipatch, const std::string& path) {
   vtkNew<vtkIntArray> element_ids;
   element_ids->SetName("element");
   vtkNew<vtkUnstructuredGrid> grid;
+  std::vector<vtkNew<vtkDoubleArray>> field_arrays(fields.size());
+  for (std::size_t f = 0; f < fields.size(); ++f) {
+    field_arrays[f]->SetName(fields[f].name.c_str());
+    field_arrays[f]->SetNumberOfComponents(static_cast<int>(fields[f].values.front().cols()));
+  }
 
   for (int p = 0; p < static_cast<int>(multipatch.patches.size()); ++p) {
     const NurbsPatch& patch = multipatch.patches[p];
@@ -88,10 +94,25 @@ void write_bezier_vtu(const MultiPatch& multipatch, const std::string& path) {
     const vtkIdType offset = points->GetNumberOfPoints();
     const vtkIdType n_net = static_cast<vtkIdType>(net_size[0]) * net_size[1] * net_size[2];
     HomogeneousNet net = HomogeneousNet::Zero(n_net, 4);
+    std::vector<Eigen::MatrixXd> field_nets;
+    for (const ControlPointField& field : fields)
+      field_nets.push_back(Eigen::MatrixXd::Zero(n_net, field.values[p].cols()));
     std::vector<vtkIdType> connectivity;
     for (int e = 0; e < extraction.n_elements(); ++e) {
       const HomogeneousNet Q = element_bezier_points(patch, pw, extraction, e);
       const std::array<int, 3> element = extraction.element_index(e);
+      // fields: (C_e^T (w f)) / W at the Bezier points
+      std::vector<Eigen::MatrixXd> field_values;
+      if (!fields.empty()) {
+        const std::vector<int> local = extraction.element_control_points(patch, e);
+        const Eigen::MatrixXd Ct = extraction.element_operator(e).transpose();
+        for (std::size_t f = 0; f < fields.size(); ++f) {
+          Eigen::MatrixXd wf(local.size(), fields[f].values[p].cols());
+          for (std::size_t a = 0; a < local.size(); ++a)
+            wf.row(a) = patch.weights()[local[a]] * fields[f].values[p].row(local[a]);
+          field_values.push_back((Ct * wf).array().colwise() / Q.col(3).array());
+        }
+      }
       const int n_local = static_cast<int>(Q.rows());
       connectivity.assign(n_local, 0);
       int a = 0;
@@ -104,6 +125,8 @@ void write_bezier_vtu(const MultiPatch& multipatch, const std::string& path) {
               global[d] = element[d] * degree[d] + local[d];
             const vtkIdType id = global[0] + net_size[0] * (global[1] + net_size[1] * global[2]);
             net.row(id) = Q.row(a);
+            for (std::size_t f = 0; f < fields.size(); ++f)
+              field_nets[f].row(id) = field_values[f].row(a);
             connectivity[vtk_point_index(dim, local, degree)] = offset + id;
           }
       grid->InsertNextCell(cell_type, n_local, connectivity.data());
@@ -115,6 +138,10 @@ void write_bezier_vtu(const MultiPatch& multipatch, const std::string& path) {
       const double w = net(id, 3);
       points->InsertNextPoint(net(id, 0) / w, net(id, 1) / w, net(id, 2) / w);
       weights->InsertNextValue(w);
+      for (std::size_t f = 0; f < fields.size(); ++f) {
+        const Eigen::RowVectorXd tuple = field_nets[f].row(id); // contiguous copy
+        field_arrays[f]->InsertNextTuple(tuple.data());
+      }
     }
   }
   grid->SetPoints(points);
@@ -122,6 +149,8 @@ void write_bezier_vtu(const MultiPatch& multipatch, const std::string& path) {
   grid->GetCellData()->SetHigherOrderDegrees(degrees);
   grid->GetCellData()->AddArray(patch_ids);
   grid->GetCellData()->AddArray(element_ids);
+  for (auto& array : field_arrays)
+    grid->GetPointData()->AddArray(array);
   write_vtu_atomically(grid, path);
 }
 

@@ -11,7 +11,16 @@
 
 namespace mortise {
 
-void write_bezier_vtu(const MultiPatch& multipatch, const std::string& path);
+/// A field given at the control points of every patch: per patch (n_control_points x components).
+/// It is written at the Bezier points as the rational Bezier representation of sum_A R_A f_A:
+/// f_b = (C_e^T (w f))_b / W_b, so that VTK's cells interpolate it exactly as mortise does.
+struct ControlPointField {
+  std::string name;
+  std::vector<Eigen::MatrixXd> values;
+};
+
+void write_bezier_vtu(const MultiPatch& multipatch, const std::string& path,
+                      const std::vector<ControlPointField>& fields = {});
 
 /// The control net as line cells (the polygon along every parametric direction), with a point
 /// array "weight" and a cell array "patch".

@@ -4,11 +4,13 @@
 
 #include <vtkCellData.h>
 #include <vtkCellType.h>
+#include <vtkDoubleArray.h>
 #include <vtkFieldData.h>
 #include <vtkHigherOrderHexahedron.h>
 #include <vtkHigherOrderQuadrilateral.h>
 #include <vtkIntArray.h>
 #include <vtkNew.h>
+#include <vtkPointData.h>
 #include <vtkPoints.h>
 #include <vtkStringArray.h>
 #include <vtkUnstructuredGrid.h>
@@ -29,7 +31,8 @@ vtkNew<vtkPoints> mesh_points(const LagrangeMesh& mesh) {
 
 } // namespace
 
-void write_lagrange_vtu(const LagrangeMesh& mesh, const std::string& path) {
+void write_lagrange_vtu(const LagrangeMesh& mesh, const std::string& path,
+                        const std::vector<NodeField>& fields) {
   const int p = mesh.order;
   const int order[3] = {p, p, p};
   // position in VTK's order of the node with mortise's tensor index a
@@ -51,6 +54,16 @@ void write_lagrange_vtu(const LagrangeMesh& mesh, const std::string& path) {
     regions->InsertNextValue(mesh.element_patch[e]);
   }
   grid->GetCellData()->AddArray(regions);
+  for (const NodeField& field : fields) {
+    vtkNew<vtkDoubleArray> array;
+    array->SetName(field.name.c_str());
+    array->SetNumberOfComponents(static_cast<int>(field.values.cols()));
+    for (int a = 0; a < mesh.n_nodes(); ++a) {
+      const Eigen::RowVectorXd tuple = field.values.row(a);
+      array->InsertNextTuple(tuple.data());
+    }
+    grid->GetPointData()->AddArray(array);
+  }
   write_vtu_atomically(grid, path);
 }
 

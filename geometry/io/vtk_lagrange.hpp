@@ -10,7 +10,14 @@
 
 namespace mortise {
 
-void write_lagrange_vtu(const LagrangeMesh& mesh, const std::string& path);
+/// A field at the nodes: (n_nodes x components).
+struct NodeField {
+  std::string name;
+  Eigen::MatrixXd values;
+};
+
+void write_lagrange_vtu(const LagrangeMesh& mesh, const std::string& path,
+                        const std::vector<NodeField>& fields = {});
 
 /// The boundary quadrilaterals as VTK_LAGRANGE_QUADRILATERAL cells with a cell array "boundary"
 /// (the index of the boundary name in the mesh's sorted boundary list, names in field data).

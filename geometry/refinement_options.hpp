@@ -1,5 +1,5 @@
 #pragma once
-// The refinement requested on the command line of `mortise refine`, parsed from strings such as
+// The refinement requested by `mortise refine` and by scene files, parsed from strings such as
 // "u=2", "2" (every direction) or "v=max:20:0.75:0.1", and applied to a multipatch.
 
 #include "geometry/multipatch.hpp"

@@ -1,4 +1,4 @@
-#include "cli/refinement_options.hpp"
+#include "geometry/refinement_options.hpp"
 
 #include "geometry/error.hpp"
 

@@ -1,0 +1,171 @@
+#include "analysis/io/results.hpp"
+
+#include "analysis/postprocess.hpp"
+#include "geometry/error.hpp"
+#include "geometry/io/file_utilities.hpp"
+#include "geometry/io/vtk_bezier.hpp"
+#include "geometry/io/vtk_lagrange.hpp"
+
+#include <nlohmann/json.hpp>
+
+#include <filesystem>
+#include <iomanip>
+#include <sstream>
+
+namespace mortise {
+namespace {
+
+/// Per patch (n_control_points x k) values of a nodal field, through the patch's node numbers.
+std::vector<Eigen::MatrixXd> per_patch(const SceneBody& model, const Eigen::MatrixXd& values) {
+  std::vector<Eigen::MatrixXd> result;
+  for (const std::vector<int>& nodes : model.patch_nodes) {
+    Eigen::MatrixXd v(nodes.size(), values.cols());
+    for (std::size_t a = 0; a < nodes.size(); ++a)
+      v.row(a) = values.row(nodes[a]);
+    result.push_back(std::move(v));
+  }
+  return result;
+}
+
+std::string step_file(const std::string& body, int index) {
+  std::ostringstream name;
+  name << body << "_" << std::setw(4) << std::setfill('0') << index << ".vtu";
+  return name.str();
+}
+
+} // namespace
+
+ResultWriter::ResultWriter(const Scene& scene, std::string directory)
+    : scene_(scene), directory_(std::move(directory)) {
+  std::error_code error;
+  std::filesystem::create_directories(directory_, error);
+  MORTISE_CHECK(!error && std::filesystem::is_directory(directory_),
+                directory_ << ": cannot create the output directory (" << error.message() << ")");
+}
+
+void ResultWriter::write_step(const StepRecord& record, const StaticSolver& solver, bool vtu) {
+  steps_.push_back(record);
+  std::vector<Eigen::Vector3d> reactions;
+  for (const auto& [body, face] : scene_.reaction_faces)
+    reactions.push_back(solver.face_reaction(body, face));
+  reactions_.push_back(reactions);
+
+  // reactions.csv, rewritten whole every step
+  std::ostringstream csv;
+  csv << std::setprecision(12) << "step,time,body,face,Rx,Ry,Rz\n";
+  for (std::size_t s = 0; s < steps_.size(); ++s)
+    for (std::size_t f = 0; f < scene_.reaction_faces.size(); ++f) {
+      const auto& [body, face] = scene_.reaction_faces[f];
+      const Eigen::Vector3d& r = reactions_[s][f];
+      csv << steps_[s].step << "," << steps_[s].time << "," << scene_.bodies[body].name << ","
+          << face << "," << r.x() << "," << r.y() << "," << r.z() << "\n";
+    }
+  write_text_file_atomically(directory_ + "/reactions.csv", csv.str());
+
+  if (vtu) {
+    Written written{record.step, record.time, {}};
+    for (std::size_t b = 0; b < scene_.bodies.size(); ++b) {
+      const Body& body = scene_.bodies[b];
+      const SceneBody& model = scene_.models[b];
+      const NodalFields fields =
+          nodal_fields(body, solver.dofs(), static_cast<int>(b), solver.displacement());
+      const std::string file = step_file(body.name, static_cast<int>(written_.size()) + 1);
+      const std::string path = directory_ + "/" + file;
+      if (model.nurbs) {
+        // the deformed exact geometry: control points moved by their displacements
+        MultiPatch deformed = *model.nurbs;
+        for (std::size_t p = 0; p < deformed.patches.size(); ++p) {
+          const NurbsPatch& patch = deformed.patches[p];
+          ControlNet x = patch.control_points();
+          for (int a = 0; a < patch.n_control_points(); ++a)
+            x.row(a) += fields.displacement.row(model.patch_nodes[p][a]);
+          deformed.patches[p] = NurbsPatch(patch.knot_vectors(), x, patch.weights());
+        }
+        write_bezier_vtu(deformed, path,
+                         {{"displacement", per_patch(model, fields.displacement)},
+                          {"cauchy_stress", per_patch(model, fields.cauchy)},
+                          {"von_mises", per_patch(model, fields.von_mises)},
+                          {"J", per_patch(model, fields.J)}});
+      } else {
+        LagrangeMesh deformed = *model.lagrange;
+        deformed.nodes += fields.displacement;
+        write_lagrange_vtu(deformed, path,
+                           {{"displacement", fields.displacement},
+                            {"cauchy_stress", fields.cauchy},
+                            {"von_mises", fields.von_mises},
+                            {"J", fields.J}});
+      }
+      written.files.push_back(file);
+    }
+    written_.push_back(written);
+    // one .pvd time series per body
+    for (std::size_t b = 0; b < scene_.bodies.size(); ++b) {
+      std::ostringstream pvd;
+      pvd << std::setprecision(12)
+          << "<?xml version=\"1.0\"?>\n<VTKFile type=\"Collection\" version=\"0.1\">\n"
+             " <Collection>\n";
+      for (const Written& w : written_)
+        pvd << "  <DataSet timestep=\"" << w.time << "\" part=\"0\" file=\"" << w.files[b]
+            << "\"/>\n";
+      pvd << " </Collection>\n</VTKFile>\n";
+      write_text_file_atomically(directory_ + "/" + scene_.bodies[b].name + ".pvd", pvd.str());
+    }
+  }
+  write_summary(solver, nullptr, -1.0);
+}
+
+void ResultWriter::finish(const StaticSolver& solver, const StepRecord* failed, double seconds) {
+  write_summary(solver, failed, seconds);
+}
+
+void ResultWriter::write_summary(const StaticSolver& solver, const StepRecord* failed,
+                                 double seconds) const {
+  using Json = nlohmann::ordered_json;
+  Json summary;
+  summary["scene"] = scene_.source;
+  summary["status"] = failed ? "failed" : (seconds < 0 ? "running" : "converged");
+  summary["dofs"] = solver.dofs().n_dofs;
+  summary["linear_solver"] = solver.linear_solver_name();
+  summary["linear_solves"] = solver.n_solves();
+  Json bodies = Json::array();
+  for (std::size_t b = 0; b < scene_.bodies.size(); ++b) {
+    const Body& body = scene_.bodies[b];
+    bodies.push_back({{"name", body.name},
+                      {"discretization", body.mesh.nurbs ? "nurbs" : "lagrange"},
+                      {"material", material_name(body.material)},
+                      {"nodes", body.mesh.n_nodes()},
+                      {"elements", body.mesh.elements.size()}});
+  }
+  summary["bodies"] = bodies;
+  Json steps = Json::array();
+  for (std::size_t s = 0; s < steps_.size(); ++s) {
+    const StepRecord& r = steps_[s];
+    Json residuals = Json::array();
+    for (const IterationRecord& it : r.iterations)
+      residuals.push_back(it.residual);
+    Json reactions = Json::object();
+    for (std::size_t f = 0; f < scene_.reaction_faces.size(); ++f) {
+      const auto& [body, face] = scene_.reaction_faces[f];
+      const Eigen::Vector3d& v = reactions_[s][f];
+      reactions[scene_.bodies[body].name + "/" + face] = {v.x(), v.y(), v.z()};
+    }
+    steps.push_back({{"step", r.step},
+                     {"time", r.time},
+                     {"iterations", static_cast<int>(r.iterations.size()) - 1},
+                     {"cutbacks", r.cutbacks},
+                     {"residuals", residuals},
+                     {"reactions", reactions},
+                     {"seconds", r.seconds}});
+  }
+  summary["steps"] = steps;
+  if (failed)
+    summary["failure"] = {{"step", failed->step},
+                          {"time", failed->time},
+                          {"reason", failed->failure},
+                          {"cutbacks", failed->cutbacks}};
+  if (seconds >= 0)
+    summary["seconds"] = seconds;
+  write_text_file_atomically(directory_ + "/summary.json", summary.dump(1) + "\n");
+}
+
+} // namespace mortise

@@ -1,0 +1,44 @@
+#pragma once
+// Result files of an analysis run, written after every converged step so that a run that stops
+// leaves every output written so far valid:
+//   BODY_NNNN.vtu  deformed geometry per body and step (Bezier cells for NURBS bodies, Lagrange
+//                  cells for Lagrange bodies) with displacement, cauchy_stress, von_mises and J;
+//   BODY.pvd       the time series of a body for ParaView;
+//   reactions.csv  reaction force per face with prescribed displacements and step;
+//   summary.json   steps, iterations, residuals, reactions, timings, the run's status.
+
+#include "analysis/scene.hpp"
+
+#include <string>
+#include <vector>
+
+namespace mortise {
+
+class ResultWriter {
+public:
+  /// Creates `directory` if needed.
+  ResultWriter(const Scene& scene, std::string directory);
+
+  /// Records step `record` of the converged state of `solver`; writes the VTK files if `vtu`.
+  void write_step(const StepRecord& record, const StaticSolver& solver, bool vtu);
+  /// Writes summary.json with the final status (a failed step and its reason, if any).
+  void finish(const StaticSolver& solver, const StepRecord* failed, double seconds);
+
+  const std::string& directory() const { return directory_; }
+
+private:
+  void write_summary(const StaticSolver& solver, const StepRecord* failed, double seconds) const;
+
+  const Scene& scene_;
+  std::string directory_;
+  struct Written {
+    int step;
+    double time;
+    std::vector<std::string> files; ///< per body
+  };
+  std::vector<Written> written_;
+  std::vector<StepRecord> steps_;
+  std::vector<std::vector<Eigen::Vector3d>> reactions_; ///< per step, per reaction face
+};
+
+} // namespace mortise

@@ -1,0 +1,431 @@
+#include "analysis/io/scene_file.hpp"
+
+#include "geometry/constructors.hpp"
+#include "geometry/io/file_utilities.hpp"
+#include "geometry/io/geometry_file.hpp"
+#include "geometry/io/gmsh_mesh.hpp"
+#include "geometry/io/json_reader.hpp"
+#include "geometry/refinement_options.hpp"
+
+#include <filesystem>
+#include <map>
+#include <numbers>
+
+namespace mortise {
+namespace {
+
+using json::Context;
+using json::Json;
+
+Eigen::Vector3d vector_at(const Json& j, const Context& at) {
+  const std::vector<double> v = json::numbers_at(j, at, 3);
+  return {v[0], v[1], v[2]};
+}
+
+/// "ramp" (default), "constant", or [[t, f], ...] with increasing t.
+TimeFunction function_at(const Json& parent, const std::string& key, const Context& at) {
+  if (!parent.contains(key))
+    return TimeFunction::ramp();
+  const Json& j = parent[key];
+  if (j.is_string()) {
+    const std::string name = j.get<std::string>();
+    if (name == "ramp")
+      return TimeFunction::ramp();
+    if (name == "constant")
+      return TimeFunction::constant(1.0);
+    at[key].fail("unknown function \"" + name + "\"; expected ramp, constant or [[t, f], ...]");
+  }
+  TimeFunction f;
+  f.points.clear();
+  const Json& points = json::array_at(j, at[key]);
+  if (points.empty())
+    at[key].fail("expected at least one point [t, f]");
+  for (std::size_t k = 0; k < points.size(); ++k) {
+    const std::vector<double> p = json::numbers_at(points[k], at[key][k], 2);
+    if (k > 0 && p[0] < f.points.back().first)
+      at[key][k].fail("the times of a piecewise linear function must not decrease");
+    f.points.emplace_back(p[0], p[1]);
+  }
+  return f;
+}
+
+int component_at(const std::string& name, const Context& at) {
+  if (name == "x")
+    return 0;
+  if (name == "y")
+    return 1;
+  if (name == "z")
+    return 2;
+  at.fail("unknown component \"" + name + "\"; expected x, y or z");
+}
+
+MultiPatch constructed_geometry(const Json& j, const Context& at) {
+  if (j.size() != 1)
+    at.fail("expected one constructor: box, sphere_shell or cylinder_shell");
+  const auto& [kind, args] = *j.items().begin();
+  const Context a = at[kind];
+  try {
+    if (kind == "box") {
+      json::expect_keys(args, a, {"origin", "size"}, {});
+      return box(vector_at(args["origin"], a["origin"]), vector_at(args["size"], a["size"]));
+    }
+    if (kind == "sphere_shell") {
+      json::expect_keys(args, a, {"r_inner", "r_outer"}, {"center"});
+      return spherical_shell_octant(args.contains("center") ? vector_at(args["center"], a["center"])
+                                                            : Eigen::Vector3d::Zero(),
+                                    json::positive_number_at(args["r_inner"], a["r_inner"]),
+                                    json::positive_number_at(args["r_outer"], a["r_outer"]));
+    }
+    if (kind == "cylinder_shell") {
+      json::expect_keys(args, a, {"center", "inner_radius", "layers", "angle_degrees", "width"},
+                        {});
+      std::vector<double> layers;
+      for (std::size_t k = 0; k < json::array_at(args["layers"], a["layers"]).size(); ++k)
+        layers.push_back(json::positive_number_at(args["layers"][k], a["layers"][k]));
+      return cylindrical_shell_sector(
+          vector_at(args["center"], a["center"]),
+          json::positive_number_at(args["inner_radius"], a["inner_radius"]), layers,
+          json::positive_number_at(args["angle_degrees"], a["angle_degrees"]) * std::numbers::pi /
+              180.0,
+          json::positive_number_at(args["width"], a["width"]));
+    }
+  } catch (const Error& e) {
+    if (std::string(e.what()).find(at.source) == 0)
+      throw;
+    a.fail(e.what());
+  }
+  at.fail("unknown constructor \"" + kind + "\"; expected box, sphere_shell or cylinder_shell");
+}
+
+struct ParsedBody {
+  Body body;
+  SceneBody model;
+};
+
+ParsedBody body_at(const Json& j, const Context& at, const std::string& directory) {
+  json::expect_keys(j, at, {"name", "geometry", "material"},
+                    {"refine", "discretization", "quadrature"});
+  ParsedBody parsed;
+  Body& body = parsed.body;
+  body.name = json::string_at(j["name"], at["name"]);
+  // Material
+  const Json& m = j["material"];
+  json::expect_keys(m, at["material"], {"model", "E", "nu"}, {});
+  const std::string model = json::string_at(m["model"], at["material"]["model"]);
+  const double E = json::number_at(m["E"], at["material"]["E"]);
+  const double nu = json::number_at(m["nu"], at["material"]["nu"]);
+  if (!(E > 0.0))
+    at["material"]["E"].fail("Young's modulus must be positive, got " + m["E"].dump());
+  if (!(nu > -1.0 && nu < 0.5))
+    at["material"]["nu"].fail("Poisson's ratio must lie in (-1, 0.5), got " + m["nu"].dump());
+  const LameParameters lame = LameParameters::from_young_poisson(E, nu);
+  if (model == "linear_elastic")
+    body.material = LinearElastic{lame};
+  else if (model == "neo_hookean")
+    body.material = NeoHookean{lame};
+  else
+    at["material"]["model"].fail("unknown material \"" + model +
+                                 "\"; expected linear_elastic or neo_hookean");
+  // Quadrature
+  QuadratureChoice quadrature = QuadratureChoice::two_p;
+  if (j.contains("quadrature")) {
+    const std::string q = json::string_at(j["quadrature"], at["quadrature"]);
+    if (q == "p+1")
+      quadrature = QuadratureChoice::p_plus_1;
+    else if (q != "2p")
+      at["quadrature"].fail("unknown rule \"" + q + "\"; expected \"p+1\" or \"2p\"");
+  }
+  // Geometry: a file (relative to the scene) or a constructor
+  const Json& g = j["geometry"];
+  std::optional<MultiPatch> nurbs;
+  if (g.is_string()) {
+    const std::string file = (std::filesystem::path(directory) / g.get<std::string>()).string();
+    if (file_extension(file) == ".msh") {
+      if (j.contains("refine"))
+        at["refine"].fail("a .msh body is already a Lagrange mesh: it cannot be refined");
+      try {
+        parsed.model.lagrange = read_msh(file);
+      } catch (const Error& e) {
+        at["geometry"].fail(e.what());
+      }
+    } else {
+      try {
+        nurbs = read_geometry(file);
+      } catch (const Error& e) {
+        at["geometry"].fail(e.what());
+      }
+    }
+  } else if (g.is_object()) {
+    nurbs = constructed_geometry(g, at["geometry"]);
+  } else {
+    at["geometry"].fail(std::string("expected a file name or a constructor object, got ") +
+                        g.type_name());
+  }
+  if (nurbs && j.contains("refine")) {
+    const Json& r = j["refine"];
+    const Context rc = at["refine"];
+    json::expect_keys(r, rc, {}, {"elevate", "h", "insert", "grade", "order"});
+    auto list = [&](const char* key) {
+      return r.contains(key) ? json::strings_at(r[key], rc[key]) : std::vector<std::string>{};
+    };
+    try {
+      nurbs = apply_refinement(
+          *nurbs,
+          parse_refinement_options(list("elevate"), list("h"), list("insert"), list("grade"),
+                                   r.contains("order") ? json::string_at(r["order"], rc["order"])
+                                                       : "elevate-first"));
+    } catch (const Error& e) {
+      rc.fail(e.what());
+    }
+  }
+  // Discretization
+  std::string type = parsed.model.lagrange ? "lagrange" : "nurbs";
+  LagrangeConversion conversion;
+  if (j.contains("discretization")) {
+    const Json& d = j["discretization"];
+    const Context dc = at["discretization"];
+    json::expect_keys(d, dc, {"type"}, {"order", "nodes", "matched"});
+    type = json::string_at(d["type"], dc["type"]);
+    if (type != "nurbs" && type != "lagrange")
+      dc["type"].fail("unknown discretization \"" + type + "\"; expected nurbs or lagrange");
+    if (type == "nurbs" && parsed.model.lagrange)
+      dc["type"].fail("a .msh body is a Lagrange mesh");
+    if (d.contains("order")) {
+      conversion.order = json::integer_at(d["order"], dc["order"]);
+      if (conversion.order < 1 || conversion.order > 4)
+        dc["order"].fail("Lagrange orders 1 to 4 are supported, got " + d["order"].dump());
+    }
+    if (d.contains("nodes")) {
+      const std::string nodes = json::string_at(d["nodes"], dc["nodes"]);
+      if (nodes == "gll")
+        conversion.placement = NodePlacement::gauss_lobatto;
+      else if (nodes != "equispaced")
+        dc["nodes"].fail("unknown node placement \"" + nodes + "\"; expected equispaced or gll");
+    }
+    if (d.contains("matched")) {
+      conversion.matched = true;
+      if (d["matched"].is_string())
+        conversion.matched_surface = d["matched"].get<std::string>();
+      else
+        conversion.matched = json::boolean_at(d["matched"], dc["matched"]);
+    }
+  }
+  try {
+    if (type == "lagrange" && nurbs)
+      parsed.model.lagrange = to_lagrange(*nurbs, conversion);
+    if (parsed.model.lagrange) {
+      body.mesh = discretize(*parsed.model.lagrange, quadrature);
+    } else {
+      body.mesh = discretize(*nurbs, quadrature);
+      int n = 0;
+      parsed.model.patch_nodes = global_control_points(*nurbs, n);
+      parsed.model.nurbs = std::move(nurbs);
+    }
+  } catch (const Error& e) {
+    if (std::string(e.what()).find(at.source) == 0)
+      throw;
+    at.fail(e.what());
+  }
+  return parsed;
+}
+
+} // namespace
+
+Scene parse_scene(const std::string& text, const std::string& source,
+                  const std::string& directory) {
+  const Json root = json::parse(text, source);
+  const Context top{source, ""};
+  json::expect_keys(root, top, {"mortise_scene", "bodies"},
+                    {"boundary_conditions", "loads", "steps", "solver", "output", "description"});
+  if (json::integer_at(root["mortise_scene"], top["mortise_scene"]) != 1)
+    top["mortise_scene"].fail("unsupported scene version; expected 1");
+  Scene scene;
+  scene.source = source;
+  std::map<std::string, int> body_index;
+  const Json& bodies = json::array_at(root["bodies"], top["bodies"]);
+  if (bodies.empty())
+    top["bodies"].fail("expected at least one body");
+  for (std::size_t b = 0; b < bodies.size(); ++b) {
+    ParsedBody parsed = body_at(bodies[b], top["bodies"][b], directory);
+    if (body_index.count(parsed.body.name))
+      top["bodies"][b]["name"].fail("a second body named \"" + parsed.body.name + "\"");
+    body_index[parsed.body.name] = static_cast<int>(b);
+    scene.bodies.push_back(std::move(parsed.body));
+    scene.models.push_back(std::move(parsed.model));
+  }
+  auto body_of = [&](const Json& j, const Context& at) {
+    const std::string name = json::string_at(j["body"], at["body"]);
+    const auto found = body_index.find(name);
+    if (found == body_index.end())
+      at["body"].fail("no body named \"" + name + "\"");
+    return found->second;
+  };
+  auto nodes_of = [&](int body, const Json& j, const Context& at) {
+    if (!j.contains("face")) {
+      std::vector<int> all(scene.bodies[body].mesh.n_nodes());
+      for (int a = 0; a < static_cast<int>(all.size()); ++a)
+        all[a] = a;
+      return all;
+    }
+    try {
+      return scene.bodies[body].mesh.boundary_nodes(json::string_at(j["face"], at["face"]));
+    } catch (const Error& e) {
+      if (std::string(e.what()).find(at.source) == 0)
+        throw;
+      at["face"].fail(e.what());
+    }
+  };
+  if (root.contains("boundary_conditions")) {
+    const Json& list = json::array_at(root["boundary_conditions"], top["boundary_conditions"]);
+    for (std::size_t k = 0; k < list.size(); ++k) {
+      const Json& c = list[k];
+      const Context at = top["boundary_conditions"][k];
+      json::expect_keys(c, at, {"body"},
+                        {"face", "fix", "displacement", "rigid_motion", "function",
+                         "translation_function", "rotation_function"});
+      const int body = body_of(c, at);
+      const std::vector<int> nodes = nodes_of(body, c, at);
+      const int kinds = c.contains("fix") + c.contains("displacement") + c.contains("rigid_motion");
+      if (kinds != 1)
+        at.fail("expected exactly one of fix, displacement, rigid_motion");
+      if (c.contains("fix")) {
+        for (const std::string& comp : json::strings_at(c["fix"], at["fix"]))
+          scene.loads.displacements.push_back(
+              {body, nodes, component_at(comp, at["fix"]), 0.0, TimeFunction::constant(0.0)});
+      } else if (c.contains("displacement")) {
+        const Json& d = c["displacement"];
+        json::expect_keys(d, at["displacement"], {}, {"x", "y", "z"});
+        if (d.empty())
+          at["displacement"].fail("expected at least one of x, y, z");
+        const TimeFunction f = function_at(c, "function", at);
+        for (const auto& [comp, value] : d.items())
+          scene.loads.displacements.push_back({body, nodes, component_at(comp, at["displacement"]),
+                                               json::number_at(value, at["displacement"][comp]),
+                                               f});
+      } else {
+        const Json& r = c["rigid_motion"];
+        const Context rc = at["rigid_motion"];
+        json::expect_keys(r, rc, {}, {"translation", "center", "axis", "angle_degrees"});
+        RigidMotionCondition motion;
+        motion.body = body;
+        motion.nodes = nodes;
+        if (r.contains("translation"))
+          motion.translation = vector_at(r["translation"], rc["translation"]);
+        if (r.contains("center"))
+          motion.center = vector_at(r["center"], rc["center"]);
+        if (r.contains("axis"))
+          motion.axis = vector_at(r["axis"], rc["axis"]);
+        if (motion.axis.norm() == 0.0)
+          rc["axis"].fail("the rotation axis has zero length");
+        if (r.contains("angle_degrees"))
+          motion.angle =
+              json::number_at(r["angle_degrees"], rc["angle_degrees"]) * std::numbers::pi / 180;
+        motion.f_translation = function_at(c, "translation_function", at);
+        motion.f_rotation = function_at(c, "rotation_function", at);
+        scene.loads.rigid_motions.push_back(motion);
+      }
+      if (c.contains("face")) {
+        const std::pair<int, std::string> face{body, c["face"].get<std::string>()};
+        if (std::find(scene.reaction_faces.begin(), scene.reaction_faces.end(), face) ==
+            scene.reaction_faces.end())
+          scene.reaction_faces.push_back(face);
+      }
+    }
+  }
+  if (root.contains("loads")) {
+    const Json& list = json::array_at(root["loads"], top["loads"]);
+    for (std::size_t k = 0; k < list.size(); ++k) {
+      const Json& l = list[k];
+      const Context at = top["loads"][k];
+      json::expect_keys(l, at, {"body"},
+                        {"face", "pressure", "traction", "projected", "body_force", "function"});
+      const int body = body_of(l, at);
+      const int kinds = l.contains("pressure") + l.contains("traction") + l.contains("projected") +
+                        l.contains("body_force");
+      if (kinds != 1)
+        at.fail("expected exactly one of pressure, traction, projected, body_force");
+      const TimeFunction f = function_at(l, "function", at);
+      if (l.contains("body_force")) {
+        scene.loads.body_forces.push_back({body, vector_at(l["body_force"], at["body_force"]), f});
+        continue;
+      }
+      if (!l.contains("face"))
+        at.fail("a face load needs \"face\"");
+      nodes_of(body, l, at); // checks that the face exists
+      FaceLoad load;
+      load.body = body;
+      load.face = l["face"].get<std::string>();
+      load.f = f;
+      if (l.contains("pressure")) {
+        load.kind = FaceLoad::Kind::pressure;
+        load.magnitude = json::number_at(l["pressure"], at["pressure"]);
+      } else if (l.contains("traction")) {
+        load.kind = FaceLoad::Kind::traction;
+        load.vector = vector_at(l["traction"], at["traction"]);
+      } else {
+        const Json& p = l["projected"];
+        json::expect_keys(p, at["projected"], {"magnitude", "direction"}, {});
+        load.kind = FaceLoad::Kind::projected;
+        load.magnitude = json::number_at(p["magnitude"], at["projected"]["magnitude"]);
+        load.vector = vector_at(p["direction"], at["projected"]["direction"]);
+        if (load.vector.norm() == 0.0)
+          at["projected"]["direction"].fail("the direction has zero length");
+        load.vector.normalize();
+      }
+      scene.loads.face_loads.push_back(load);
+    }
+  }
+  if (root.contains("steps")) {
+    scene.steps = json::integer_at(root["steps"], top["steps"]);
+    if (scene.steps < 1)
+      top["steps"].fail("expected at least 1 step, got " + root["steps"].dump());
+  }
+  if (root.contains("solver")) {
+    const Json& s = root["solver"];
+    const Context sc = top["solver"];
+    json::expect_keys(s, sc, {},
+                      {"max_iterations", "residual_tolerance", "absolute_tolerance",
+                       "energy_tolerance", "max_cutbacks", "linear_solver"});
+    NewtonSettings& n = scene.newton;
+    if (s.contains("max_iterations"))
+      n.max_iterations = json::integer_at(s["max_iterations"], sc["max_iterations"]);
+    if (s.contains("residual_tolerance"))
+      n.residual_tolerance =
+          json::positive_number_at(s["residual_tolerance"], sc["residual_tolerance"]);
+    if (s.contains("absolute_tolerance"))
+      n.absolute_tolerance =
+          json::positive_number_at(s["absolute_tolerance"], sc["absolute_tolerance"]);
+    if (s.contains("energy_tolerance"))
+      n.energy_tolerance = json::positive_number_at(s["energy_tolerance"], sc["energy_tolerance"]);
+    if (s.contains("max_cutbacks"))
+      n.max_cutbacks = json::integer_at(s["max_cutbacks"], sc["max_cutbacks"]);
+    if (n.max_iterations < 1)
+      sc["max_iterations"].fail("expected at least 1");
+    if (s.contains("linear_solver")) {
+      const std::string solver = json::string_at(s["linear_solver"], sc["linear_solver"]);
+      if (solver == "lu")
+        scene.linear_solver = LinearSolverKind::lu;
+      else if (solver != "cholesky")
+        sc["linear_solver"].fail("unknown solver \"" + solver + "\"; expected cholesky or lu");
+    }
+  }
+  if (root.contains("output")) {
+    const Json& o = root["output"];
+    json::expect_keys(o, top["output"], {}, {"vtu", "every"});
+    if (o.contains("vtu"))
+      scene.output.vtu = json::boolean_at(o["vtu"], top["output"]["vtu"]);
+    if (o.contains("every")) {
+      scene.output.every = json::integer_at(o["every"], top["output"]["every"]);
+      if (scene.output.every < 1)
+        top["output"]["every"].fail("expected at least 1");
+    }
+  }
+  return scene;
+}
+
+Scene read_scene(const std::string& path) {
+  return parse_scene(read_text_file(path), path,
+                     std::filesystem::path(path).parent_path().string());
+}
+
+} // namespace mortise

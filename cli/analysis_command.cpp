@@ -1,0 +1,105 @@
+#include "cli/analysis_command.hpp"
+
+#include "analysis/io/results.hpp"
+#include "analysis/io/scene_file.hpp"
+#include "geometry/error.hpp"
+
+#include <chrono>
+#include <filesystem>
+#include <iomanip>
+#include <iostream>
+#include <memory>
+#include <omp.h>
+#include <sstream>
+
+namespace mortise {
+
+void add_analysis_command(CLI::App& app, std::function<int()>& run) {
+  struct Options {
+    std::string scene, output;
+    int threads = 0;
+    bool quiet = false, verbose = false;
+  };
+  auto o = std::make_shared<Options>();
+  CLI::App* analyze = app.add_subcommand(
+      "analyze", "Run an analysis scene (docs/scene-format.md) and write its results: per body "
+                 "and step a .vtu of the deformed geometry with displacement, Cauchy stress, von "
+                 "Mises stress and J, a .pvd time series, reactions.csv and summary.json. "
+                 "Example: mortise analyze samples/lame/lame.json -o out/lame");
+  analyze->add_option("scene", o->scene, "Scene file (.json)")->required();
+  analyze->add_option("-o,--output", o->output,
+                      "Output directory (default: out/ and the scene file's stem)");
+  analyze->add_option("--threads", o->threads, "OpenMP threads for the assembly (default: all)");
+  analyze->add_flag("-q,--quiet", o->quiet, "Print only the summary");
+  analyze->add_flag("-v,--verbose", o->verbose, "Print every Newton iteration");
+  analyze->callback([&run, o] {
+    run = [o] {
+      const auto start = std::chrono::steady_clock::now();
+      MORTISE_CHECK(o->threads >= 0, "--threads " << o->threads << ": expected a positive count");
+      if (o->threads > 0)
+        omp_set_num_threads(o->threads);
+      const Scene scene = read_scene(o->scene);
+      const std::string directory =
+          o->output.empty() ? "out/" + std::filesystem::path(o->scene).stem().string() : o->output;
+      ResultWriter writer(scene, directory);
+      StaticSolver solver(scene.bodies, scene.loads, scene.newton, scene.linear_solver);
+      const Verbosity verbosity =
+          o->quiet ? Verbosity::quiet : (o->verbose ? Verbosity::verbose : Verbosity::normal);
+      if (!o->quiet) {
+        std::cout << o->scene << ": " << scene.bodies.size() << " bod"
+                  << (scene.bodies.size() == 1 ? "y" : "ies") << ", " << solver.dofs().n_dofs
+                  << " dofs, " << scene.steps << " step" << (scene.steps == 1 ? "" : "s") << ", "
+                  << solver.linear_solver_name() << "\n";
+      }
+      // Only the step summaries unless -v: Newton's lines go to a sink.
+      std::ostringstream sink;
+      std::ostream& log = verbosity == Verbosity::verbose ? std::cout : sink;
+      const StepRecord last = solver.run(
+          scene.steps,
+          [&](const StepRecord& step) {
+            const bool vtu = scene.output.vtu &&
+                             (step.step % scene.output.every == 0 || step.step == scene.steps);
+            writer.write_step(step, solver, vtu);
+            if (verbosity != Verbosity::quiet) {
+              const double elapsed =
+                  std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+              std::cout << "step " << step.step << "/" << scene.steps << "  t = " << step.time
+                        << "  " << step.iterations.size() - 1 << " iterations, |r| "
+                        << std::scientific << std::setprecision(2)
+                        << step.iterations.front().residual << " -> "
+                        << step.iterations.back().residual << std::defaultfloat
+                        << (step.cutbacks ? "  (" + std::to_string(step.cutbacks) + " cutbacks)"
+                                          : "")
+                        << "  " << std::setprecision(3) << elapsed << " s\n";
+            }
+          },
+          verbosity == Verbosity::verbose ? Verbosity::verbose : Verbosity::quiet, log);
+      const double seconds =
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+      if (!last.converged) {
+        writer.finish(solver, &last, seconds);
+        const double residual = last.iterations.empty() ? 0.0 : last.iterations.back().residual;
+        std::ostringstream message;
+        message << o->scene << ": step " << last.step << "/" << scene.steps
+                << " did not converge at t = " << last.time << " after " << last.cutbacks
+                << " cutbacks: " << last.failure;
+        if (!last.iterations.empty())
+          message << " (last residual " << std::scientific << std::setprecision(3) << residual
+                  << ")";
+        message << "; the results of the converged steps are in " << directory;
+        throw Error(message.str());
+      }
+      writer.finish(solver, nullptr, seconds);
+      std::cout << directory << ": " << scene.steps << " steps converged, " << solver.n_solves()
+                << " linear solves, " << std::setprecision(3) << seconds << " s\n";
+      for (const auto& [body, face] : scene.reaction_faces) {
+        const Eigen::Vector3d r = solver.face_reaction(body, face);
+        std::cout << "  reaction on " << scene.bodies[body].name << "/" << face << ": ["
+                  << std::setprecision(6) << r.x() << ", " << r.y() << ", " << r.z() << "]\n";
+      }
+      return 0;
+    };
+  });
+}
+
+} // namespace mortise
