@@ -5,6 +5,8 @@ function(mortise_test name)
   add_executable(${name} ${ARGN})
   target_link_libraries(${name} PRIVATE GTest::gtest_main mortise_warnings ${MORTISE_TEST_LIBS})
   target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/tests)
+  # GCC 12 reports a false -Wrestrict inside std::string concatenation at -O3 (GCC bug 105329).
+  target_compile_options(${name} PRIVATE $<$<CXX_COMPILER_ID:GNU>:-Wno-restrict>)
   target_compile_definitions(${name} PRIVATE
     MORTISE_GISMO_DATA_DIR="${PROJECT_SOURCE_DIR}/../shared/data/gismo"
     MORTISE_SAMPLES_DIR="${PROJECT_SOURCE_DIR}/samples"

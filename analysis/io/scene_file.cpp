@@ -97,6 +97,27 @@ MultiPatch constructed_geometry(const Json& j, const Context& at) {
   at.fail("unknown constructor \"" + kind + "\"; expected box, sphere_shell or cylinder_shell");
 }
 
+/// The component normal to a plane face: the face must be planar and normal to x, y or z.
+int symmetry_component(const std::vector<FaceGeometry>& faces, const Context& at) {
+  Eigen::Vector3d total = Eigen::Vector3d::Zero();
+  for (const FaceGeometry& f : faces)
+    total += f.normals.colwise().sum().transpose();
+  if (total.norm() == 0.0)
+    at.fail("the face has no area");
+  const Eigen::Vector3d n = total.normalized();
+  for (const FaceGeometry& f : faces)
+    for (int q = 0; q < f.n_quadrature_points(); ++q) {
+      const Eigen::Vector3d normal = f.normals.row(q).transpose();
+      if (normal.norm() > 0 && n.cross(normal.normalized()).norm() > 1e-8)
+        at.fail("a symmetry face must be planar; this one is curved");
+    }
+  int axis = 0;
+  n.cwiseAbs().maxCoeff(&axis);
+  if (std::abs(std::abs(n[axis]) - 1.0) > 1e-10)
+    at.fail("a symmetry plane must be normal to x, y or z");
+  return axis;
+}
+
 struct ParsedBody {
   Body body;
   SceneBody model;
@@ -281,14 +302,22 @@ Scene parse_scene(const std::string& text, const std::string& source,
       const Json& c = list[k];
       const Context at = top["boundary_conditions"][k];
       json::expect_keys(c, at, {"body"},
-                        {"face", "fix", "displacement", "rigid_motion", "function",
+                        {"face", "fix", "symmetry", "displacement", "rigid_motion", "function",
                          "translation_function", "rotation_function"});
       const int body = body_of(c, at);
       const std::vector<int> nodes = nodes_of(body, c, at);
-      const int kinds = c.contains("fix") + c.contains("displacement") + c.contains("rigid_motion");
+      const int kinds = c.contains("fix") + c.contains("symmetry") + c.contains("displacement") +
+                        c.contains("rigid_motion");
       if (kinds != 1)
-        at.fail("expected exactly one of fix, displacement, rigid_motion");
-      if (c.contains("fix")) {
+        at.fail("expected exactly one of fix, symmetry, displacement, rigid_motion");
+      if (c.contains("symmetry")) {
+        if (!json::boolean_at(c["symmetry"], at["symmetry"]) || !c.contains("face"))
+          at["symmetry"].fail("expected \"symmetry\": true on a face");
+        const int component = symmetry_component(
+            scene.bodies[body].mesh.faces.at(c["face"].get<std::string>()), at["face"]);
+        scene.loads.displacements.push_back(
+            {body, nodes, component, 0.0, TimeFunction::constant(0.0)});
+      } else if (c.contains("fix")) {
         for (const std::string& comp : json::strings_at(c["fix"], at["fix"]))
           scene.loads.displacements.push_back(
               {body, nodes, component_at(comp, at["fix"]), 0.0, TimeFunction::constant(0.0)});

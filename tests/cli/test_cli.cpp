@@ -4,6 +4,7 @@
 #include "support/tolerances.hpp"
 
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 
 #include <cstdio>
 #include <filesystem>
@@ -204,4 +205,71 @@ TEST_F(Cli, ConvertBadInput) {
                  "missing.step: no such file", path("out.json"));
   expect_failure("import " + good + " -o " + path("out.json"), "CAD import reads .step",
                  path("out.json"));
+}
+
+namespace {
+
+nlohmann::json read_json(const std::string& path) {
+  std::ifstream in(path);
+  return nlohmann::json::parse(in);
+}
+
+} // namespace
+
+TEST_F(Cli, AnalyzeSamplesMatchTheirClosedForms) {
+  // The neo-Hookean stretch to 1.5: reaction = P_11 of the closed form (lateral stretch 0.880175).
+  Result r = run(std::string("analyze ") + MORTISE_SAMPLES_DIR + "/stretch/stretch.json -o " +
+                 path("stretch"));
+  ASSERT_EQ(r.status, 0) << r.output;
+  const nlohmann::json stretch = read_json(path("stretch/summary.json"));
+  EXPECT_EQ(stretch["status"], "converged");
+  ASSERT_EQ(stretch["steps"].size(), 5u);
+  EXPECT_NEAR(stretch["steps"][4]["reactions"]["cube/xmax"][0].get<double>(), 0.3782801763943,
+              1e-9);
+  for (const auto& step : stretch["steps"])
+    EXPECT_LE(step["iterations"].get<int>(), 5);
+  EXPECT_TRUE(fs::exists(path("stretch/cube.pvd")));
+  EXPECT_TRUE(fs::exists(path("stretch/cube_0005.vtu")));
+  EXPECT_TRUE(fs::exists(path("stretch/reactions.csv")));
+  // Lame's sphere: linear, one solve; the reaction of the equator plane (the only face fixed in z)
+  // balances the internal pressure on the octant, p pi r_i^2 / 4, up to the quadrature error of
+  // the load vector (a rational integrand, 3 Gauss points per direction: ~1e-9 relative here).
+  r = run(std::string("analyze ") + MORTISE_SAMPLES_DIR + "/lame/lame.json -q -o " + path("lame"));
+  ASSERT_EQ(r.status, 0) << r.output;
+  const nlohmann::json lame = read_json(path("lame/summary.json"));
+  EXPECT_EQ(lame["linear_solves"], 1);
+  const double load = 1e-3 * std::numbers::pi * 0.64 / 4;
+  EXPECT_NEAR(lame["steps"][0]["reactions"]["sphere/equator"][2].get<double>(), load, 1e-7 * load);
+}
+
+TEST_F(Cli, AnalyzeFailureKeepsTheConvergedSteps) {
+  const std::string scene = write("fails.json", R"({
+ "mortise_scene": 1,
+ "bodies": [{"name": "cube", "geometry": {"box": {"origin": [0, 0, 0], "size": [1, 1, 1]}},
+             "material": {"model": "neo_hookean", "E": 1.0, "nu": 0.3}}],
+ "boundary_conditions": [{"body": "cube", "face": "xmin", "fix": ["x", "y", "z"]},
+                         {"body": "cube", "face": "xmax", "displacement": {"x": -1.2},
+                          "function": [[0, 0], [0.5, 0.01], [1, 1]]}],
+ "steps": 2,
+ "solver": {"max_iterations": 4, "max_cutbacks": 1}
+})");
+  const Result r = run("analyze " + scene + " -o " + path("fails"));
+  EXPECT_EQ(r.status, 1) << r.output;
+  EXPECT_NE(r.output.find("step 2/2 did not converge"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("the results of the converged steps are in"), std::string::npos);
+  const nlohmann::json summary = read_json(path("fails/summary.json"));
+  EXPECT_EQ(summary["status"], "failed");
+  EXPECT_EQ(summary["steps"].size(), 1u);
+  EXPECT_EQ(summary["failure"]["step"], 2);
+  EXPECT_TRUE(fs::exists(path("fails/cube_0001.vtu")));
+  EXPECT_FALSE(fs::exists(path("fails/cube_0002.vtu")));
+}
+
+TEST_F(Cli, AnalyzeBadScene) {
+  const std::string scene = write("bad.json", R"({"mortise_scene": 1, "bodies": [
+   {"name": "b", "geometry": {"box": {"origin": [0,0,0], "size": [1,1,1]}},
+    "material": {"model": "linear_elastic", "E": -5, "nu": 0.3}}]})");
+  expect_failure("analyze " + scene + " -o " + path("bad"),
+                 "bad.json: bodies[0].material.E: Young's modulus must be positive", path("bad"));
+  expect_failure("analyze " + path("nope.json"), "nope.json: no such file", path("nope"));
 }

@@ -1,0 +1,2 @@
+set(MORTISE_TEST_LIBS mortise_analysis_io)
+mortise_test(test_scene_file test_scene_file.cpp)

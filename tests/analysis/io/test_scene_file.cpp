@@ -1,0 +1,96 @@
+#include "analysis/io/scene_file.hpp"
+#include "geometry/error.hpp"
+
+#include <gtest/gtest.h>
+
+using namespace mortise;
+
+namespace {
+
+const std::string good = R"({
+ "mortise_scene": 1,
+ "bodies": [{"name": "cube", "geometry": {"box": {"origin": [0, 0, 0], "size": [1, 1, 1]}},
+             "refine": {"h": ["2"]},
+             "material": {"model": "neo_hookean", "E": 1.0, "nu": 0.3}}],
+ "boundary_conditions": [{"body": "cube", "face": "xmin", "fix": ["x", "y", "z"]},
+                         {"body": "cube", "face": "xmax", "displacement": {"x": 0.1}}],
+ "loads": [{"body": "cube", "face": "zmax", "pressure": 0.01}],
+ "steps": 2
+})";
+
+std::string error_of(const std::string& text) {
+  try {
+    parse_scene(text, "scene.json", MORTISE_SAMPLES_DIR);
+  } catch (const Error& e) {
+    return e.what();
+  }
+  return "(no error)";
+}
+
+std::string with(std::string text, const std::string& from, const std::string& to) {
+  const std::size_t at = text.find(from);
+  EXPECT_NE(at, std::string::npos) << from;
+  return text.replace(at, from.size(), to);
+}
+
+} // namespace
+
+TEST(SceneFile, ReadsAGoodScene) {
+  const Scene scene = parse_scene(good, "scene.json", MORTISE_SAMPLES_DIR);
+  ASSERT_EQ(scene.bodies.size(), 1u);
+  EXPECT_EQ(scene.bodies[0].mesh.elements.size(), 8u);
+  EXPECT_EQ(scene.loads.displacements.size(), 4u);
+  EXPECT_EQ(scene.loads.face_loads.size(), 1u);
+  EXPECT_EQ(scene.steps, 2);
+  EXPECT_EQ(scene.reaction_faces.size(), 2u);
+  // geometry files are found relative to the scene's directory
+  const Scene lame = read_scene(std::string(MORTISE_SAMPLES_DIR) + "/lame/lame.json");
+  EXPECT_TRUE(lame.models[0].nurbs.has_value());
+  EXPECT_EQ(lame.loads.displacements.size(), 5u);      // three symmetry planes, the axis in x and y
+  EXPECT_EQ(lame.loads.displacements[0].component, 0); // symmetry_yz is the plane x = 0
+  EXPECT_EQ(lame.loads.displacements[2].component, 2); // the equator is z = 0
+}
+
+TEST(SceneFile, ErrorsNameTheFileAndTheJsonPath) {
+  EXPECT_NE(error_of("{").find("scene.json: malformed JSON at line 1"), std::string::npos);
+  EXPECT_NE(error_of(with(good, "\"steps\": 2", "\"steps\": 2, \"colour\": 1"))
+                .find("scene.json: top level: unknown key \"colour\""),
+            std::string::npos);
+  EXPECT_NE(error_of(with(good, "\"E\": 1.0", "\"E\": -1.0"))
+                .find("scene.json: bodies[0].material.E: Young's modulus must be positive"),
+            std::string::npos);
+  EXPECT_NE(error_of(with(good, "\"nu\": 0.3", "\"nu\": \"0.3\""))
+                .find("scene.json: bodies[0].material.nu: expected a number, got string"),
+            std::string::npos);
+  EXPECT_NE(error_of(with(good, "\"face\": \"xmax\"", "\"face\": \"top\""))
+                .find("scene.json: boundary_conditions[1].face: no boundary named \"top\"; the "
+                      "body has xmax, xmin, ymax, ymin, zmax, zmin"),
+            std::string::npos);
+  EXPECT_NE(error_of(with(good, "\"body\": \"cube\", \"face\": \"zmax\"",
+                          "\"body\": \"box\", \"face\": \"zmax\""))
+                .find("scene.json: loads[0].body: no body named \"box\""),
+            std::string::npos);
+  EXPECT_NE(error_of(with(good, "\"neo_hookean\"", "\"mooney\""))
+                .find("bodies[0].material.model: unknown material \"mooney\""),
+            std::string::npos);
+  EXPECT_NE(error_of(with(good, "\"fix\": [\"x\", \"y\", \"z\"]", "\"fix\": [\"q\"]"))
+                .find("boundary_conditions[0].fix: unknown component \"q\""),
+            std::string::npos);
+  EXPECT_NE(error_of(with(good, "\"geometry\": {\"box\"",
+                          "\"geometry\": \"missing.json\", \"x\": {\"box\""))
+                .find("scene.json: bodies[0]: unknown key \"x\""),
+            std::string::npos);
+  EXPECT_NE(error_of(with(good, "{\"box\": {\"origin\": [0, 0, 0], \"size\": [1, 1, 1]}}",
+                          "\"missing.json\""))
+                .find("bodies[0].geometry: " MORTISE_SAMPLES_DIR "/missing.json: no such file"),
+            std::string::npos);
+  EXPECT_NE(error_of(with(good, "\"steps\": 2", "\"steps\": 0")).find("steps: expected at least 1"),
+            std::string::npos);
+  EXPECT_NE(
+      error_of(with(good, "\"h\": [\"2\"]", "\"h\": [\"u=0\"]")).find("bodies[0].refine: --h u=0"),
+      std::string::npos);
+  EXPECT_NE(
+      error_of(with(good, "\"fix\": [\"x\", \"y\", \"z\"]", "\"symmetry\": true, \"fix\": [\"x\"]"))
+          .find("expected exactly one of fix, symmetry, displacement, rigid_motion"),
+      std::string::npos);
+}
