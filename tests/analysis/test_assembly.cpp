@@ -1,0 +1,107 @@
+#include "analysis/assembly.hpp"
+#include "geometry/constructors.hpp"
+#include "geometry/refinement.hpp"
+#include "support/tolerances.hpp"
+
+#include <gtest/gtest.h>
+
+#include <Eigen/Eigenvalues>
+#include <omp.h>
+#include <random>
+
+using namespace mortise;
+
+namespace {
+
+std::vector<Body> two_bodies() {
+  const LameParameters lame = LameParameters::from_young_poisson(2.0, 0.3);
+  MultiPatch ring = cylindrical_shell_sector({0, 0, 0}, 0.5, {0.1, 0.1}, 1.5, 0.4);
+  for (NurbsPatch& p : ring.patches)
+    p = refine_uniformly(elevate_degree(p, 2, 1), 0, 3);
+  MultiPatch block = box({0, 0, -1}, {1, 1, 0.5});
+  std::vector<Body> bodies;
+  bodies.push_back({"ring", discretize(ring, QuadratureChoice::two_p), NeoHookean{lame}});
+  bodies.push_back({"block",
+                    discretize(to_lagrange(block, {2, NodePlacement::gauss_lobatto, false, ""}),
+                               QuadratureChoice::p_plus_1),
+                    LinearElastic{lame}});
+  return bodies;
+}
+
+Eigen::VectorXd random_displacement(int n, double amplitude, unsigned seed) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> unit(-1.0, 1.0);
+  Eigen::VectorXd u(n);
+  for (int i = 0; i < n; ++i)
+    u[i] = amplitude * unit(rng);
+  return u;
+}
+
+} // namespace
+
+TEST(Assembly, AssembledTangentMatchesCentralDifferences) {
+  const std::vector<Body> bodies = two_bodies();
+  SystemAssembler assembler(bodies);
+  const int n = assembler.dofs().n_dofs;
+  const Eigen::VectorXd u = random_displacement(n, 0.01, 1);
+  Eigen::VectorXd R;
+  ASSERT_TRUE(assembler.assemble(u, R, true).valid);
+  const Eigen::MatrixXd K = Eigen::MatrixXd(assembler.tangent());
+  const double h = 1e-7;
+  Eigen::MatrixXd fd(n, n);
+  SystemAssembler probe(bodies);
+  for (int j = 0; j < n; ++j) {
+    Eigen::VectorXd up = u, um = u, Rp, Rm;
+    up[j] += h;
+    um[j] -= h;
+    probe.assemble(up, Rp, false);
+    probe.assemble(um, Rm, false);
+    fd.col(j) = (Rp - Rm) / (2 * h);
+  }
+  EXPECT_LT((fd - K).norm(), test::finite_difference * K.norm());
+}
+
+TEST(Assembly, ResultsDoNotDependOnTheThreadCount) {
+  const std::vector<Body> bodies = two_bodies();
+  SystemAssembler assembler(bodies);
+  const Eigen::VectorXd u = random_displacement(assembler.dofs().n_dofs, 0.01, 2);
+  Eigen::VectorXd R1, R2;
+  omp_set_num_threads(1);
+  assembler.assemble(u, R1, true);
+  const SparseMatrix K1 = assembler.tangent();
+  omp_set_num_threads(2);
+  assembler.assemble(u, R2, true);
+  const SparseMatrix K2 = assembler.tangent();
+  omp_set_num_threads(omp_get_num_procs());
+  EXPECT_EQ((R1 - R2).cwiseAbs().maxCoeff(), 0.0); // the same sums in the same order
+  EXPECT_EQ((K1 - K2).cwiseAbs().sum(), 0.0);
+}
+
+TEST(Assembly, StiffnessNullSpaceHoldsTheSixRigidModes) {
+  const std::vector<Body> bodies = two_bodies();
+  SystemAssembler assembler(bodies);
+  const DofMap& dofs = assembler.dofs();
+  Eigen::VectorXd R;
+  assembler.assemble(Eigen::VectorXd::Zero(dofs.n_dofs), R, true);
+  const SparseMatrix& K = assembler.tangent();
+  const double scale = Eigen::MatrixXd(K).norm();
+  for (int body = 0; body < 2; ++body)
+    for (int mode = 0; mode < 6; ++mode) {
+      Eigen::VectorXd v = Eigen::VectorXd::Zero(dofs.n_dofs);
+      for (int a = 0; a < bodies[body].mesh.n_nodes(); ++a) {
+        const Eigen::Vector3d X = bodies[body].mesh.reference_nodes.row(a);
+        const Eigen::Vector3d m =
+            mode < 3 ? Eigen::Vector3d::Unit(mode) : Eigen::Vector3d::Unit(mode - 3).cross(X);
+        for (int i = 0; i < 3; ++i)
+          v[dofs.dof(body, a, i)] = m[i];
+      }
+      EXPECT_LT((K * v).norm(), 1e-12 * scale * v.norm()) << "body " << body << " mode " << mode;
+    }
+  // ... and nothing else: K restricted to one body has exactly six zero eigenvalues.
+  const int n0 = 3 * bodies[0].mesh.n_nodes();
+  const Eigen::MatrixXd K0 = Eigen::MatrixXd(K).topLeftCorner(n0, n0);
+  const Eigen::VectorXd eigenvalues =
+      Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(K0).eigenvalues();
+  EXPECT_LT(std::abs(eigenvalues[5]), 1e-10 * eigenvalues[n0 - 1]);
+  EXPECT_GT(eigenvalues[6], 1e-6 * eigenvalues[n0 - 1]);
+}
