@@ -1,6 +1,7 @@
 #include "analysis/assembly.hpp"
 
 #include "analysis/element_kernel.hpp"
+#include "geometry/error.hpp"
 
 #include <algorithm>
 
@@ -94,23 +95,26 @@ SystemAssembler::Result SystemAssembler::assemble(const Eigen::VectorXd& u, Eige
         result.energy += local.energy;
         for (std::size_t i = 0; i < d.size(); ++i)
           R[d[i]] += local.R[i];
-        if (!with_tangent)
-          continue;
-        for (std::size_t j = 0; j < d.size(); ++j) {
-          const int c = d[j];
-          const int* rows = tangent_.innerIndexPtr() + tangent_.outerIndexPtr()[c];
-          const int n_rows = tangent_.outerIndexPtr()[c + 1] - tangent_.outerIndexPtr()[c];
-          double* values = tangent_.valuePtr() + tangent_.outerIndexPtr()[c];
-          for (std::size_t i = 0; i < d.size(); ++i) {
-            const int position =
-                static_cast<int>(std::lower_bound(rows, rows + n_rows, d[i]) - rows);
-            values[position] += local.K(i, j);
-          }
-        }
+        if (with_tangent)
+          add_to_tangent(d, local.K);
       }
     }
   }
   return result;
+}
+
+void SystemAssembler::add_to_tangent(const std::vector<int>& d, const Eigen::MatrixXd& local) {
+  for (std::size_t j = 0; j < d.size(); ++j) {
+    const int c = d[j];
+    const int* rows = tangent_.innerIndexPtr() + tangent_.outerIndexPtr()[c];
+    const int n_rows = tangent_.outerIndexPtr()[c + 1] - tangent_.outerIndexPtr()[c];
+    double* values = tangent_.valuePtr() + tangent_.outerIndexPtr()[c];
+    for (std::size_t i = 0; i < d.size(); ++i) {
+      const int position = static_cast<int>(std::lower_bound(rows, rows + n_rows, d[i]) - rows);
+      MORTISE_ASSERT(position < n_rows && rows[position] == d[i]);
+      values[position] += local(i, j);
+    }
+  }
 }
 
 void eliminate_dofs(SparseMatrix& K, const std::vector<char>& is_constrained) {

@@ -46,6 +46,10 @@ public:
   /// Internal forces R (n_dofs) at the displacement u and, if with_tangent, the tangent.
   Result assemble(const Eigen::VectorXd& u, Eigen::VectorXd& R, bool with_tangent);
 
+  /// Adds a local matrix (rows and columns: the global dofs `dofs`) to the tangent; the dofs must
+  /// be coupled in the pattern (all of one element, or of a face of one element).
+  void add_to_tangent(const std::vector<int>& dofs, const Eigen::MatrixXd& local);
+
 private:
   const std::vector<Body>& bodies_;
   DofMap dofs_;

@@ -47,6 +47,8 @@ Eigen::VectorXd external_forces(const std::vector<Body>& bodies, const DofMap& d
                                 const LoadCase& loads, double t) {
   Eigen::VectorXd f = Eigen::VectorXd::Zero(dofs.n_dofs);
   for (const FaceLoad& load : loads.face_loads) {
+    if (load.follower)
+      continue;
     const BodyDiscretization& mesh = bodies[load.body].mesh;
     const auto faces = mesh.faces.find(load.face);
     MORTISE_CHECK(faces != mesh.faces.end(), "body \"" << bodies[load.body].name
@@ -83,6 +85,71 @@ Eigen::VectorXd external_forces(const std::vector<Body>& bodies, const DofMap& d
                 factor * element.values(q, a) * element.weights[q] * load.force[i];
   }
   return f;
+}
+
+} // namespace mortise
+
+namespace mortise {
+
+bool has_follower_loads(const LoadCase& loads) {
+  for (const FaceLoad& load : loads.face_loads)
+    if (load.follower)
+      return true;
+  return false;
+}
+
+namespace {
+
+Eigen::Matrix3d cross_matrix(const Eigen::Vector3d& a) {
+  Eigen::Matrix3d m;
+  m << 0, -a.z(), a.y(), a.z(), 0, -a.x(), -a.y(), a.x(), 0;
+  return m;
+}
+
+} // namespace
+
+void add_follower_loads(const std::vector<Body>& bodies, const DofMap& dofs, const LoadCase& loads,
+                        double t, const Eigen::VectorXd& u, Eigen::VectorXd& f,
+                        SystemAssembler* tangent) {
+  for (const FaceLoad& load : loads.face_loads) {
+    if (!load.follower)
+      continue;
+    const double p = load.magnitude * load.f(t);
+    const BodyDiscretization& mesh = bodies[load.body].mesh;
+    for (const FaceGeometry& face : mesh.faces.at(load.face)) {
+      const int n = static_cast<int>(face.nodes.size());
+      Eigen::MatrixXd x(n, 3);
+      std::vector<int> d(3 * n);
+      for (int a = 0; a < n; ++a) {
+        x.row(a) = mesh.reference_nodes.row(face.nodes[a]);
+        for (int i = 0; i < 3; ++i) {
+          d[3 * a + i] = dofs.dof(load.body, face.nodes[a], i);
+          x(a, i) += u[d[3 * a + i]];
+        }
+      }
+      Eigen::MatrixXd K = Eigen::MatrixXd::Zero(3 * n, 3 * n);
+      for (int q = 0; q < face.n_quadrature_points(); ++q) {
+        const Eigen::MatrixXd& dR = face.derivatives[q];
+        const Eigen::Vector3d xs = x.transpose() * dR.col(0);
+        const Eigen::Vector3d xt = x.transpose() * dR.col(1);
+        const Eigen::Vector3d area = xs.cross(xt); // n da / (ds dt)
+        const double w = face.gauss_weights[q];
+        for (int a = 0; a < n; ++a) {
+          const double Ra = face.values(q, a);
+          for (int i = 0; i < 3; ++i)
+            f[d[3 * a + i]] -= p * Ra * area[i] * w;
+          if (!tangent)
+            continue;
+          // d(x_s x x_t) = (R_b,t [x_s]x - R_b,s [x_t]x) du_b; -df/du = +p int R_a (...)
+          for (int b = 0; b < n; ++b)
+            K.block<3, 3>(3 * a, 3 * b) +=
+                p * Ra * w * (dR(b, 1) * cross_matrix(xs) - dR(b, 0) * cross_matrix(xt));
+        }
+      }
+      if (tangent)
+        tangent->add_to_tangent(d, K);
+    }
+  }
 }
 
 } // namespace mortise

@@ -50,6 +50,7 @@ struct FaceLoad {
   double magnitude = 0.0;                           ///< p or q
   Eigen::Vector3d vector = Eigen::Vector3d::Zero(); ///< t, or the direction d (unit)
   TimeFunction f;
+  bool follower = false;
 };
 
 /// Body force per unit reference volume.
@@ -70,8 +71,17 @@ struct LoadCase {
 void prescribed_dofs(const std::vector<Body>& bodies, const DofMap& dofs, const LoadCase& loads,
                      double t, std::vector<char>& constrained, Eigen::VectorXd& values);
 
-/// External forces at time t (n_dofs).
+/// External dead loads at time t (n_dofs); follower pressures are left out.
 Eigen::VectorXd external_forces(const std::vector<Body>& bodies, const DofMap& dofs,
                                 const LoadCase& loads, double t);
+
+bool has_follower_loads(const LoadCase& loads);
+
+/// Follower pressures at time t and displacement u: f_a = -p int R_a (x_s x x_t) ds dt on the
+/// deformed face, added to f. If `tangent` is given, -df/du (the load stiffness, not symmetric in
+/// general) is added to it: it belongs to the tangent of r = R_int - f.
+void add_follower_loads(const std::vector<Body>& bodies, const DofMap& dofs, const LoadCase& loads,
+                        double t, const Eigen::VectorXd& u, Eigen::VectorXd& f,
+                        SystemAssembler* tangent);
 
 } // namespace mortise

@@ -59,7 +59,9 @@ struct FaceGeometry {
   Eigen::MatrixXd values;  ///< (n_q x n_local)
   Eigen::MatrixXd normals; ///< (n_q x 3) outward unit normal times Gauss weight times area Jacobian
   Eigen::MatrixXd points;  ///< (n_q x 3) X at the quadrature points
-  Eigen::MatrixXd tangents; ///< (n_q x 6) dX/ds, dX/dt at the quadrature points
+  Eigen::MatrixXd tangents;                 ///< (n_q x 6) dX/ds, dX/dt at the quadrature points
+  std::vector<Eigen::MatrixXd> derivatives; ///< n_q matrices (n_local x 2): dR_a/ds, dR_a/dt
+  Eigen::VectorXd gauss_weights;            ///< (n_q) weights of the reference rule
   int n_quadrature_points() const { return static_cast<int>(points.rows()); }
 };
 

@@ -12,7 +12,7 @@ namespace mortise {
 StaticSolver::StaticSolver(const std::vector<Body>& bodies, LoadCase loads, NewtonSettings settings,
                            LinearSolverKind solver)
     : bodies_(bodies), loads_(std::move(loads)), settings_(settings), assembler_(bodies),
-      solver_(make_linear_solver(solver)) {
+      solver_(make_linear_solver(has_follower_loads(loads_) ? LinearSolverKind::lu : solver)) {
   u_.setZero(assembler_.dofs().n_dofs);
   reactions_.setZero(assembler_.dofs().n_dofs);
 }
@@ -30,6 +30,7 @@ StepRecord StaticSolver::solve_to(double t, Verbosity verbosity, std::ostream& l
   for (int d = 0; d < n; ++d)
     if (constrained[d])
       u[d] = prescribed[d];
+  const bool follower = has_follower_loads(loads_);
   Eigen::VectorXd R;
   double r0 = 0.0, e0 = 0.0;
   auto fail = [&](const std::string& why) {
@@ -44,7 +45,10 @@ StepRecord StaticSolver::solve_to(double t, Verbosity verbosity, std::ostream& l
     if (!assembled.valid)
       return fail("element " + std::to_string(assembled.element) + " of body \"" +
                   bodies_[assembled.body].name + "\" is inverted (det F <= 0)");
-    Eigen::VectorXd r = R - f_ext;
+    Eigen::VectorXd f = f_ext;
+    if (follower)
+      add_follower_loads(bodies_, assembler_.dofs(), loads_, t, u, f, &assembler_);
+    Eigen::VectorXd r = R - f;
     const Eigen::VectorXd out_of_balance = r;
     for (int d = 0; d < n; ++d)
       if (constrained[d])

@@ -49,7 +49,8 @@ struct StepRecord {
 
 class StaticSolver {
 public:
-  /// Borrows the bodies (which must outlive the solver).
+  /// Borrows the bodies (which must outlive the solver). Follower loads make the tangent
+  /// unsymmetric: the solver is then LU whatever `solver` says.
   StaticSolver(const std::vector<Body>& bodies, LoadCase loads, NewtonSettings settings,
                LinearSolverKind solver = LinearSolverKind::cholesky);
 

@@ -366,8 +366,9 @@ Scene parse_scene(const std::string& text, const std::string& source,
     for (std::size_t k = 0; k < list.size(); ++k) {
       const Json& l = list[k];
       const Context at = top["loads"][k];
-      json::expect_keys(l, at, {"body"},
-                        {"face", "pressure", "traction", "projected", "body_force", "function"});
+      json::expect_keys(
+          l, at, {"body"},
+          {"face", "pressure", "traction", "projected", "body_force", "function", "follower"});
       const int body = body_of(l, at);
       const int kinds = l.contains("pressure") + l.contains("traction") + l.contains("projected") +
                         l.contains("body_force");
@@ -385,6 +386,11 @@ Scene parse_scene(const std::string& text, const std::string& source,
       load.body = body;
       load.face = l["face"].get<std::string>();
       load.f = f;
+      if (l.contains("follower")) {
+        load.follower = json::boolean_at(l["follower"], at["follower"]);
+        if (load.follower && !l.contains("pressure"))
+          at["follower"].fail("only a pressure can follow the deformed surface");
+      }
       if (l.contains("pressure")) {
         load.kind = FaceLoad::Kind::pressure;
         load.magnitude = json::number_at(l["pressure"], at["pressure"]);

@@ -1,4 +1,5 @@
 #include "analysis/assembly.hpp"
+#include "analysis/boundary_conditions.hpp"
 #include "geometry/constructors.hpp"
 #include "geometry/refinement.hpp"
 #include "support/tolerances.hpp"
@@ -104,4 +105,42 @@ TEST(Assembly, StiffnessNullSpaceHoldsTheSixRigidModes) {
       Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(K0).eigenvalues();
   EXPECT_LT(std::abs(eigenvalues[5]), 1e-10 * eigenvalues[n0 - 1]);
   EXPECT_GT(eigenvalues[6], 1e-6 * eigenvalues[n0 - 1]);
+}
+
+TEST(Assembly, FollowerPressureTangentMatchesCentralDifferences) {
+  MultiPatch block = box({0, 0, 0}, {1, 1, 1});
+  for (int d = 0; d < 3; ++d)
+    block.patches[0] = refine_uniformly(elevate_degree(block.patches[0], d, 1), d, 2);
+  std::vector<Body> bodies;
+  bodies.push_back({"block", discretize(block, QuadratureChoice::two_p),
+                    NeoHookean{LameParameters::from_young_poisson(1.0, 0.3)}});
+  LoadCase loads;
+  FaceLoad pressure;
+  pressure.face = "zmax";
+  pressure.magnitude = 0.2;
+  pressure.follower = true;
+  loads.face_loads.push_back(pressure);
+  SystemAssembler assembler(bodies);
+  const int n = assembler.dofs().n_dofs;
+  const Eigen::VectorXd u = random_displacement(n, 0.05, 3);
+  auto residual = [&](const Eigen::VectorXd& v, SystemAssembler& a, bool with_tangent) {
+    Eigen::VectorXd R, f = Eigen::VectorXd::Zero(n);
+    a.assemble(v, R, with_tangent);
+    add_follower_loads(bodies, a.dofs(), loads, 1.0, v, f, with_tangent ? &a : nullptr);
+    return Eigen::VectorXd(R - f);
+  };
+  residual(u, assembler, true);
+  const Eigen::MatrixXd K = Eigen::MatrixXd(assembler.tangent());
+  SystemAssembler probe(bodies);
+  Eigen::MatrixXd fd(n, n);
+  const double h = 1e-7;
+  for (int j = 0; j < n; ++j) {
+    Eigen::VectorXd up = u, um = u;
+    up[j] += h;
+    um[j] -= h;
+    fd.col(j) = (residual(up, probe, false) - residual(um, probe, false)) / (2 * h);
+  }
+  EXPECT_LT((fd - K).norm(), test::finite_difference * K.norm());
+  // the load stiffness is not symmetric: the tangent with it differs from its transpose
+  EXPECT_GT((K - K.transpose()).norm(), 1e-6 * K.norm());
 }

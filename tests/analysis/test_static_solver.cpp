@@ -247,3 +247,42 @@ TEST(StaticSolver, LameSphereConvergesAtTheExpectedRates) {
                                << fine.stress;
   }
 }
+
+TEST(StaticSolver, FollowerPressureGivesHydrostaticCompression) {
+  // Pressure p on the three max faces of a unit cube with symmetry planes on the min faces:
+  // F = s I with Cauchy stress -p I: (mu (s^2 - 1) + 3 lambda ln s) / s^3 = -p. A dead load
+  // would give P = -p I instead, and another s.
+  const double p = 0.1;
+  double s = 1.0;
+  const auto g = [&](double x) {
+    return (lame.mu * (x * x - 1) + 3 * lame.lambda * std::log(x)) / (x * x * x) + p;
+  };
+  for (int k = 0; k < 60; ++k)
+    s -= g(s) / ((g(s + 1e-7) - g(s - 1e-7)) / 2e-7);
+  MultiPatch cube = box({0, 0, 0}, {1, 1, 1});
+  for (int d = 0; d < 3; ++d)
+    cube.patches[0] = refine_uniformly(cube.patches[0], d, 2);
+  std::vector<Body> bodies;
+  bodies.push_back({"cube", discretize(cube, QuadratureChoice::two_p), NeoHookean{lame}});
+  const BodyDiscretization& mesh = bodies[0].mesh;
+  LoadCase loads;
+  loads.displacements.push_back({0, mesh.boundary_nodes("xmin"), 0, 0.0, {}});
+  loads.displacements.push_back({0, mesh.boundary_nodes("ymin"), 1, 0.0, {}});
+  loads.displacements.push_back({0, mesh.boundary_nodes("zmin"), 2, 0.0, {}});
+  for (const char* face : {"xmax", "ymax", "zmax"}) {
+    FaceLoad load;
+    load.face = face;
+    load.magnitude = p;
+    load.follower = true;
+    loads.face_loads.push_back(load);
+  }
+  StaticSolver solver(bodies, loads, NewtonSettings{});
+  EXPECT_EQ(solver.linear_solver_name(), "UMFPACK LU");
+  std::ostringstream log;
+  const StepRecord last = solver.run(
+      2, [](const StepRecord&) {}, Verbosity::quiet, log);
+  ASSERT_TRUE(last.converged) << last.failure;
+  const int corner = mesh.n_nodes() - 1;
+  for (int i = 0; i < 3; ++i)
+    EXPECT_NEAR(solver.displacement()[solver.dofs().dof(0, corner, i)], s - 1, 1e-10);
+}
