@@ -1,3 +1,6 @@
 find_package(benchmark REQUIRED)
 add_executable(bench_geometry bench_geometry.cpp)
 target_link_libraries(bench_geometry PRIVATE mortise_geometry benchmark::benchmark mortise_warnings)
+
+add_executable(bench_analysis bench_analysis.cpp)
+target_link_libraries(bench_analysis PRIVATE mortise_analysis benchmark::benchmark mortise_warnings)
