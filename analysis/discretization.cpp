@@ -139,7 +139,6 @@ FaceGeometry face_geometry(std::vector<int> nodes, LocalBasis basis, int element
   g.values.resize(n_q, n_local);
   g.normals.resize(n_q, 3);
   g.points.resize(n_q, 3);
-  g.tangents.resize(n_q, 6);
   g.derivatives.resize(n_q);
   g.gauss_weights.resize(n_q);
   Eigen::VectorXd R;
@@ -150,7 +149,6 @@ FaceGeometry face_geometry(std::vector<int> nodes, LocalBasis basis, int element
     g.values.row(q) = R.transpose();
     g.normals.row(q) = weights[q] * T.col(0).cross(T.col(1)).transpose();
     g.points.row(q) = (Xe.transpose() * R).transpose();
-    g.tangents.row(q) << T.col(0).transpose(), T.col(1).transpose();
     g.derivatives[q] = dR;
     g.gauss_weights[q] = weights[q];
   }

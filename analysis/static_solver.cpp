@@ -96,9 +96,6 @@ StepRecord StaticSolver::solve_to(double t, Verbosity verbosity, std::ostream& l
       e0 = energy;
     record.iterations.push_back({norm, energy});
     u += du;
-    if (norm == 0.0 && iteration == 0) { // nothing to do: already in equilibrium
-      continue;
-    }
   }
   return fail("no convergence");
 }

@@ -29,15 +29,17 @@ std::vector<Body> cube(int p, int n, bool nurbs, QuadratureChoice rule) {
   if (nurbs)
     bodies.push_back({"cube", discretize(block, rule), NeoHookean{lame}});
   else
-    bodies.push_back({"cube", discretize(to_lagrange(block, {p, NodePlacement::equispaced, false, ""}), rule),
-                      NeoHookean{lame}});
+    bodies.push_back(
+        {"cube", discretize(to_lagrange(block, {p, NodePlacement::equispaced, false, ""}), rule),
+         NeoHookean{lame}});
   return bodies;
 }
 
 void assembly(benchmark::State& state) {
   const int p = static_cast<int>(state.range(0));
   const bool nurbs = state.range(1) == 1;
-  const QuadratureChoice rule = state.range(2) == 0 ? QuadratureChoice::p_plus_1 : QuadratureChoice::two_p;
+  const QuadratureChoice rule =
+      state.range(2) == 0 ? QuadratureChoice::p_plus_1 : QuadratureChoice::two_p;
   const int n = 12 / p + 2;
   const std::vector<Body> bodies = cube(p, n, nurbs, rule);
   SystemAssembler assembler(bodies);
@@ -49,18 +51,19 @@ void assembly(benchmark::State& state) {
   const double elements = static_cast<double>(bodies[0].mesh.elements.size());
   state.counters["elements"] = elements;
   state.counters["dofs"] = assembler.dofs().n_dofs;
-  state.counters["us_per_element"] =
-      benchmark::Counter(elements * 1e-6, benchmark::Counter::kIsIterationInvariantRate |
-                                              benchmark::Counter::kInvert);
-  state.counters["us_per_dof"] =
-      benchmark::Counter(assembler.dofs().n_dofs * 1e-6,
-                         benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
+  // seconds per element and per dof (kInvert of a rate)
+  state.counters["per_element"] = benchmark::Counter(
+      elements, benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
+  state.counters["per_dof"] =
+      benchmark::Counter(assembler.dofs().n_dofs, benchmark::Counter::kIsIterationInvariantRate |
+                                                      benchmark::Counter::kInvert);
 }
 
 void factorize_and_solve(benchmark::State& state) {
   const int n = static_cast<int>(state.range(0));
-  const LinearSolverKind kind = state.range(1) == 0 ? LinearSolverKind::cholesky : LinearSolverKind::lu;
-  const std::vector<Body> bodies = cube(2, n, true, QuadratureChoice::p_plus_1);
+  const LinearSolverKind kind =
+      state.range(1) == 0 ? LinearSolverKind::cholesky : LinearSolverKind::lu;
+  const std::vector<Body> bodies = cube(1, n, true, QuadratureChoice::p_plus_1);
   SystemAssembler assembler(bodies);
   Eigen::VectorXd u = Eigen::VectorXd::Zero(assembler.dofs().n_dofs), R;
   assembler.assemble(u, R, true);
@@ -97,9 +100,15 @@ void assembly_threads(benchmark::State& state) {
 } // namespace
 
 // (p, nurbs?, rule: 0 = p+1, 1 = 2p)
-BENCHMARK(assembly)->ArgsProduct({{1, 2, 3, 4}, {1, 0}, {0, 1}})->Unit(benchmark::kMillisecond)->UseRealTime();
-// (elements per direction, solver: 0 = CHOLMOD, 1 = UMFPACK): N2, 1.0e4, 3.2e4 and 9.8e4 dofs
-BENCHMARK(factorize_and_solve)->ArgsProduct({{13, 20, 30}, {0, 1}})->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(assembly)
+    ->ArgsProduct({{1, 2, 3, 4}, {1, 0}, {0, 1}})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+// (elements per direction, solver: 0 = CHOLMOD, 1 = UMFPACK): N1 cubes of 1.0e4, 3.2e4, 9.8e4 dofs
+BENCHMARK(factorize_and_solve)
+    ->ArgsProduct({{14, 21, 31}, {0, 1}})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
 BENCHMARK(assembly_threads)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 BENCHMARK_MAIN();

@@ -158,3 +158,25 @@ TEST(ElementKernel, RigidMotionsGiveZeroStressAndResidual) {
     }
   }
 }
+
+TEST(Discretization, TheCollapsedPoleGivesFiniteGeometry) {
+  // The spherical shell's u = 1 face collapses onto the z axis: no quadrature point sits on it,
+  // and every stored quantity stays finite, also for high degrees and fine meshes near the pole.
+  MultiPatch shell = spherical_shell_octant({0, 0, 0}, 0.8, 1.0);
+  Grading grading;
+  grading.n_elements = 12;
+  grading.toward_max = true;
+  shell.patches[0] = grade(elevate_degree(shell.patches[0], 0, 1), 0, grading);
+  for (const QuadratureChoice choice : {QuadratureChoice::p_plus_1, QuadratureChoice::two_p}) {
+    const BodyDiscretization body = discretize(shell, choice);
+    for (const ElementGeometry& element : body.elements) {
+      EXPECT_TRUE(element.weights.allFinite());
+      EXPECT_GT(element.weights.minCoeff(), 0.0);
+      for (const Eigen::MatrixXd& G : element.gradients)
+        EXPECT_TRUE(G.allFinite());
+    }
+    for (const auto& [name, faces] : body.faces)
+      for (const FaceGeometry& face : faces)
+        EXPECT_TRUE(face.normals.allFinite()) << name;
+  }
+}
