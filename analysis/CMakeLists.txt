@@ -13,11 +13,12 @@ add_library(mortise_analysis
 target_link_libraries(mortise_analysis PUBLIC mortise_geometry OpenMP::OpenMP_CXX PRIVATE mortise_warnings)
 
 # SuiteSparse (CHOLMOD, UMFPACK) through Eigen; without it, Eigen's own solvers.
+option(MORTISE_USE_SUITESPARSE "Use SuiteSparse when it is found" ON)
 find_path(SUITESPARSE_INCLUDE_DIR cholmod.h PATH_SUFFIXES suitesparse)
 find_library(CHOLMOD_LIBRARY cholmod)
 find_library(UMFPACK_LIBRARY umfpack)
 find_library(SUITESPARSE_CONFIG_LIBRARY suitesparseconfig)
-if(SUITESPARSE_INCLUDE_DIR AND CHOLMOD_LIBRARY AND UMFPACK_LIBRARY AND SUITESPARSE_CONFIG_LIBRARY)
+if(MORTISE_USE_SUITESPARSE AND SUITESPARSE_INCLUDE_DIR AND CHOLMOD_LIBRARY AND UMFPACK_LIBRARY AND SUITESPARSE_CONFIG_LIBRARY)
   message(STATUS "SuiteSparse: ${CHOLMOD_LIBRARY} ${UMFPACK_LIBRARY}")
   target_compile_definitions(mortise_analysis PRIVATE MORTISE_HAVE_SUITESPARSE)
   target_include_directories(mortise_analysis SYSTEM PRIVATE ${SUITESPARSE_INCLUDE_DIR})

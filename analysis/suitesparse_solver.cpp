@@ -25,12 +25,12 @@ public:
     }
     solver_.factorize(K);
     MORTISE_CHECK(solver_.info() == Eigen::Success,
-                  name_ << ": the factorization failed (the tangent is singular"
+                  name_ << ": the factorization failed: the tangent is singular"
                         << (name_.find("Cholesky") != std::string::npos ||
                                     name_.find("LDLT") != std::string::npos
                                 ? " or not positive definite"
                                 : "")
-                        << ")");
+                        << ", or the factors do not fit in memory");
   }
   Eigen::VectorXd solve(const Eigen::VectorXd& b) override {
     Eigen::VectorXd x = solver_.solve(b);

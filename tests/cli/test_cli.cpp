@@ -5,6 +5,11 @@
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
+#include <vtkDataArray.h>
+#include <vtkNew.h>
+#include <vtkPointData.h>
+#include <vtkUnstructuredGrid.h>
+#include <vtkXMLUnstructuredGridReader.h>
 
 #include <cstdio>
 #include <filesystem>
@@ -229,7 +234,27 @@ TEST_F(Cli, AnalyzeSamplesMatchTheirClosedForms) {
   for (const auto& step : stretch["steps"])
     EXPECT_LE(step["iterations"].get<int>(), 5);
   EXPECT_TRUE(fs::exists(path("stretch/cube.pvd")));
-  EXPECT_TRUE(fs::exists(path("stretch/cube_0005.vtu")));
+  ASSERT_TRUE(fs::exists(path("stretch/cube_0005.vtu")));
+  // The deformed exact geometry, read by VTK: the final state is x = (1.5 X, s Y, s Z), so at
+  // every Bezier point the displacement array is (x / 3, (1 - 1/s) y, (1 - 1/s) z).
+  {
+    vtkNew<vtkXMLUnstructuredGridReader> reader;
+    reader->SetFileName(path("stretch/cube_0005.vtu").c_str());
+    reader->Update();
+    vtkUnstructuredGrid* grid = reader->GetOutput();
+    vtkDataArray* u = grid->GetPointData()->GetArray("displacement");
+    ASSERT_NE(u, nullptr);
+    ASSERT_NE(grid->GetPointData()->GetArray("von_mises"), nullptr);
+    const double s = 0.8801745918067;
+    for (vtkIdType i = 0; i < grid->GetNumberOfPoints(); ++i) {
+      double x[3], d[3];
+      grid->GetPoint(i, x);
+      u->GetTuple(i, d);
+      EXPECT_NEAR(d[0], x[0] / 3, 1e-10);
+      EXPECT_NEAR(d[1], (1 - 1 / s) * x[1], 1e-10);
+      EXPECT_NEAR(d[2], (1 - 1 / s) * x[2], 1e-10);
+    }
+  }
   EXPECT_TRUE(fs::exists(path("stretch/reactions.csv")));
   // Lame's sphere: linear, one solve; the reaction of the equator plane (the only face fixed in z)
   // balances the internal pressure on the octant, p pi r_i^2 / 4, up to the quadrature error of
