@@ -25,7 +25,7 @@ if(MORTISE_USE_SUITESPARSE AND SUITESPARSE_INCLUDE_DIR AND CHOLMOD_LIBRARY AND U
   target_link_libraries(mortise_analysis PRIVATE ${UMFPACK_LIBRARY} ${CHOLMOD_LIBRARY}
                         ${SUITESPARSE_CONFIG_LIBRARY})
 else()
-  message(WARNING "SuiteSparse not found: the analysis uses Eigen's own sparse solvers")
+  message(WARNING "SuiteSparse not used: the analysis uses Eigen's own sparse solvers")
 endif()
 
 # Scene files and result files: the JSON, VTK and gmsh adapters of the analysis stage.

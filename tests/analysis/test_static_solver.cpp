@@ -277,7 +277,7 @@ TEST(StaticSolver, FollowerPressureGivesHydrostaticCompression) {
     loads.face_loads.push_back(load);
   }
   StaticSolver solver(bodies, loads, NewtonSettings{});
-  EXPECT_EQ(solver.linear_solver_name(), "UMFPACK LU");
+  EXPECT_NE(solver.linear_solver_name().find("LU"), std::string::npos); // UMFPACK or Eigen
   std::ostringstream log;
   const StepRecord last = solver.run(
       2, [](const StepRecord&) {}, Verbosity::quiet, log);
