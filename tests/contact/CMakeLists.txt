@@ -1,0 +1,2 @@
+set(MORTISE_TEST_LIBS mortise_contact)
+mortise_test(test_closest_point_projection test_closest_point_projection.cpp)
