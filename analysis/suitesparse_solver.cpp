@@ -46,6 +46,40 @@ private:
   std::string name_;
 };
 
+#ifdef MORTISE_HAVE_SUITESPARSE
+/// UMFPACK with 64-bit indices (umfpack_dl_*): the 32-bit version runs out of index space for
+/// the LU factors of 3D problems near 10^5 dofs. The matrix is copied to 64-bit indices, which
+/// costs little next to the factorization.
+class UmfPackLongSolver final : public LinearSolver {
+public:
+  using LongMatrix = Eigen::SparseMatrix<double, Eigen::ColMajor, SuiteSparse_long>;
+  void factorize(const SparseMatrix& K) override {
+    K_long_ = K;
+    if (!analyzed_) {
+      solver_.analyzePattern(K_long_);
+      analyzed_ = true;
+    }
+    solver_.factorize(K_long_);
+    MORTISE_CHECK(solver_.info() == Eigen::Success,
+                  name() << ": the factorization failed (UMFPACK status "
+                         << solver_.umfpackFactorizeReturncode()
+                         << "): the tangent is singular, or the factors do not fit in memory");
+  }
+  Eigen::VectorXd solve(const Eigen::VectorXd& b) override {
+    Eigen::VectorXd x = solver_.solve(b);
+    MORTISE_CHECK(solver_.info() == Eigen::Success, name() << ": the solve failed");
+    return x;
+  }
+  std::string name() const override { return "UMFPACK LU"; }
+  void reset() override { analyzed_ = false; }
+
+private:
+  LongMatrix K_long_;
+  Eigen::UmfPackLU<LongMatrix> solver_;
+  bool analyzed_ = false;
+};
+#endif
+
 } // namespace
 
 std::unique_ptr<LinearSolver> make_linear_solver(LinearSolverKind kind) {
@@ -54,7 +88,7 @@ std::unique_ptr<LinearSolver> make_linear_solver(LinearSolverKind kind) {
     return std::make_unique<
         EigenSparseSolver<Eigen::CholmodSupernodalLLT<SparseMatrix, Eigen::Lower>>>(
         "CHOLMOD supernodal Cholesky");
-  return std::make_unique<EigenSparseSolver<Eigen::UmfPackLU<SparseMatrix>>>("UMFPACK LU");
+  return std::make_unique<UmfPackLongSolver>();
 #else
   if (kind == LinearSolverKind::cholesky)
     return std::make_unique<EigenSparseSolver<Eigen::SimplicialLDLT<SparseMatrix, Eigen::Lower>>>(
