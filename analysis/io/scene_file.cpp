@@ -62,7 +62,9 @@ int component_at(const std::string& name, const Context& at) {
 MultiPatch constructed_geometry(const Json& j, const Context& at) {
   if (j.size() != 1)
     at.fail("expected one constructor: box, sphere_shell or cylinder_shell");
-  const auto& [kind, args] = *j.items().begin();
+  // (the object's own iterator: an items() proxy would not outlive this statement)
+  const std::string kind = j.begin().key();
+  const Json& args = j.begin().value();
   const Context a = at[kind];
   try {
     if (kind == "box") {
