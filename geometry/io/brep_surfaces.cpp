@@ -39,9 +39,10 @@ KnotVector knots_from(Tokens& in, int degree, int n_knots) {
 }
 
 /// Poles stored u outer, v inner (v fastest) -> mortise's order (u fastest).
-NurbsPatch surface_from(Tokens& in, bool rational, int nu, int nv, KnotVector ku, KnotVector kv) {
-  ControlNet points(nu * nv, 3);
-  Eigen::VectorXd weights = Eigen::VectorXd::Ones(nu * nv);
+void read_poles(Tokens& in, bool rational, int nu, int nv, ControlNet& points,
+                Eigen::VectorXd& weights) {
+  points.resize(nu * nv, 3);
+  weights = Eigen::VectorXd::Ones(nu * nv);
   for (int i = 0; i < nu; ++i)
     for (int j = 0; j < nv; ++j) {
       const int a = i + nu * j;
@@ -50,7 +51,6 @@ NurbsPatch surface_from(Tokens& in, bool rational, int nu, int nv, KnotVector ku
       if (rational)
         weights[a] = in.number("a pole weight");
     }
-  return NurbsPatch({std::move(ku), std::move(kv)}, std::move(points), std::move(weights));
 }
 
 /// One 3D curve record (the basis of extrusion and revolution surfaces).
@@ -145,7 +145,11 @@ bool read_surface(Tokens& in, NurbsPatch& surface, std::string& kind) {
       k.insert(k.end(), p + 1, 1.0);
       return KnotVector(p, k);
     };
-    surface = surface_from(in, rational, du + 1, dv + 1, bezier_knots(du), bezier_knots(dv));
+    ControlNet points;
+    Eigen::VectorXd weights;
+    read_poles(in, rational, du + 1, dv + 1, points, weights);
+    surface =
+        NurbsPatch({bezier_knots(du), bezier_knots(dv)}, std::move(points), std::move(weights));
     return true;
   }
   case 9: {
@@ -163,17 +167,9 @@ bool read_surface(Tokens& in, NurbsPatch& surface, std::string& kind) {
       kind = "periodic B-spline surface";
       return false;
     }
-    // Knots follow the poles: read the poles first into a temporary net.
-    ControlNet points(nu * nv, 3);
-    Eigen::VectorXd weights = Eigen::VectorXd::Ones(nu * nv);
-    for (int i = 0; i < nu; ++i)
-      for (int j = 0; j < nv; ++j) {
-        const int a = i + nu * j;
-        for (int c = 0; c < 3; ++c)
-          points(a, c) = in.number("a pole coordinate");
-        if (rational)
-          weights[a] = in.number("a pole weight");
-      }
+    ControlNet points; // the knots follow the poles
+    Eigen::VectorXd weights;
+    read_poles(in, rational, nu, nv, points, weights);
     KnotVector ku = knots_from(in, du, nku);
     KnotVector kv = knots_from(in, dv, nkv);
     surface = NurbsPatch({std::move(ku), std::move(kv)}, std::move(points), std::move(weights));

@@ -21,8 +21,21 @@ std::string read_text_file(const std::string& path) {
   return buffer.str();
 }
 
+void move_into_place(const std::string& temporary, const std::string& path) {
+  std::error_code error;
+  std::filesystem::rename(temporary, path, error);
+  if (error) {
+    std::remove(temporary.c_str());
+    throw Error(path + ": cannot be written (" + error.message() + ")");
+  }
+}
+
+std::string temporary_beside(const std::string& path, const std::string& extension) {
+  return path + ".tmp-" + std::to_string(::getpid()) + extension;
+}
+
 void write_text_file_atomically(const std::string& path, const std::string& content) {
-  const std::string temporary = path + ".tmp-" + std::to_string(::getpid());
+  const std::string temporary = temporary_beside(path);
   {
     std::ofstream out(temporary, std::ios::binary);
     MORTISE_CHECK(out, path << ": cannot be opened for writing");
@@ -33,12 +46,7 @@ void write_text_file_atomically(const std::string& path, const std::string& cont
       throw Error(path + ": writing failed");
     }
   }
-  std::error_code error;
-  std::filesystem::rename(temporary, path, error);
-  if (error) {
-    std::remove(temporary.c_str());
-    throw Error(path + ": cannot be written (" + error.message() + ")");
-  }
+  move_into_place(temporary, path);
 }
 
 std::string file_extension(const std::string& path) {

@@ -12,6 +12,13 @@ std::string read_text_file(const std::string& path);
 /// write never leaves a half-written output. Throws mortise::Error naming the file.
 void write_text_file_atomically(const std::string& path, const std::string& content);
 
+/// Renames a finished temporary file to `path` (removing the temporary if that fails); throws
+/// mortise::Error naming `path`. The last step of every atomic write.
+void move_into_place(const std::string& temporary, const std::string& path);
+
+/// A temporary file name beside `path`, unique to this process, ending in `extension`.
+std::string temporary_beside(const std::string& path, const std::string& extension = "");
+
 /// The lower-case extension with its dot (".json"), or "" if none.
 std::string file_extension(const std::string& path);
 

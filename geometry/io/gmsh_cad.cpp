@@ -10,7 +10,6 @@
 
 #include <cstdio>
 #include <filesystem>
-#include <unistd.h>
 
 namespace mortise {
 namespace {
@@ -28,10 +27,6 @@ std::vector<NurbsPatch> surfaces_of(const MultiPatch& multipatch) {
       surfaces.push_back(std::move(face));
   }
   return surfaces;
-}
-
-std::string temporary_name(const std::string& path, const std::string& extension) {
-  return path + ".tmp-" + std::to_string(::getpid()) + extension;
 }
 
 } // namespace
@@ -62,17 +57,12 @@ int export_cad(const MultiPatch& multipatch, const std::string& path) {
                                         knots[0], knots[1], multiplicities[0], multiplicities[1]);
   }
   gmsh::model::occ::synchronize();
-  const std::string temporary = temporary_name(path, extension);
+  const std::string temporary = temporary_beside(path, extension);
   {
     const QuietStdout quiet;
     gmsh::write(temporary);
   }
-  std::error_code error;
-  std::filesystem::rename(temporary, path, error);
-  if (error) {
-    std::remove(temporary.c_str());
-    throw Error(path + ": cannot be written (" + error.message() + ")");
-  }
+  move_into_place(temporary, path);
   return static_cast<int>(surfaces.size());
 }
 
@@ -96,7 +86,7 @@ ImportedSurfaces import_cad(const std::string& path) {
   }
   MORTISE_CHECK(!entities.empty(), path << ": the file holds no shapes");
   gmsh::model::occ::synchronize();
-  const std::string brep = temporary_name(
+  const std::string brep = temporary_beside(
       (std::filesystem::temp_directory_path() / std::filesystem::path(path).filename()).string(),
       ".brep");
   {

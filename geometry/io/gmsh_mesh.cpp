@@ -8,11 +8,9 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
 #include <filesystem>
 #include <map>
 #include <set>
-#include <unistd.h>
 
 namespace mortise {
 
@@ -92,14 +90,9 @@ void write_msh(const LagrangeMesh& mesh, const std::string& path, const std::str
   }
   gmsh::option::setNumber("Mesh.MshFileVersion", version == MshVersion::v41 ? 4.1 : 2.2);
   gmsh::option::setNumber("Mesh.Binary", 0);
-  const std::string temporary = path + ".tmp-" + std::to_string(::getpid()) + ".msh";
+  const std::string temporary = temporary_beside(path, ".msh");
   gmsh::write(temporary);
-  std::error_code error;
-  std::filesystem::rename(temporary, path, error);
-  if (error) {
-    std::remove(temporary.c_str());
-    throw Error(path + ": cannot be written (" + error.message() + ")");
-  }
+  move_into_place(temporary, path);
 }
 
 namespace {

@@ -4,6 +4,7 @@
 
 #include "geometry/bezier_extraction.hpp"
 #include "geometry/error.hpp"
+#include "geometry/io/file_utilities.hpp"
 
 #include <vtkCellData.h>
 #include <vtkCellType.h>
@@ -19,7 +20,6 @@
 
 #include <cstdio>
 #include <filesystem>
-#include <unistd.h>
 
 namespace mortise {
 namespace {
@@ -37,7 +37,7 @@ int vtk_point_index(int dim, const std::array<int, 3>& ijk, const std::array<int
 } // namespace
 
 void write_vtu_atomically(vtkUnstructuredGrid* grid, const std::string& path) {
-  const std::string temporary = path + ".tmp-" + std::to_string(::getpid()) + ".vtu";
+  const std::string temporary = temporary_beside(path, ".vtu");
   vtkNew<vtkXMLUnstructuredGridWriter> writer;
   writer->SetFileName(temporary.c_str());
   writer->SetInputData(grid);
@@ -47,12 +47,7 @@ void write_vtu_atomically(vtkUnstructuredGrid* grid, const std::string& path) {
     std::remove(temporary.c_str());
     throw Error(path + ": VTK could not write the file");
   }
-  std::error_code error;
-  std::filesystem::rename(temporary, path, error);
-  if (error) {
-    std::remove(temporary.c_str());
-    throw Error(path + ": cannot be written (" + error.message() + ")");
-  }
+  move_into_place(temporary, path);
 }
 
 void write_bezier_vtu(const MultiPatch& multipatch, const std::string& path,
