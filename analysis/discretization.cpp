@@ -81,6 +81,14 @@ void tensor_rule(int dim, const std::array<int, 3>& n, std::vector<ParametricPoi
       }
 }
 
+/// The rows of X of the given nodes: (n_local x 3).
+Eigen::MatrixXd node_coordinates(const ControlNet& X, const std::vector<int>& nodes) {
+  Eigen::MatrixXd Xe(nodes.size(), 3);
+  for (std::size_t a = 0; a < nodes.size(); ++a)
+    Xe.row(a) = X.row(nodes[a]);
+  return Xe;
+}
+
 ElementGeometry element_geometry(std::vector<int> nodes, LocalBasis basis, int region,
                                  const ControlNet& X, QuadratureChoice choice) {
   ElementGeometry g;
@@ -95,9 +103,7 @@ ElementGeometry element_geometry(std::vector<int> nodes, LocalBasis basis, int r
   tensor_rule(3, n, points, weights);
   const int n_q = static_cast<int>(points.size());
   const int n_local = g.basis.n_local();
-  Eigen::MatrixXd Xe(n_local, 3);
-  for (int a = 0; a < n_local; ++a)
-    Xe.row(a) = X.row(g.nodes[a]);
+  const Eigen::MatrixXd Xe = node_coordinates(X, g.nodes);
   g.values.resize(n_q, n_local);
   g.gradients.resize(n_q);
   g.weights.resize(n_q);
@@ -133,9 +139,7 @@ FaceGeometry face_geometry(std::vector<int> nodes, LocalBasis basis, int element
   tensor_rule(2, n, points, weights);
   const int n_q = static_cast<int>(points.size());
   const int n_local = g.basis.n_local();
-  Eigen::MatrixXd Xe(n_local, 3);
-  for (int a = 0; a < n_local; ++a)
-    Xe.row(a) = X.row(g.nodes[a]);
+  const Eigen::MatrixXd Xe = node_coordinates(X, g.nodes);
   g.values.resize(n_q, n_local);
   g.normals.resize(n_q, 3);
   g.points.resize(n_q, 3);

@@ -49,6 +49,11 @@ void write_text_file_atomically(const std::string& path, const std::string& cont
   move_into_place(temporary, path);
 }
 
+std::string sibling_path(const std::string& path, const std::string& ending) {
+  const std::filesystem::path p(path);
+  return (p.parent_path() / (p.stem().string() + ending)).string();
+}
+
 std::string file_extension(const std::string& path) {
   std::string extension = std::filesystem::path(path).extension().string();
   std::transform(extension.begin(), extension.end(), extension.begin(),

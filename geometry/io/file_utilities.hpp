@@ -19,6 +19,10 @@ void move_into_place(const std::string& temporary, const std::string& path);
 /// A temporary file name beside `path`, unique to this process, ending in `extension`.
 std::string temporary_beside(const std::string& path, const std::string& extension = "");
 
+/// The file beside `path` with the same stem and another ending: ("out/a.vtu", ".net.vtu") ->
+/// "out/a.net.vtu".
+std::string sibling_path(const std::string& path, const std::string& ending);
+
 /// The lower-case extension with its dot (".json"), or "" if none.
 std::string file_extension(const std::string& path);
 

@@ -19,7 +19,6 @@
 #include <vtkXMLUnstructuredGridWriter.h>
 
 #include <cstdio>
-#include <filesystem>
 
 namespace mortise {
 namespace {
@@ -188,8 +187,7 @@ void write_control_net_vtu(const MultiPatch& multipatch, const std::string& path
 }
 
 std::string control_net_path(const std::string& vtu_path) {
-  std::filesystem::path p(vtu_path);
-  return (p.parent_path() / (p.stem().string() + ".net.vtu")).string();
+  return sibling_path(vtu_path, ".net.vtu");
 }
 
 } // namespace mortise

@@ -1,5 +1,6 @@
 #include "geometry/io/vtk_lagrange.hpp"
 
+#include "geometry/io/file_utilities.hpp"
 #include "geometry/io/vtk_writer.hpp"
 
 #include <vtkCellData.h>
@@ -14,8 +15,6 @@
 #include <vtkPoints.h>
 #include <vtkStringArray.h>
 #include <vtkUnstructuredGrid.h>
-
-#include <filesystem>
 
 namespace mortise {
 namespace {
@@ -98,8 +97,7 @@ void write_lagrange_boundary_vtu(const LagrangeMesh& mesh, const std::string& pa
 }
 
 std::string boundary_path(const std::string& vtu_path) {
-  std::filesystem::path p(vtu_path);
-  return (p.parent_path() / (p.stem().string() + ".boundary.vtu")).string();
+  return sibling_path(vtu_path, ".boundary.vtu");
 }
 
 } // namespace mortise
