@@ -3,6 +3,7 @@
 #include "geometry/error.hpp"
 
 #include <chrono>
+#include <algorithm>
 #include <cmath>
 #include <iomanip>
 #include <ostream>
@@ -17,21 +18,61 @@ StaticSolver::StaticSolver(const std::vector<Body>& bodies, LoadCase loads, Newt
   reactions_.setZero(assembler_.dofs().n_dofs);
 }
 
+void StaticSolver::add_contribution(SystemContribution& contribution) {
+  MORTISE_CHECK(time_ == 0.0 && n_solves_ == 0, "contributions are added before the first solve");
+  offsets_.push_back(static_cast<int>(u_.size()));
+  contributions_.push_back(&contribution);
+  u_.conservativeResize(u_.size() + contribution.n_unknowns());
+  u_.tail(contribution.n_unknowns()).setZero();
+  reactions_.setZero(u_.size());
+  if (solver_->name().find("LU") == std::string::npos)
+    solver_ = make_linear_solver(LinearSolverKind::lu);
+}
+
+namespace {
+
+/// The bulk tangent (n x n) embedded in the system of all unknowns, plus the contributions'
+/// entries. Returns true if the pattern differs from `K`'s previous one.
+bool combine_tangent(const SparseMatrix& bulk, std::vector<Eigen::Triplet<double>>& entries,
+                     int n_total, SparseMatrix& K) {
+  for (int c = 0; c < bulk.outerSize(); ++c)
+    for (SparseMatrix::InnerIterator it(bulk, c); it; ++it)
+      entries.emplace_back(it.row(), c, it.value());
+  for (int d = bulk.rows(); d < n_total; ++d) // a structural diagonal for every own unknown
+    entries.emplace_back(d, d, 0.0);
+  SparseMatrix next(n_total, n_total);
+  next.setFromTriplets(entries.begin(), entries.end());
+  next.makeCompressed();
+  const bool changed =
+      next.nonZeros() != K.nonZeros() || next.rows() != K.rows() ||
+      !std::equal(next.outerIndexPtr(), next.outerIndexPtr() + n_total + 1, K.outerIndexPtr()) ||
+      !std::equal(next.innerIndexPtr(), next.innerIndexPtr() + next.nonZeros(),
+                  K.innerIndexPtr());
+  K = std::move(next);
+  return changed;
+}
+
+} // namespace
+
 StepRecord StaticSolver::solve_to(double t, Verbosity verbosity, std::ostream& log) {
   const auto start = std::chrono::steady_clock::now();
   StepRecord record;
   record.time = t;
   const int n = assembler_.dofs().n_dofs;
+  const int n_total = static_cast<int>(u_.size());
   std::vector<char> constrained;
   Eigen::VectorXd prescribed;
   prescribed_dofs(bodies_, assembler_.dofs(), loads_, t, constrained, prescribed);
-  const Eigen::VectorXd f_ext = external_forces(bodies_, assembler_.dofs(), loads_, t);
+  constrained.resize(n_total, 0);
+  Eigen::VectorXd f_ext = Eigen::VectorXd::Zero(n_total);
+  f_ext.head(n) = external_forces(bodies_, assembler_.dofs(), loads_, t);
   Eigen::VectorXd u = u_;
   for (int d = 0; d < n; ++d)
     if (constrained[d])
       u[d] = prescribed[d];
   const bool follower = has_follower_loads(loads_);
-  Eigen::VectorXd R;
+  Eigen::VectorXd R_bulk, R(n_total);
+  std::vector<Eigen::Triplet<double>> entries;
   double r0 = 0.0, e0 = 0.0;
   auto fail = [&](const std::string& why) {
     record.failure = why;
@@ -41,13 +82,25 @@ StepRecord StaticSolver::solve_to(double t, Verbosity verbosity, std::ostream& l
     return record;
   };
   for (int iteration = 0; iteration <= settings_.max_iterations; ++iteration) {
-    const SystemAssembler::Result assembled = assembler_.assemble(u, R, true);
+    const SystemAssembler::Result assembled =
+        assembler_.assemble(u.head(n), R_bulk, true);
     if (!assembled.valid)
       return fail("element " + std::to_string(assembled.element) + " of body \"" +
                   bodies_[assembled.body].name + "\" is inverted (det F <= 0)");
+    R.setZero();
+    R.head(n) = R_bulk;
+    entries.clear();
+    std::string status;
+    for (std::size_t k = 0; k < contributions_.size(); ++k) {
+      contributions_[k]->add(u, offsets_[k], {iteration, t}, R, &entries);
+      status += (status.empty() ? "" : ", ") + contributions_[k]->status();
+    }
     Eigen::VectorXd f = f_ext;
-    if (follower)
-      add_follower_loads(bodies_, assembler_.dofs(), loads_, t, u, f, &assembler_);
+    if (follower) {
+      Eigen::VectorXd f_u = f.head(n);
+      add_follower_loads(bodies_, assembler_.dofs(), loads_, t, u.head(n), f_u, &assembler_);
+      f.head(n) = f_u;
+    }
     Eigen::VectorXd r = R - f;
     const Eigen::VectorXd out_of_balance = r;
     for (int d = 0; d < n; ++d)
@@ -65,7 +118,8 @@ StepRecord StaticSolver::solve_to(double t, Verbosity verbosity, std::ostream& l
     if (verbosity != Verbosity::quiet)
       log << "    iteration " << std::setw(2) << iteration << "  |r| = " << std::scientific
           << std::setprecision(3) << norm << (iteration ? "  |r|/|r0| = " : "")
-          << (iteration ? std::to_string(r0 > 0 ? norm / r0 : 0.0) : std::string()) << "\n"
+          << (iteration ? std::to_string(r0 > 0 ? norm / r0 : 0.0) : std::string())
+          << (status.empty() ? "" : "  " + status) << "\n"
           << std::defaultfloat;
     if (iteration > 0 && (residual_small || energy_small)) {
       record.iterations.push_back({norm, 0.0});
@@ -82,10 +136,15 @@ StepRecord StaticSolver::solve_to(double t, Verbosity verbosity, std::ostream& l
     if (iteration == settings_.max_iterations)
       return fail("no convergence in " + std::to_string(settings_.max_iterations) +
                   " iterations, |r| = " + std::to_string(norm));
-    SparseMatrix& K = assembler_.tangent();
-    eliminate_dofs(K, constrained);
+    SparseMatrix* K = &assembler_.tangent();
+    if (!contributions_.empty()) {
+      if (combine_tangent(*K, entries, n_total, full_tangent_))
+        solver_->reset();
+      K = &full_tangent_;
+    }
+    eliminate_dofs(*K, constrained);
     try {
-      solver_->factorize(K);
+      solver_->factorize(*K);
     } catch (const Error& e) {
       return fail(e.what());
     }

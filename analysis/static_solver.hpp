@@ -5,6 +5,7 @@
 
 #include "analysis/boundary_conditions.hpp"
 #include "analysis/linear_solver.hpp"
+#include "analysis/system_contribution.hpp"
 
 #include <functional>
 #include <iosfwd>
@@ -60,12 +61,21 @@ public:
   StepRecord run(int n_steps, const std::function<void(const StepRecord&)>& on_step,
                  Verbosity verbosity, std::ostream& log);
 
+  /// Adds what a later stage contributes to the system (borrowed: it must outlive the solver;
+  /// call before the first solve). With a contribution the solver is LU: contact makes the
+  /// system a saddle point.
+  void add_contribution(SystemContribution& contribution);
+
   /// One Newton solve from the current state to time t (no cutback). Restores the state on failure.
   StepRecord solve_to(double t, Verbosity verbosity, std::ostream& log);
 
+  /// The last converged state: the displacements (the first dofs().n_dofs entries), then the
+  /// unknowns of the contributions in the order they were added.
   const Eigen::VectorXd& displacement() const { return u_; }
-  /// The out-of-balance force R_int - f_ext of the last converged state (n_dofs): reactions at
-  /// prescribed dofs, ~0 elsewhere.
+  /// Where the unknowns of the k-th contribution start in displacement().
+  int contribution_offset(int k) const { return offsets_[k]; }
+  /// The out-of-balance force R_int + R_contributions - f_ext of the last converged state: reactions
+  /// at prescribed dofs, ~0 elsewhere (displacement entries first, as in displacement()).
   const Eigen::VectorXd& out_of_balance() const { return reactions_; }
   /// Sum of the reactions over the nodes of a named face of a body.
   Eigen::Vector3d face_reaction(int body, const std::string& face) const;
@@ -79,6 +89,9 @@ private:
   NewtonSettings settings_;
   SystemAssembler assembler_;
   std::unique_ptr<LinearSolver> solver_;
+  std::vector<SystemContribution*> contributions_;
+  std::vector<int> offsets_;
+  Eigen::SparseMatrix<double, Eigen::ColMajor, int> full_tangent_; ///< with the contributions
   Eigen::VectorXd u_;
   Eigen::VectorXd reactions_;
   double time_ = 0.0;

@@ -1,3 +1,10 @@
 # The contact stage: search -> projection -> enforcement; adds to the analysis system.
-add_library(mortise_contact closest_point_projection.cpp contact_search.cpp)
-target_link_libraries(mortise_contact PUBLIC mortise_analysis PRIVATE mortise_warnings)
+add_library(mortise_contact
+  closest_point_projection.cpp
+  contact_search.cpp
+  slave_surface.cpp
+  master_surface.cpp
+  mortar_contact.cpp
+)
+find_package(OpenMP REQUIRED)
+target_link_libraries(mortise_contact PUBLIC mortise_analysis OpenMP::OpenMP_CXX PRIVATE mortise_warnings)

@@ -1,3 +1,4 @@
 set(MORTISE_TEST_LIBS mortise_contact)
 mortise_test(test_closest_point_projection test_closest_point_projection.cpp)
 mortise_test(test_contact_search test_contact_search.cpp)
+mortise_test(test_mortar_contact test_mortar_contact.cpp)

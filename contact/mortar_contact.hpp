@@ -1,0 +1,89 @@
+#pragma once
+// Stage 3 of the contact pipeline (search -> projection -> enforcement): the mortar-type
+// augmented Lagrangian of De Lorenzis, Wriggers and Zavarise (2012), formulation.md sect. 4-7.
+//
+// One multiplier lambda_A per slave control point (AL); weighted gaps g_NA (42); active set from
+// lambda_hat_A = lambda_A + eps_N g_NA <= 0 (41); residual (48)-(51); consistent tangent, main
+// part (61)-(66) and geometric part (70)-(71). The penalty variant (sect. 7) is the same
+// kinematics with lambda_A = 0 and no multiplier unknowns.
+//
+// Slave points that do not project (formulation.md sect. 5), the rule used here: a slave Gauss
+// point whose projection is `outside` every master surface or `failed` is left out of both
+// integrals of (42) for its control points, so A_A is replaced by the projected area
+// A'_A = int_projected R_A dGamma in every active term; a control point with no projected Gauss
+// point (A'_A = 0), or with a Gauss point `far` from the master (no facet within the search
+// margin), is inactive, and its multiplier equation -lambda_A A_A / eps_N = 0 (48) uses the
+// full area A_A.
+
+#include "analysis/system_contribution.hpp"
+#include "contact/master_surface.hpp"
+#include "contact/slave_surface.hpp"
+
+#include <string>
+#include <vector>
+
+namespace mortise {
+
+enum class ContactMethod { augmented_lagrangian, penalty };
+
+struct ContactPair {
+  std::string name;
+  SlaveSurface slave;
+  MasterSurface master;
+  ContactMethod method = ContactMethod::augmented_lagrangian;
+  double eps_N = 10.0;
+  /// The enlargement of the master facet boxes for the search (default: twice the largest slave
+  /// facet).
+  double search_margin = 0.0;
+  /// Starting contact: at a step's first Newton iteration, a pair with no active control point
+  /// takes those with g_NA <= initial_gap as active (only for that iteration: the converged
+  /// state obeys (41)). Without it, a body held only by contact has a singular first tangent
+  /// (a load-controlled Hertz start: every g_NA > 0). Negative: off.
+  double initial_gap = -1.0;
+  /// Off: the tangent has the main part only (for comparisons; the run then loses quadratic
+  /// convergence on curved masters).
+  bool geometric_tangent = true;
+};
+
+/// The state of a pair at the last evaluation, per slave control point and in total.
+struct ContactState {
+  Eigen::VectorXd weighted_gap;   ///< g_NA (42); 0 where nothing projects
+  Eigen::VectorXd projected_area; ///< A'_A
+  Eigen::VectorXd multiplier;     ///< lambda_A (AL unknowns; penalty: 0)
+  Eigen::VectorXd lambda_eff;     ///< lambda_hat_A on the active set, else 0 (18)
+  std::vector<char> active;
+  Eigen::Vector3d force = Eigen::Vector3d::Zero(); ///< total contact force on the slave
+  int n_active = 0;
+  int n_projected = 0, n_outside = 0, n_far = 0, n_failed = 0; ///< slave Gauss points
+  /// The contact pressure -lambda_eff interpolated with the slave basis at slave Gauss point g
+  /// of facet f is sum_a R_a p_A: see pressure_at.
+};
+
+class MortarContact final : public SystemContribution {
+public:
+  /// `dofs`: the displacement dofs of the system (borrowed).
+  MortarContact(std::vector<ContactPair> pairs, const DofMap& dofs);
+
+  int n_unknowns() const override { return n_unknowns_; }
+  void add(const Eigen::VectorXd& x, int first, const Evaluation& at, Eigen::VectorXd& R,
+           std::vector<Eigen::Triplet<double>>* K) override;
+  std::string status() const override;
+
+  const std::vector<ContactPair>& pairs() const { return pairs_; }
+  const std::vector<ContactState>& states() const { return states_; }
+  /// Where the multipliers of pair k start among this contribution's unknowns (-1: penalty).
+  int multiplier_offset(int k) const { return multiplier_offset_[k]; }
+
+private:
+  std::vector<ContactPair> pairs_;
+  const DofMap& dofs_;
+  std::vector<int> multiplier_offset_;
+  int n_unknowns_ = 0;
+  std::vector<ContactState> states_;
+};
+
+/// Current position of the slave Gauss points of facet f: (n_g^2 x 3).
+Eigen::MatrixXd slave_points(const SlaveSurface& slave, int facet, const Eigen::VectorXd& x,
+                             const DofMap& dofs);
+
+} // namespace mortise

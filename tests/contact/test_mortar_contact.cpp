@@ -1,0 +1,140 @@
+#include "analysis/assembly.hpp"
+#include "contact/mortar_contact.hpp"
+#include "geometry/constructors.hpp"
+#include "geometry/refinement.hpp"
+
+#include <gtest/gtest.h>
+
+#include <random>
+#include <iostream>
+
+using namespace mortise;
+
+namespace {
+
+/// A slave block (its top face, degree 2, 3 x 3 facets) pressed against the outer surface of a
+/// cylindrical shell (axis y, radius 1, degree 2 along the arc): near x = 0 the block's face is
+/// inside the cylinder, near x = +-0.3 it is open.
+struct CylinderScene {
+  std::vector<Body> bodies;
+  MultiPatch cylinder;
+  std::vector<std::vector<int>> cylinder_nodes;
+  CylinderScene() {
+    MultiPatch block = box({-0.3, -0.3, -1.3}, {0.6, 0.6, 0.31});
+    for (int d = 0; d < 2; ++d)
+      block.patches[0] = refine(block.patches[0], d, 1, uniform_split_knots(block.patches[0].knot_vector(d), 3));
+    cylinder = cylindrical_shell_sector({0, 0, 0}, 0.8, {0.2}, 1.6, 1.0);
+    cylinder.patches[0] = refine_uniformly(refine_uniformly(cylinder.patches[0], 0, 8), 2, 4);
+    int n_global = 0;
+    cylinder_nodes = global_control_points(cylinder, n_global);
+    bodies.push_back({"block", discretize(block, QuadratureChoice::p_plus_1), LinearElastic{1, 0.3}});
+    bodies.push_back(
+        {"cylinder", discretize(cylinder, QuadratureChoice::p_plus_1), LinearElastic{1, 0.3}});
+  }
+  ContactPair pair(ContactMethod method, bool deformable_master) const {
+    ContactPair p;
+    p.name = "block-cylinder";
+    p.slave = slave_surface(bodies[0].mesh, 0, "zmax", 6);
+    p.master.name = "outer";
+    p.master.patches = master_patches(cylinder, deformable_master ? cylinder_nodes : std::vector<std::vector<int>>{}, "outer");
+    p.master.body = deformable_master ? 1 : -1;
+    p.method = method;
+    p.eps_N = 10;
+    return p;
+  }
+};
+
+/// Central differences of the contact residual in the given unknowns against its tangent:
+/// returns |K - K_fd|_F / |K|_F over those columns.
+double tangent_error(MortarContact& contact, const Eigen::VectorXd& x, int first,
+                     const std::vector<int>& columns) {
+  const int n = static_cast<int>(x.size());
+  Eigen::VectorXd R = Eigen::VectorXd::Zero(n);
+  std::vector<Eigen::Triplet<double>> entries;
+  contact.add(x, first, {1, 1.0}, R, &entries);
+  SparseMatrix K(n, n);
+  K.setFromTriplets(entries.begin(), entries.end());
+  const Eigen::MatrixXd dense = K;
+  const double h = 1e-6;
+  double error = 0.0, norm = 0.0;
+  for (const int j : columns) {
+    Eigen::VectorXd xp = x, xm = x;
+    xp[j] += h;
+    xm[j] -= h;
+    Eigen::VectorXd Rp = Eigen::VectorXd::Zero(n), Rm = Eigen::VectorXd::Zero(n);
+    contact.add(xp, first, {1, 1.0}, Rp, nullptr);
+    contact.add(xm, first, {1, 1.0}, Rm, nullptr);
+    const Eigen::VectorXd fd = (Rp - Rm) / (2 * h);
+    error += (fd - dense.col(j)).squaredNorm();
+    if (getenv("DEBUG_FD") && (fd - dense.col(j)).norm() > 1e-5 * dense.col(j).norm()) std::cerr << "col " << j << " err " << (fd - dense.col(j)).norm() << " norm " << dense.col(j).norm() << " fdnorm " << fd.norm() << "\n";
+    norm += dense.col(j).squaredNorm();
+  }
+  return std::sqrt(error / norm);
+}
+
+struct TangentCase {
+  CylinderScene scene;
+  DofMap dofs{scene.bodies};
+  std::unique_ptr<MortarContact> contact;
+  Eigen::VectorXd x;
+  std::vector<int> columns;
+  TangentCase(ContactMethod method, bool geometric) {
+    ContactPair pair = scene.pair(method, true);
+    pair.geometric_tangent = geometric;
+    std::vector<ContactPair> pairs;
+    pairs.push_back(std::move(pair));
+    contact = std::make_unique<MortarContact>(std::move(pairs), dofs);
+    const int n = dofs.n_dofs + contact->n_unknowns();
+    x.setZero(n);
+    // small smooth displacements of both surfaces, so that the master is not a cylinder any more
+    std::mt19937 rng(7);
+    std::uniform_real_distribution<double> unit(-1.0, 1.0);
+    for (int d = 0; d < dofs.n_dofs; ++d)
+      x[d] = 0.002 * unit(rng);
+    Eigen::VectorXd R = Eigen::VectorXd::Zero(n);
+    contact->add(x, dofs.n_dofs, {1, 1.0}, R, nullptr);
+    const ContactState& s = contact->states()[0];
+    const ContactPair& p = contact->pairs()[0];
+    if (method == ContactMethod::augmented_lagrangian)
+      // multipliers that make two thirds of the control points clearly active, the rest not
+      for (int a = 0; a < p.slave.n_points(); ++a)
+        x[dofs.n_dofs + a] = -p.eps_N * s.weighted_gap[a] + (a % 3 ? -0.05 : 0.05);
+    for (const int node : p.slave.nodes)
+      for (int i = 0; i < 3; ++i)
+        columns.push_back(dofs.dof(0, node, i));
+    for (const MasterPatch& m : p.master.patches)
+      for (const int node : m.nodes)
+        for (int i = 0; i < 3; ++i)
+          columns.push_back(dofs.dof(1, node, i));
+    for (int a = 0; a < contact->n_unknowns(); ++a)
+      columns.push_back(dofs.n_dofs + a);
+  }
+};
+
+} // namespace
+
+TEST(MortarContact, AugmentedLagrangianTangentEqualsFiniteDifferencesOnACylinder) {
+  TangentCase c(ContactMethod::augmented_lagrangian, true);
+  Eigen::VectorXd R = Eigen::VectorXd::Zero(c.x.size());
+  c.contact->add(c.x, c.dofs.n_dofs, {1, 1.0}, R, nullptr);
+  const ContactState& s = c.contact->states()[0];
+  EXPECT_GT(s.n_active, 5);
+  EXPECT_LT(s.n_active, c.contact->pairs()[0].slave.n_points() - 5);
+  EXPECT_EQ(s.n_failed, 0);
+  EXPECT_LT(tangent_error(*c.contact, c.x, c.dofs.n_dofs, c.columns), 1e-6);
+  // the geometric part (70)-(71) matters here: the main part alone is far off
+  TangentCase main_only(ContactMethod::augmented_lagrangian, false);
+  EXPECT_GT(tangent_error(*main_only.contact, main_only.x, main_only.dofs.n_dofs, main_only.columns),
+            1e-3);
+}
+
+TEST(MortarContact, PenaltyTangentEqualsFiniteDifferencesOnACylinder) {
+  TangentCase c(ContactMethod::penalty, true);
+  EXPECT_EQ(c.contact->n_unknowns(), 0);
+  Eigen::VectorXd R = Eigen::VectorXd::Zero(c.x.size());
+  c.contact->add(c.x, c.dofs.n_dofs, {1, 1.0}, R, nullptr);
+  const ContactState& s = c.contact->states()[0];
+  EXPECT_GT(s.n_active, 2);
+  EXPECT_LT(s.n_active, c.contact->pairs()[0].slave.n_points() - 2);
+  EXPECT_LT(tangent_error(*c.contact, c.x, c.dofs.n_dofs, c.columns), 1e-6);
+}
