@@ -2,8 +2,8 @@
 
 #include "geometry/error.hpp"
 
-#include <chrono>
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <iomanip>
 #include <ostream>
@@ -46,8 +46,7 @@ bool combine_tangent(const SparseMatrix& bulk, std::vector<Eigen::Triplet<double
   const bool changed =
       next.nonZeros() != K.nonZeros() || next.rows() != K.rows() ||
       !std::equal(next.outerIndexPtr(), next.outerIndexPtr() + n_total + 1, K.outerIndexPtr()) ||
-      !std::equal(next.innerIndexPtr(), next.innerIndexPtr() + next.nonZeros(),
-                  K.innerIndexPtr());
+      !std::equal(next.innerIndexPtr(), next.innerIndexPtr() + next.nonZeros(), K.innerIndexPtr());
   K = std::move(next);
   return changed;
 }
@@ -82,8 +81,7 @@ StepRecord StaticSolver::solve_to(double t, Verbosity verbosity, std::ostream& l
     return record;
   };
   for (int iteration = 0; iteration <= settings_.max_iterations; ++iteration) {
-    const SystemAssembler::Result assembled =
-        assembler_.assemble(u.head(n), R_bulk, true);
+    const SystemAssembler::Result assembled = assembler_.assemble(u.head(n), R_bulk, true);
     if (!assembled.valid)
       return fail("element " + std::to_string(assembled.element) + " of body \"" +
                   bodies_[assembled.body].name + "\" is inverted (det F <= 0)");

@@ -74,8 +74,8 @@ public:
   const Eigen::VectorXd& displacement() const { return u_; }
   /// Where the unknowns of the k-th contribution start in displacement().
   int contribution_offset(int k) const { return offsets_[k]; }
-  /// The out-of-balance force R_int + R_contributions - f_ext of the last converged state: reactions
-  /// at prescribed dofs, ~0 elsewhere (displacement entries first, as in displacement()).
+  /// The out-of-balance force R_int + R_contributions - f_ext of the last converged state:
+  /// reactions at prescribed dofs, ~0 elsewhere (displacement entries first, as in displacement()).
   const Eigen::VectorXd& out_of_balance() const { return reactions_; }
   /// Sum of the reactions over the nodes of a named face of a body.
   Eigen::Vector3d face_reaction(int body, const std::string& face) const;

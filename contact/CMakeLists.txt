@@ -4,6 +4,7 @@ add_library(mortise_contact
   contact_search.cpp
   slave_surface.cpp
   master_surface.cpp
+  contact_kinematics.cpp
   mortar_contact.cpp
 )
 find_package(OpenMP REQUIRED)

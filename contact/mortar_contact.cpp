@@ -1,5 +1,7 @@
 #include "contact/mortar_contact.hpp"
 
+#include "contact/contact_kinematics.hpp"
+
 #include "geometry/error.hpp"
 
 #include <algorithm>
@@ -34,8 +36,7 @@ namespace {
 
 /// Sums the entries of a sparse vector given as (index, value) pairs with repeated indices.
 void merge(std::vector<std::pair<int, double>>& v) {
-  std::sort(v.begin(), v.end(),
-            [](const auto& a, const auto& b) { return a.first < b.first; });
+  std::sort(v.begin(), v.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
   std::size_t out = 0;
   for (std::size_t k = 0; k < v.size(); ++k) {
     if (out > 0 && v[out - 1].first == v[k].first)
@@ -44,76 +45,6 @@ void merge(std::vector<std::pair<int, double>>& v) {
       v[out++] = v[k];
   }
   v.resize(out);
-}
-
-/// The kinematic vectors of one slave Gauss point (32), over the local dofs (slave then master).
-struct PointVectors {
-  std::vector<int> dofs;
-  Eigen::VectorXd N, T1, T2, N1, N2;
-};
-
-PointVectors point_vectors(const SlaveSurface& slave, const SlaveFacet& facet, int g,
-                           const MasterPoint& m, int master_body, const DofMap& dofs) {
-  const int n_s = static_cast<int>(facet.points.size());
-  const int n_m = static_cast<int>(m.nodes.size());
-  PointVectors v;
-  const int size = 3 * (n_s + n_m);
-  v.dofs.reserve(size);
-  for (const int a : facet.points)
-    for (int i = 0; i < 3; ++i)
-      v.dofs.push_back(dofs.dof(slave.body, slave.nodes[a], i));
-  for (const int node : m.nodes)
-    for (int i = 0; i < 3; ++i)
-      v.dofs.push_back(dofs.dof(master_body, node, i));
-  const SurfaceFrame& frame = m.projection.frame;
-  v.N.setZero(size);
-  v.T1.setZero(size);
-  v.T2.setZero(size);
-  v.N1.setZero(size);
-  v.N2.setZero(size);
-  for (int a = 0; a < n_s; ++a) {
-    const double R = facet.values(g, a);
-    v.N.segment<3>(3 * a) = R * frame.normal;
-    v.T1.segment<3>(3 * a) = R * frame.tangents.col(0);
-    v.T2.segment<3>(3 * a) = R * frame.tangents.col(1);
-  }
-  for (int b = 0; b < n_m; ++b) {
-    const int k = 3 * (n_s + b);
-    v.N.segment<3>(k) = -m.values[b] * frame.normal;
-    v.T1.segment<3>(k) = -m.values[b] * frame.tangents.col(0);
-    v.T2.segment<3>(k) = -m.values[b] * frame.tangents.col(1);
-    v.N1.segment<3>(k) = -m.derivatives(b, 0) * frame.normal;
-    v.N2.segment<3>(k) = -m.derivatives(b, 1) * frame.normal;
-  }
-  return v;
-}
-
-/// The geometric tangent of one Gauss point without the factor lambda_int w j: the
-/// linearization of delta g_N, the paper's (70)-(71) with D_alpha, Nb_alpha of (33)-(35) and
-/// A_ab = m_ab - g_N k_ab (11):
-///   K = Nb_a D_a^T + D_a Nb_a^T + k_ab D_a D_b^T + g_N m^ab Nb_a Nb_b^T.
-/// The signs are those of N_alpha = [0, -R^m_b,alpha n] of formulation.md (32); the restated
-/// (70) carries the opposite sign on the Nb terms, which central differences of the residual
-/// reject (tests/contact/test_mortar_contact.cpp). Derivation: with delta xi = D . delta u (the
-/// variation of (3)) and Delta n = -m^ab (n . Delta tau_a) tau_b,
-///   Delta delta g_N = -(delta x_m,a . n) Delta xi^a + (delta x_s - delta x_m) . Delta n.
-Eigen::MatrixXd geometric_tangent(const PointVectors& v, const SurfaceFrame& frame, double g) {
-  const Eigen::Matrix2d& k = frame.curvature;
-  const Eigen::Matrix2d& mi = frame.inverse_metric;
-  const Eigen::Matrix2d A = frame.metric - g * k;
-  const double det = A.determinant();
-  const Eigen::VectorXd P1 = v.T1 - g * v.N1, P2 = v.T2 - g * v.N2;
-  const Eigen::VectorXd D1 = (A(1, 1) * P1 - A(0, 1) * P2) / det;
-  const Eigen::VectorXd D2 = (A(0, 0) * P2 - A(0, 1) * P1) / det;
-  const Eigen::VectorXd Nb1 = v.N1 - k(0, 0) * D1 - k(0, 1) * D2;
-  const Eigen::VectorXd Nb2 = v.N2 - k(0, 1) * D1 - k(1, 1) * D2;
-  Eigen::MatrixXd K = g * (mi(0, 0) * Nb1 * Nb1.transpose() +
-                           mi(0, 1) * (Nb1 * Nb2.transpose() + Nb2 * Nb1.transpose()) +
-                           mi(1, 1) * Nb2 * Nb2.transpose());
-  K += D1 * Nb1.transpose() + D2 * Nb2.transpose() + Nb1 * D1.transpose() + Nb2 * D2.transpose();
-  K += k(0, 0) * D1 * D1.transpose() + k(1, 1) * D2 * D2.transpose() +
-       k(0, 1) * (D1 * D2.transpose() + D2 * D1.transpose());
-  return K;
 }
 
 } // namespace
@@ -232,7 +163,12 @@ void MortarContact::add(const Eigen::VectorXd& x, int first, const Evaluation& a
           }
         if (!any_active)
           continue;
-        const PointVectors v = point_vectors(slave, facet, g, m, pair.master.body, dofs_);
+        std::vector<int> slave_dofs;
+        for (const int a : facet.points)
+          for (int i = 0; i < 3; ++i)
+            slave_dofs.push_back(dofs_.dof(slave.body, slave.nodes[a], i));
+        const ContactKinematics v = contact_kinematics(facet.values.row(g).transpose(), slave_dofs,
+                                                       m, pair.master.body, dofs_);
         const double w = facet.weights[g];
         for (std::size_t i = 0; i < v.dofs.size(); ++i)
           R[v.dofs[i]] += lambda_int * w * v.N[i];
@@ -243,7 +179,7 @@ void MortarContact::add(const Eigen::VectorXd& x, int first, const Evaluation& a
               RN[facet.points[a]].emplace_back(v.dofs[i], facet.values(g, a) * w * v.N[i]);
         if (K && curved && lambda_int != 0.0) {
           const Eigen::MatrixXd Kg =
-              lambda_int * w * geometric_tangent(v, m.projection.frame, m.projection.gap);
+              lambda_int * w * gap_second_variation(v, m.projection.frame, m.projection.gap);
           for (std::size_t j = 0; j < v.dofs.size(); ++j)
             for (std::size_t i = 0; i < v.dofs.size(); ++i)
               K->emplace_back(v.dofs[i], v.dofs[j], Kg(i, j));

@@ -10,8 +10,8 @@ namespace mortise {
 
 SlaveSurface slave_surface(const BodyDiscretization& mesh, int body, const std::string& face,
                            int n_gauss) {
-  MORTISE_CHECK(n_gauss >= 1, "the Gauss points per slave facet must be at least 1, got "
-                                  << n_gauss);
+  MORTISE_CHECK(n_gauss >= 1,
+                "the Gauss points per slave facet must be at least 1, got " << n_gauss);
   SlaveSurface slave;
   slave.body = body;
   slave.face = face;

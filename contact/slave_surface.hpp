@@ -12,7 +12,8 @@
 namespace mortise {
 
 struct SlaveFacet {
-  std::vector<int> points;  ///< slave control point (index into SlaveSurface::nodes) per local function
+  std::vector<int>
+      points; ///< slave control point (index into SlaveSurface::nodes) per local function
   Eigen::MatrixXd values;   ///< (n_g^2 x n_local) R_A at the Gauss points
   Eigen::VectorXd weights;  ///< (n_g^2) Gauss weight times the reference area Jacobian
   Eigen::MatrixXd points_x; ///< (n_g^2 x 3) reference position X of the Gauss points

@@ -1,4 +1,5 @@
 #include "analysis/assembly.hpp"
+#include "contact/contact_kinematics.hpp"
 #include "contact/mortar_contact.hpp"
 #include "geometry/constructors.hpp"
 #include "geometry/refinement.hpp"
@@ -6,7 +7,6 @@
 #include <gtest/gtest.h>
 
 #include <random>
-#include <iostream>
 
 using namespace mortise;
 
@@ -22,12 +22,14 @@ struct CylinderScene {
   CylinderScene() {
     MultiPatch block = box({-0.3, -0.3, -1.3}, {0.6, 0.6, 0.31});
     for (int d = 0; d < 2; ++d)
-      block.patches[0] = refine(block.patches[0], d, 1, uniform_split_knots(block.patches[0].knot_vector(d), 3));
+      block.patches[0] =
+          refine(block.patches[0], d, 1, uniform_split_knots(block.patches[0].knot_vector(d), 3));
     cylinder = cylindrical_shell_sector({0, 0, 0}, 0.8, {0.2}, 1.6, 1.0);
     cylinder.patches[0] = refine_uniformly(refine_uniformly(cylinder.patches[0], 0, 8), 2, 4);
     int n_global = 0;
     cylinder_nodes = global_control_points(cylinder, n_global);
-    bodies.push_back({"block", discretize(block, QuadratureChoice::p_plus_1), LinearElastic{1, 0.3}});
+    bodies.push_back(
+        {"block", discretize(block, QuadratureChoice::p_plus_1), LinearElastic{1, 0.3}});
     bodies.push_back(
         {"cylinder", discretize(cylinder, QuadratureChoice::p_plus_1), LinearElastic{1, 0.3}});
   }
@@ -36,7 +38,8 @@ struct CylinderScene {
     p.name = "block-cylinder";
     p.slave = slave_surface(bodies[0].mesh, 0, "zmax", 6);
     p.master.name = "outer";
-    p.master.patches = master_patches(cylinder, deformable_master ? cylinder_nodes : std::vector<std::vector<int>>{}, "outer");
+    p.master.patches = master_patches(
+        cylinder, deformable_master ? cylinder_nodes : std::vector<std::vector<int>>{}, "outer");
     p.master.body = deformable_master ? 1 : -1;
     p.method = method;
     p.eps_N = 10;
@@ -66,7 +69,6 @@ double tangent_error(MortarContact& contact, const Eigen::VectorXd& x, int first
     contact.add(xm, first, {1, 1.0}, Rm, nullptr);
     const Eigen::VectorXd fd = (Rp - Rm) / (2 * h);
     error += (fd - dense.col(j)).squaredNorm();
-    if (getenv("DEBUG_FD") && (fd - dense.col(j)).norm() > 1e-5 * dense.col(j).norm()) std::cerr << "col " << j << " err " << (fd - dense.col(j)).norm() << " norm " << dense.col(j).norm() << " fdnorm " << fd.norm() << "\n";
     norm += dense.col(j).squaredNorm();
   }
   return std::sqrt(error / norm);
@@ -124,8 +126,9 @@ TEST(MortarContact, AugmentedLagrangianTangentEqualsFiniteDifferencesOnACylinder
   EXPECT_LT(tangent_error(*c.contact, c.x, c.dofs.n_dofs, c.columns), 1e-6);
   // the geometric part (70)-(71) matters here: the main part alone is far off
   TangentCase main_only(ContactMethod::augmented_lagrangian, false);
-  EXPECT_GT(tangent_error(*main_only.contact, main_only.x, main_only.dofs.n_dofs, main_only.columns),
-            1e-3);
+  EXPECT_GT(
+      tangent_error(*main_only.contact, main_only.x, main_only.dofs.n_dofs, main_only.columns),
+      1e-3);
 }
 
 TEST(MortarContact, PenaltyTangentEqualsFiniteDifferencesOnACylinder) {
@@ -137,4 +140,54 @@ TEST(MortarContact, PenaltyTangentEqualsFiniteDifferencesOnACylinder) {
   EXPECT_GT(s.n_active, 2);
   EXPECT_LT(s.n_active, c.contact->pairs()[0].slave.n_points() - 2);
   EXPECT_LT(tangent_error(*c.contact, c.x, c.dofs.n_dofs, c.columns), 1e-6);
+}
+
+TEST(ContactKinematics, GapVariationsEqualFiniteDifferencesOnACylinder) {
+  const CylinderScene scene;
+  const DofMap dofs(scene.bodies);
+  const ContactPair pair = scene.pair(ContactMethod::augmented_lagrangian, true);
+  Eigen::VectorXd x = Eigen::VectorXd::Zero(dofs.n_dofs);
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> unit(-1.0, 1.0);
+  for (int d = 0; d < dofs.n_dofs; ++d)
+    x[d] = 0.002 * unit(rng);
+  for (const int f : {0, 4, 7})
+    for (const int g : {0, 14, 35}) {
+      auto at = [&](const Eigen::VectorXd& y, double& gap) {
+        const MasterConfiguration master(pair.master, y, dofs, 0.5);
+        const Eigen::Vector3d xs = slave_points(pair.slave, f, y, dofs).row(g).transpose();
+        const MasterPoint m = master.project(xs);
+        EXPECT_EQ(m.status, MasterPoint::Status::projected);
+        gap = m.projection.gap;
+        std::vector<int> slave_dofs;
+        for (const int a : pair.slave.facets[f].points)
+          for (int i = 0; i < 3; ++i)
+            slave_dofs.push_back(dofs.dof(0, pair.slave.nodes[a], i));
+        return std::make_pair(contact_kinematics(pair.slave.facets[f].values.row(g).transpose(),
+                                                 slave_dofs, m, 1, dofs),
+                              m);
+      };
+      double gap = 0;
+      const auto [v, m] = at(x, gap);
+      const Eigen::MatrixXd H = gap_second_variation(v, m.projection.frame, gap);
+      const double h = 1e-6;
+      double first_error = 0, first_norm = 0, second_error = 0, second_norm = 0;
+      for (std::size_t j = 0; j < v.dofs.size(); ++j) {
+        Eigen::VectorXd xp = x, xm = x;
+        xp[v.dofs[j]] += h;
+        xm[v.dofs[j]] -= h;
+        double gp = 0, gm = 0;
+        const auto [vp, mp] = at(xp, gp);
+        const auto [vm, mm] = at(xm, gm);
+        ASSERT_EQ(vp.dofs, v.dofs);
+        ASSERT_EQ(vm.dofs, v.dofs);
+        first_error += std::pow((gp - gm) / (2 * h) - v.N[j], 2);
+        first_norm += v.N[j] * v.N[j];
+        const Eigen::VectorXd dN = (vp.N - vm.N) / (2 * h);
+        second_error += (dN - H.col(j)).squaredNorm();
+        second_norm += H.col(j).squaredNorm();
+      }
+      EXPECT_LT(std::sqrt(first_error / first_norm), 1e-7) << "facet " << f << ", point " << g;
+      EXPECT_LT(std::sqrt(second_error / second_norm), 1e-6) << "facet " << f << ", point " << g;
+    }
 }
