@@ -113,12 +113,13 @@ StepRecord StaticSolver::solve_to(double t, Verbosity verbosity, std::ostream& l
         norm <= settings_.residual_tolerance * r0 || norm <= settings_.absolute_tolerance;
     const bool energy_small = iteration > 0 && !record.iterations.empty() &&
                               record.iterations.back().energy <= settings_.energy_tolerance * e0;
-    if (verbosity != Verbosity::quiet)
+    if (verbosity != Verbosity::quiet) {
       log << "    iteration " << std::setw(2) << iteration << "  |r| = " << std::scientific
-          << std::setprecision(3) << norm << (iteration ? "  |r|/|r0| = " : "")
-          << (iteration ? std::to_string(r0 > 0 ? norm / r0 : 0.0) : std::string())
-          << (status.empty() ? "" : "  " + status) << "\n"
-          << std::defaultfloat;
+          << std::setprecision(3) << norm;
+      if (iteration)
+        log << "  |r|/|r0| = " << (r0 > 0 ? norm / r0 : 0.0);
+      log << (status.empty() ? "" : "  " + status) << "\n" << std::defaultfloat;
+    }
     if (iteration > 0 && (residual_small || energy_small)) {
       record.iterations.push_back({norm, 0.0});
       u_ = u;

@@ -28,10 +28,10 @@ struct CylinderScene {
     cylinder.patches[0] = refine_uniformly(refine_uniformly(cylinder.patches[0], 0, 8), 2, 4);
     int n_global = 0;
     cylinder_nodes = global_control_points(cylinder, n_global);
-    bodies.push_back(
-        {"block", discretize(block, QuadratureChoice::p_plus_1), LinearElastic{1, 0.3}});
-    bodies.push_back(
-        {"cylinder", discretize(cylinder, QuadratureChoice::p_plus_1), LinearElastic{1, 0.3}});
+    bodies.push_back({"block", discretize(block, QuadratureChoice::p_plus_1),
+                      LinearElastic{LameParameters::from_young_poisson(1.0, 0.3)}});
+    bodies.push_back({"cylinder", discretize(cylinder, QuadratureChoice::p_plus_1),
+                      LinearElastic{LameParameters::from_young_poisson(1.0, 0.3)}});
   }
   ContactPair pair(ContactMethod method, bool deformable_master) const {
     ContactPair p;
