@@ -23,7 +23,8 @@ struct OutputSettings {
 };
 
 struct Scene {
-  std::string source; ///< the scene file
+  std::string source;    ///< the scene file
+  std::string directory; ///< where its relative file names start
   std::vector<Body> bodies;
   std::vector<SceneBody> models; ///< one per body
   LoadCase loads;
@@ -33,6 +34,9 @@ struct Scene {
   NewtonSettings newton;
   LinearSolverKind linear_solver = LinearSolverKind::cholesky;
   OutputSettings output;
+  /// The scene's "contact" entry as JSON text (empty if none): the analysis does not read it, the
+  /// contact stage does (contact/io/contact_scene.hpp).
+  std::string contact_section;
 };
 
 } // namespace mortise

@@ -2,6 +2,8 @@
 
 #include "analysis/io/results.hpp"
 #include "analysis/io/scene_file.hpp"
+#include "contact/io/contact_results.hpp"
+#include "contact/io/contact_scene.hpp"
 #include "geometry/error.hpp"
 
 #include <chrono>
@@ -10,6 +12,7 @@
 #include <iostream>
 #include <memory>
 #include <omp.h>
+#include <optional>
 #include <sstream>
 
 namespace mortise {
@@ -41,8 +44,17 @@ void add_analysis_command(CLI::App& app, std::function<int()>& run) {
       const Scene scene = read_scene(o->scene);
       const std::string directory =
           o->output.empty() ? "out/" + std::filesystem::path(o->scene).stem().string() : o->output;
+      ContactScene contact_scene = read_contact(scene);
       ResultWriter writer(scene, directory);
       StaticSolver solver(scene.bodies, scene.loads, scene.newton, scene.linear_solver);
+      // Contact adds multipliers and its share of the system; a scene without pairs has none.
+      std::optional<MortarContact> contact;
+      std::optional<ContactResultWriter> contact_writer;
+      if (!contact_scene.pairs.empty()) {
+        contact.emplace(std::move(contact_scene.pairs), solver.dofs());
+        solver.add_contribution(*contact);
+        contact_writer.emplace(scene, contact_scene, directory);
+      }
       const Verbosity verbosity =
           o->quiet ? Verbosity::quiet : (o->verbose ? Verbosity::verbose : Verbosity::normal);
       if (!o->quiet) {
@@ -50,6 +62,16 @@ void add_analysis_command(CLI::App& app, std::function<int()>& run) {
                   << (scene.bodies.size() == 1 ? "y" : "ies") << ", " << solver.dofs().n_dofs
                   << " dofs, " << scene.steps << " step" << (scene.steps == 1 ? "" : "s") << ", "
                   << solver.linear_solver_name() << "\n";
+        if (contact)
+          for (std::size_t k = 0; k < contact->pairs().size(); ++k) {
+            const ContactPair& pair = contact->pairs()[k];
+            std::cout << "  contact " << pair.name << ": "
+                      << (pair.method == ContactMethod::penalty ? "penalty"
+                                                                : "augmented Lagrangian")
+                      << ", eps_N " << pair.eps_N << ", " << pair.slave.n_points()
+                      << " slave control points, " << pair.slave.facets.size() << " facets x "
+                      << pair.slave.n_gauss << "x" << pair.slave.n_gauss << " Gauss points\n";
+          }
       }
       // Only the step summaries unless -v: Newton's lines go to a sink.
       std::ostringstream sink;
@@ -59,6 +81,8 @@ void add_analysis_command(CLI::App& app, std::function<int()>& run) {
           [&](const StepRecord& step) {
             const bool vtu = scene.output.vtu &&
                              (step.step % scene.output.every == 0 || step.step == scene.steps);
+            if (contact)
+              contact_writer->write_step(step, solver, *contact, vtu, writer);
             writer.write_step(step, solver, vtu);
             if (verbosity != Verbosity::quiet) {
               const double elapsed =
@@ -71,6 +95,17 @@ void add_analysis_command(CLI::App& app, std::function<int()>& run) {
                         << (step.cutbacks ? "  (" + std::to_string(step.cutbacks) + " cutbacks)"
                                           : "")
                         << "  " << std::setprecision(3) << elapsed << " s\n";
+              if (contact)
+                for (std::size_t k = 0; k < contact->pairs().size(); ++k) {
+                  const ContactState& c = contact->states()[k];
+                  std::cout << "  " << contact->pairs()[k].name << ": " << c.n_active
+                            << " active, force [" << std::setprecision(6) << c.force.x() << ", "
+                            << c.force.y() << ", " << c.force.z() << "]"
+                            << (c.n_failed
+                                    ? ", " + std::to_string(c.n_failed) + " projections failed"
+                                    : "")
+                            << "\n";
+                }
             }
           },
           verbosity == Verbosity::verbose ? Verbosity::verbose : Verbosity::quiet, log);

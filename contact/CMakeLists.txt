@@ -9,3 +9,4 @@ add_library(mortise_contact
 )
 find_package(OpenMP REQUIRED)
 target_link_libraries(mortise_contact PUBLIC mortise_analysis OpenMP::OpenMP_CXX PRIVATE mortise_warnings)
+add_subdirectory(io)

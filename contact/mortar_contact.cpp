@@ -5,6 +5,7 @@
 #include "geometry/error.hpp"
 
 #include <algorithm>
+#include <limits>
 #include <sstream>
 
 namespace mortise {
@@ -80,6 +81,8 @@ void MortarContact::add(const Eigen::VectorXd& x, int first, const Evaluation& a
     state.active.assign(n, 0);
     Eigen::VectorXd gap_integral = Eigen::VectorXd::Zero(n);
     std::vector<char> far(n, 0);
+    // the smallest gap at a projected Gauss point of the control point's support
+    Eigen::VectorXd nearest = Eigen::VectorXd::Constant(n, std::numeric_limits<double>::infinity());
     for (int f = 0; f < n_facets; ++f) {
       const SlaveFacet& facet = slave.facets[f];
       for (int g = 0; g < n_g; ++g) {
@@ -104,6 +107,8 @@ void MortarContact::add(const Eigen::VectorXd& x, int first, const Evaluation& a
           const double Rw = facet.values(g, a) * facet.weights[g];
           state.projected_area[facet.points[a]] += Rw;
           gap_integral[facet.points[a]] += Rw * m.projection.gap;
+          if (facet.values(g, a) != 0.0)
+            nearest[facet.points[a]] = std::min(nearest[facet.points[a]], m.projection.gap);
         }
       }
     }
@@ -118,12 +123,13 @@ void MortarContact::add(const Eigen::VectorXd& x, int first, const Evaluation& a
         continue;
       state.weighted_gap[a] = gap_integral[a] / state.projected_area[a];
       lambda_hat[a] = state.multiplier[a] + pair.eps_N * state.weighted_gap[a];
-      state.active[a] = al ? lambda_hat[a] <= 0 : lambda_hat[a] < 0;
+      state.active[a] = (al ? lambda_hat[a] <= 0 : lambda_hat[a] < 0) && nearest[a] <= 0;
     }
     if (at.iteration == 0 && pair.initial_gap >= 0 &&
         std::none_of(state.active.begin(), state.active.end(), [](char c) { return c; }))
       for (int a = 0; a < n; ++a)
-        if (!far[a] && state.projected_area[a] > 0 && state.weighted_gap[a] <= pair.initial_gap)
+        if (!far[a] && state.projected_area[a] > 0 && state.weighted_gap[a] <= pair.initial_gap &&
+            nearest[a] <= pair.initial_gap)
           state.active[a] = 1;
     for (int a = 0; a < n; ++a)
       if (state.active[a]) {
@@ -132,14 +138,16 @@ void MortarContact::add(const Eigen::VectorXd& x, int first, const Evaluation& a
       }
 
     // Multiplier equations (48): g_NA A'_A on the active set, -lambda_A A_A / eps_N elsewhere.
+    const double mean_area = slave.areas.cwiseAbs().mean();
     if (al)
       for (int a = 0; a < n; ++a) {
         if (state.active[a]) {
           R[offset + a] += gap_integral[a];
         } else {
-          R[offset + a] += -state.multiplier[a] * slave.areas[a] / pair.eps_N;
+          const double area = slave.areas[a] > 0 ? slave.areas[a] : mean_area;
+          R[offset + a] += -state.multiplier[a] * area / pair.eps_N;
           if (K)
-            K->emplace_back(offset + a, offset + a, -slave.areas[a] / pair.eps_N);
+            K->emplace_back(offset + a, offset + a, -area / pair.eps_N);
         }
       }
 

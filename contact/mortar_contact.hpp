@@ -13,7 +13,13 @@
 // A'_A = int_projected R_A dGamma in every active term; a control point with no projected Gauss
 // point (A'_A = 0), or with a Gauss point `far` from the master (no facet within the search
 // margin), is inactive, and its multiplier equation -lambda_A A_A / eps_N = 0 (48) uses the
-// full area A_A.
+// full area A_A (the mean area where A_A <= 0: Lagrange corner functions at a collapsed pole).
+//
+// Open supports: a control point is active only if some projected Gauss point of its support
+// has g_N <= 0. With NURBS (R_A >= 0) this follows from g_NA <= 0 and changes nothing; the
+// interpolatory Lagrange functions have negative lobes, so that next to a large element g_NA can
+// be negative where the surface is open everywhere (a phantom contact ring on the graded Hertz
+// mesh with L2): those points stay inactive.
 
 #include "analysis/system_contribution.hpp"
 #include "contact/master_surface.hpp"

@@ -114,6 +114,15 @@ void ResultWriter::write_step(const StepRecord& record, const StaticSolver& solv
   write_summary(solver, nullptr, -1.0);
 }
 
+void ResultWriter::set_summary_section(const std::string& key, const std::string& json) {
+  for (auto& [k, text] : sections_)
+    if (k == key) {
+      text = json;
+      return;
+    }
+  sections_.emplace_back(key, json);
+}
+
 void ResultWriter::finish(const StaticSolver& solver, const StepRecord* failed, double seconds) {
   write_summary(solver, failed, seconds);
 }
@@ -163,6 +172,8 @@ void ResultWriter::write_summary(const StaticSolver& solver, const StepRecord* f
                           {"time", failed->time},
                           {"reason", failed->failure},
                           {"cutbacks", failed->cutbacks}};
+  for (const auto& [key, text] : sections_)
+    summary[key] = Json::parse(text);
   if (seconds >= 0)
     summary["seconds"] = seconds;
   write_text_file_atomically(directory_ + "/summary.json", summary.dump(1) + "\n");

@@ -26,6 +26,9 @@ public:
 
   const std::string& directory() const { return directory_; }
 
+  /// A section that a later stage adds to summary.json (JSON text, replaced on every call).
+  void set_summary_section(const std::string& key, const std::string& json);
+
 private:
   void write_summary(const StaticSolver& solver, const StepRecord* failed, double seconds) const;
 
@@ -39,6 +42,7 @@ private:
   std::vector<Written> written_;
   std::vector<StepRecord> steps_;
   std::vector<std::vector<Eigen::Vector3d>> reactions_; ///< per step, per reaction face
+  std::vector<std::pair<std::string, std::string>> sections_;
 };
 
 } // namespace mortise

@@ -258,12 +258,16 @@ Scene parse_scene(const std::string& text, const std::string& source,
                   const std::string& directory) {
   const Json root = json::parse(text, source);
   const Context top{source, ""};
-  json::expect_keys(root, top, {"mortise_scene", "bodies"},
-                    {"boundary_conditions", "loads", "steps", "solver", "output", "description"});
+  json::expect_keys(
+      root, top, {"mortise_scene", "bodies"},
+      {"boundary_conditions", "loads", "steps", "solver", "output", "description", "contact"});
   if (json::integer_at(root["mortise_scene"], top["mortise_scene"]) != 1)
     top["mortise_scene"].fail("unsupported scene version; expected 1");
   Scene scene;
   scene.source = source;
+  scene.directory = directory;
+  if (root.contains("contact"))
+    scene.contact_section = root["contact"].dump();
   std::map<std::string, int> body_index;
   const Json& bodies = json::array_at(root["bodies"], top["bodies"]);
   if (bodies.empty())

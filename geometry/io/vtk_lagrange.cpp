@@ -1,5 +1,6 @@
 #include "geometry/io/vtk_lagrange.hpp"
 
+#include "geometry/error.hpp"
 #include "geometry/io/file_utilities.hpp"
 #include "geometry/io/vtk_writer.hpp"
 
@@ -28,6 +29,32 @@ vtkNew<vtkPoints> mesh_points(const LagrangeMesh& mesh) {
   return points;
 }
 
+void add_node_fields(const LagrangeMesh& mesh, const std::vector<NodeField>& fields,
+                     vtkUnstructuredGrid* grid) {
+  for (const NodeField& field : fields) {
+    MORTISE_CHECK(field.values.rows() == mesh.n_nodes(),
+                  "node field \"" << field.name << "\" has " << field.values.rows()
+                                  << " rows, the mesh " << mesh.n_nodes() << " nodes");
+    vtkNew<vtkDoubleArray> array;
+    array->SetName(field.name.c_str());
+    array->SetNumberOfComponents(static_cast<int>(field.values.cols()));
+    for (int a = 0; a < mesh.n_nodes(); ++a) {
+      const Eigen::RowVectorXd tuple = field.values.row(a);
+      array->InsertNextTuple(tuple.data());
+    }
+    grid->GetPointData()->AddArray(array);
+  }
+}
+
+std::vector<int> quadrilateral_vtk_order(int p) {
+  const int order[2] = {p, p};
+  std::vector<int> vtk_index((p + 1) * (p + 1));
+  for (int j = 0, a = 0; j <= p; ++j)
+    for (int i = 0; i <= p; ++i, ++a)
+      vtk_index[a] = vtkHigherOrderQuadrilateral::PointIndexFromIJK(i, j, order);
+  return vtk_index;
+}
+
 } // namespace
 
 void write_lagrange_vtu(const LagrangeMesh& mesh, const std::string& path,
@@ -53,26 +80,12 @@ void write_lagrange_vtu(const LagrangeMesh& mesh, const std::string& path,
     regions->InsertNextValue(mesh.element_patch[e]);
   }
   grid->GetCellData()->AddArray(regions);
-  for (const NodeField& field : fields) {
-    vtkNew<vtkDoubleArray> array;
-    array->SetName(field.name.c_str());
-    array->SetNumberOfComponents(static_cast<int>(field.values.cols()));
-    for (int a = 0; a < mesh.n_nodes(); ++a) {
-      const Eigen::RowVectorXd tuple = field.values.row(a);
-      array->InsertNextTuple(tuple.data());
-    }
-    grid->GetPointData()->AddArray(array);
-  }
+  add_node_fields(mesh, fields, grid);
   write_vtu_atomically(grid, path);
 }
 
 void write_lagrange_boundary_vtu(const LagrangeMesh& mesh, const std::string& path) {
-  const int p = mesh.order;
-  const int order[2] = {p, p};
-  std::vector<int> vtk_index(mesh.nodes_per_face());
-  for (int j = 0, a = 0; j <= p; ++j)
-    for (int i = 0; i <= p; ++i, ++a)
-      vtk_index[a] = vtkHigherOrderQuadrilateral::PointIndexFromIJK(i, j, order);
+  const std::vector<int> vtk_index = quadrilateral_vtk_order(mesh.order);
   vtkNew<vtkUnstructuredGrid> grid;
   grid->SetPoints(mesh_points(mesh));
   vtkNew<vtkIntArray> boundary;
@@ -93,6 +106,24 @@ void write_lagrange_boundary_vtu(const LagrangeMesh& mesh, const std::string& pa
   }
   grid->GetCellData()->AddArray(boundary);
   grid->GetFieldData()->AddArray(names);
+  write_vtu_atomically(grid, path);
+}
+
+void write_lagrange_surface_vtu(const LagrangeMesh& mesh, const std::string& boundary,
+                                const std::string& path, const std::vector<NodeField>& fields) {
+  const auto found = mesh.boundaries.find(boundary);
+  MORTISE_CHECK(found != mesh.boundaries.end(), "no boundary named \"" << boundary << "\"");
+  const std::vector<int> vtk_index = quadrilateral_vtk_order(mesh.order);
+  vtkNew<vtkUnstructuredGrid> grid;
+  grid->SetPoints(mesh_points(mesh));
+  std::vector<vtkIdType> cell(mesh.nodes_per_face());
+  const BoundaryQuads& quads = found->second;
+  for (int q = 0; q < quads.size(); ++q) {
+    for (int a = 0; a < mesh.nodes_per_face(); ++a)
+      cell[vtk_index[a]] = quads.connectivity[q * mesh.nodes_per_face() + a];
+    grid->InsertNextCell(VTK_LAGRANGE_QUADRILATERAL, mesh.nodes_per_face(), cell.data());
+  }
+  add_node_fields(mesh, fields, grid);
   write_vtu_atomically(grid, path);
 }
 

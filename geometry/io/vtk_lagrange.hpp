@@ -23,6 +23,11 @@ void write_lagrange_vtu(const LagrangeMesh& mesh, const std::string& path,
 /// (the index of the boundary name in the mesh's sorted boundary list, names in field data).
 void write_lagrange_boundary_vtu(const LagrangeMesh& mesh, const std::string& path);
 
+/// The quadrilaterals of one named boundary with fields at the mesh's nodes (all nodes are
+/// written; those off the boundary belong to no cell).
+void write_lagrange_surface_vtu(const LagrangeMesh& mesh, const std::string& boundary,
+                                const std::string& path, const std::vector<NodeField>& fields);
+
 /// "out.vtu" -> "out.boundary.vtu".
 std::string boundary_path(const std::string& vtu_path);
 

@@ -1,0 +1,267 @@
+#include "contact/io/contact_results.hpp"
+
+#include "geometry/error.hpp"
+#include "geometry/io/file_utilities.hpp"
+#include "geometry/io/vtk_bezier.hpp"
+#include "geometry/io/vtk_lagrange.hpp"
+
+#include <nlohmann/json.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <iomanip>
+#include <map>
+#include <sstream>
+
+namespace mortise {
+namespace {
+
+Eigen::Vector3d node_displacement(const Eigen::VectorXd& x, const DofMap& dofs, int body,
+                                  int node) {
+  return {x[dofs.dof(body, node, 0)], x[dofs.dof(body, node, 1)], x[dofs.dof(body, node, 2)]};
+}
+
+/// The slave surface in the current configuration with its fields at the control points.
+void write_slave_vtu(const Scene& scene, const ContactPair& pair, const ContactState& state,
+                     const Eigen::VectorXd& x, const DofMap& dofs, const std::string& path) {
+  const SlaveSurface& slave = pair.slave;
+  const SceneBody& model = scene.models[slave.body];
+  std::map<int, int> point_of;
+  for (int a = 0; a < slave.n_points(); ++a)
+    point_of[slave.nodes[a]] = a;
+  auto fields_of = [&](int a, double& p, double& g, double& active) {
+    p = -state.lambda_eff[a];
+    g = state.weighted_gap[a];
+    active = state.active[a] ? 1.0 : 0.0;
+  };
+  if (model.nurbs) {
+    MultiPatch surfaces;
+    ControlPointField pressure{"contact_pressure", {}}, gap{"weighted_gap", {}},
+        active{"active", {}};
+    for (const PatchSide& s : model.nurbs->boundaries.at(slave.face)) {
+      const NurbsPatch& patch = model.nurbs->patches[s.patch];
+      const NurbsPatch surface = boundary(patch, s.side);
+      const std::vector<int> on_volume = boundary_indices(patch, s.side);
+      ControlNet points = surface.control_points();
+      Eigen::MatrixXd p(points.rows(), 1), g(points.rows(), 1), f(points.rows(), 1);
+      for (int a = 0; a < points.rows(); ++a) {
+        const int node = model.patch_nodes[s.patch][on_volume[a]];
+        points.row(a) += node_displacement(x, dofs, slave.body, node).transpose();
+        fields_of(point_of.at(node), p(a, 0), g(a, 0), f(a, 0));
+      }
+      surfaces.patches.emplace_back(surface.knot_vectors(), points, surface.weights());
+      pressure.values.push_back(p);
+      gap.values.push_back(g);
+      active.values.push_back(f);
+    }
+    write_bezier_vtu(surfaces, path, {pressure, gap, active});
+    return;
+  }
+  LagrangeMesh deformed = *model.lagrange;
+  Eigen::MatrixXd p = Eigen::MatrixXd::Zero(deformed.n_nodes(), 1), g = p, f = p;
+  for (int node = 0; node < deformed.n_nodes(); ++node)
+    deformed.nodes.row(node) += node_displacement(x, dofs, slave.body, node).transpose();
+  for (int a = 0; a < slave.n_points(); ++a)
+    fields_of(a, p(slave.nodes[a], 0), g(slave.nodes[a], 0), f(slave.nodes[a], 0));
+  write_lagrange_surface_vtu(deformed, slave.face, path,
+                             {{"contact_pressure", p}, {"weighted_gap", g}, {"active", f}});
+}
+
+std::string step_file(const std::string& name, int index) {
+  std::ostringstream file;
+  file << name << "_" << std::setw(4) << std::setfill('0') << index << ".vtu";
+  return file.str();
+}
+
+/// A pair name as a file name: characters other than letters, digits, '-' and '_' become '_'.
+std::string file_name(const std::string& name) {
+  std::string result = name;
+  for (char& c : result)
+    if (!std::isalnum(static_cast<unsigned char>(c)) && c != '-' && c != '_')
+      c = '_';
+  return result;
+}
+
+} // namespace
+
+ProfileSummary pressure_profile(const Scene& scene, const ContactPair& pair,
+                                const ContactState& state, const RadialProfile& profile,
+                                const Eigen::VectorXd& x, const DofMap& dofs) {
+  const SlaveSurface& slave = pair.slave;
+  const BodyDiscretization& mesh = scene.bodies[slave.body].mesh;
+  std::map<int, int> point_of;
+  for (int a = 0; a < slave.n_points(); ++a)
+    point_of[slave.nodes[a]] = a;
+  auto radius = [&](const Eigen::Vector3d& X) {
+    const Eigen::Vector3d d = X - profile.center;
+    return (d - d.dot(profile.axis) * profile.axis).norm();
+  };
+  ProfileSummary summary;
+  // Samples on a 5 x 5 grid per facet, its corners included (the peak sits at a corner).
+  Eigen::VectorXd R;
+  Eigen::MatrixXd dR;
+  for (const FaceGeometry& f : mesh.faces.at(slave.face))
+    for (int j = 0; j <= 4; ++j)
+      for (int i = 0; i <= 4; ++i) {
+        evaluate_local_basis(f.basis, {0.25 * i, 0.25 * j, 0.0}, R, dR);
+        Eigen::Vector3d X = Eigen::Vector3d::Zero();
+        double p = 0.0;
+        for (std::size_t a = 0; a < f.nodes.size(); ++a) {
+          X += R[a] * (mesh.reference_nodes.row(f.nodes[a]).transpose() +
+                       node_displacement(x, dofs, slave.body, f.nodes[a]));
+          p -= R[a] * state.lambda_eff[point_of.at(f.nodes[a])];
+        }
+        summary.samples.emplace_back(radius(X), p);
+      }
+  std::sort(summary.samples.begin(), summary.samples.end());
+  std::size_t peak = 0;
+  summary.min_pressure = summary.samples.front().second;
+  for (std::size_t k = 0; k < summary.samples.size(); ++k) {
+    if (summary.samples[k].second > summary.samples[peak].second)
+      peak = k;
+    summary.min_pressure = std::min(summary.min_pressure, summary.samples[k].second);
+  }
+  summary.peak_pressure = summary.samples[peak].second;
+  const double threshold = 0.01 * summary.peak_pressure;
+  summary.contact_radius = summary.samples.back().first;
+  for (std::size_t k = peak + 1; k < summary.samples.size(); ++k)
+    if (summary.samples[k].second <= threshold) {
+      const auto [r0, p0] = summary.samples[k - 1];
+      const auto [r1, p1] = summary.samples[k];
+      summary.contact_radius = p0 > p1 ? r0 + (p0 - threshold) / (p0 - p1) * (r1 - r0) : r1;
+      break;
+    }
+  if (!profile.hertz_a)
+    return summary;
+  const double a = *profile.hertz_a, p0 = *profile.hertz_p0;
+  auto exact = [&](double r) { return r < a ? p0 * std::sqrt(1.0 - (r / a) * (r / a)) : 0.0; };
+  summary.peak_error = summary.peak_pressure / p0 - 1.0;
+  summary.radius_error = summary.contact_radius / a - 1.0;
+  // L2 over the slave surface with its Gauss points (reference areas)
+  double error = 0.0, norm = 0.0;
+  for (int f = 0; f < static_cast<int>(slave.facets.size()); ++f) {
+    const SlaveFacet& facet = slave.facets[f];
+    const Eigen::MatrixXd xs = slave_points(slave, f, x, dofs);
+    for (int g = 0; g < facet.values.rows(); ++g) {
+      double p = 0.0;
+      for (std::size_t k = 0; k < facet.points.size(); ++k)
+        p -= facet.values(g, k) * state.lambda_eff[facet.points[k]];
+      const double e = exact(radius(xs.row(g).transpose()));
+      error += facet.weights[g] * (p - e) * (p - e);
+      norm += facet.weights[g] * e * e;
+    }
+  }
+  summary.l2_error = std::sqrt(error / norm);
+  return summary;
+}
+
+ContactResultWriter::ContactResultWriter(const Scene& scene, const ContactScene& contact,
+                                         std::string directory)
+    : scene_(scene), contact_(contact), directory_(std::move(directory)),
+      rows_(contact.profiles.size()), profiles_(contact.profiles.size()) {}
+
+void ContactResultWriter::write_step(const StepRecord& record, const StaticSolver& solver,
+                                     const MortarContact& contact, bool vtu, ResultWriter& writer) {
+  const std::vector<ContactPair>& pairs = contact.pairs();
+  const Eigen::VectorXd& x = solver.displacement();
+  for (std::size_t k = 0; k < pairs.size(); ++k)
+    rows_[k].push_back({record.step, record.time, contact.states()[k]});
+
+  std::ostringstream csv;
+  csv << std::setprecision(12)
+      << "step,time,pair,Fx,Fy,Fz,active,points,projected,outside,far,failed\n";
+  for (std::size_t k = 0; k < pairs.size(); ++k)
+    for (const Row& row : rows_[k]) {
+      const ContactState& s = row.state;
+      csv << row.step << "," << row.time << "," << pairs[k].name << "," << s.force.x() << ","
+          << s.force.y() << "," << s.force.z() << "," << s.n_active << ","
+          << pairs[k].slave.n_points() << "," << s.n_projected << "," << s.n_outside << ","
+          << s.n_far << "," << s.n_failed << "\n";
+    }
+  write_text_file_atomically(directory_ + "/contact.csv", csv.str());
+
+  for (std::size_t k = 0; k < pairs.size(); ++k) {
+    if (!contact_.profiles[k])
+      continue;
+    const RadialProfile& profile = *contact_.profiles[k];
+    profiles_[k] =
+        pressure_profile(scene_, pairs[k], contact.states()[k], profile, x, solver.dofs());
+    std::ostringstream out;
+    out << std::setprecision(10) << "r,p";
+    if (profile.hertz_a)
+      out << ",r/a,p/p0,p_hertz/p0";
+    out << "\n";
+    for (const auto& [r, p] : profiles_[k]->samples) {
+      out << r << "," << p;
+      if (profile.hertz_a) {
+        const double ra = r / *profile.hertz_a;
+        out << "," << ra << "," << p / *profile.hertz_p0 << ","
+            << (ra < 1 ? std::sqrt(1 - ra * ra) : 0.0);
+      }
+      out << "\n";
+    }
+    write_text_file_atomically(directory_ + "/" + file_name(pairs[k].name) + "_profile.csv",
+                               out.str());
+  }
+
+  if (vtu) {
+    std::vector<std::string> files;
+    for (std::size_t k = 0; k < pairs.size(); ++k) {
+      const std::string file =
+          step_file(file_name(pairs[k].name), static_cast<int>(written_.size()) + 1);
+      write_slave_vtu(scene_, pairs[k], contact.states()[k], x, solver.dofs(),
+                      directory_ + "/" + file);
+      files.push_back(file);
+    }
+    written_.emplace_back(record.time, files);
+    for (std::size_t k = 0; k < pairs.size(); ++k) {
+      std::ostringstream pvd;
+      pvd << std::setprecision(12)
+          << "<?xml version=\"1.0\"?>\n<VTKFile type=\"Collection\" version=\"0.1\">\n"
+             " <Collection>\n";
+      for (const auto& [time, names] : written_)
+        pvd << "  <DataSet timestep=\"" << time << "\" part=\"0\" file=\"" << names[k] << "\"/>\n";
+      pvd << " </Collection>\n</VTKFile>\n";
+      write_text_file_atomically(directory_ + "/" + file_name(pairs[k].name) + ".pvd", pvd.str());
+    }
+  }
+
+  using Json = nlohmann::ordered_json;
+  Json section = Json::array();
+  for (std::size_t k = 0; k < pairs.size(); ++k) {
+    const ContactPair& pair = pairs[k];
+    Json steps = Json::array();
+    for (const Row& row : rows_[k])
+      steps.push_back({{"step", row.step},
+                       {"time", row.time},
+                       {"force", {row.state.force.x(), row.state.force.y(), row.state.force.z()}},
+                       {"active", row.state.n_active},
+                       {"projection_failures", row.state.n_failed},
+                       {"not_projected", row.state.n_outside + row.state.n_far}});
+    Json entry = {{"name", pair.name},
+                  {"method", pair.method == ContactMethod::penalty ? "penalty" : "al"},
+                  {"eps_N", pair.eps_N},
+                  {"slave_points", pair.slave.n_points()},
+                  {"gauss_points", pair.slave.n_gauss},
+                  {"steps", steps}};
+    if (profiles_[k]) {
+      const ProfileSummary& p = *profiles_[k];
+      Json profile = {{"peak_pressure", p.peak_pressure},
+                      {"contact_radius", p.contact_radius},
+                      {"min_pressure", p.min_pressure}};
+      if (contact_.profiles[k]->hertz_a)
+        profile["hertz"] = {
+            {"a", *contact_.profiles[k]->hertz_a},
+            {"p0", *contact_.profiles[k]->hertz_p0},
+            {"peak_error", p.peak_error},
+            {"radius_error", p.radius_error},
+            {"l2_error", p.l2_error},
+            {"min_pressure_over_p0", p.min_pressure / *contact_.profiles[k]->hertz_p0}};
+      entry["profile"] = profile;
+    }
+    section.push_back(entry);
+  }
+  writer.set_summary_section("contact", section.dump());
+}
+
+} // namespace mortise

@@ -1,0 +1,62 @@
+#pragma once
+// Result files of the contact stage, written after every converged step next to the analysis'
+// own (analysis/io/results.hpp):
+//   PAIR_NNNN.vtu  the slave surface in the current configuration (Bezier quadrilaterals for a
+//                  NURBS slave, Lagrange quadrilaterals otherwise) with the contact pressure
+//                  -lambda_A, the weighted gap g_NA and the active flag at its control points;
+//   PAIR.pvd       their time series;
+//   contact.csv    total contact force, active control points and projection counts per pair
+//                  and step;
+//   PAIR_profile.csv  (pairs with a "profile") pressure against the distance from an axis, with
+//                  the Hertz solution beside it;
+// and a "contact" section of summary.json.
+
+#include "analysis/io/results.hpp"
+#include "contact/io/contact_scene.hpp"
+
+#include <string>
+#include <vector>
+
+namespace mortise {
+
+/// The pressure profile of a pair: samples of p = -sum_A R_A lambda_eff_A on the slave surface.
+struct ProfileSummary {
+  double peak_pressure = 0.0;
+  double contact_radius = 0.0; ///< where p falls below 1% of the peak, beyond the peak
+  double min_pressure = 0.0;
+  /// Against the Hertz solution (if given): relative errors, and the L2 error of p over the slave
+  /// surface relative to the L2 norm of the exact p.
+  double peak_error = 0.0, radius_error = 0.0, l2_error = 0.0;
+  std::vector<std::pair<double, double>> samples; ///< (r, p), sorted by r
+};
+
+/// x: the system's unknowns (displacements first).
+ProfileSummary pressure_profile(const Scene& scene, const ContactPair& pair,
+                                const ContactState& state, const RadialProfile& profile,
+                                const Eigen::VectorXd& x, const DofMap& dofs);
+
+class ContactResultWriter {
+public:
+  /// `contact`: its profiles are read (its pairs may have been moved into the MortarContact).
+  ContactResultWriter(const Scene& scene, const ContactScene& contact, std::string directory);
+
+  /// Writes the files of a converged step and puts the "contact" section into `writer`'s summary
+  /// (call before writer.write_step).
+  void write_step(const StepRecord& record, const StaticSolver& solver,
+                  const MortarContact& contact, bool vtu, ResultWriter& writer);
+
+private:
+  const Scene& scene_;
+  const ContactScene& contact_;
+  std::string directory_;
+  struct Row {
+    int step;
+    double time;
+    ContactState state;
+  };
+  std::vector<std::vector<Row>> rows_;                               ///< per pair
+  std::vector<std::pair<double, std::vector<std::string>>> written_; ///< time, file per pair
+  std::vector<std::optional<ProfileSummary>> profiles_;
+};
+
+} // namespace mortise

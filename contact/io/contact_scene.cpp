@@ -1,0 +1,159 @@
+#include "contact/io/contact_scene.hpp"
+
+#include "geometry/io/geometry_file.hpp"
+#include "geometry/io/json_reader.hpp"
+
+#include <filesystem>
+
+namespace mortise {
+namespace {
+
+using json::Context;
+using json::Json;
+
+Eigen::Vector3d vector_at(const Json& j, const Context& at) {
+  const std::vector<double> v = json::numbers_at(j, at, 3);
+  return {v[0], v[1], v[2]};
+}
+
+Eigen::Vector3d unit_vector_at(const Json& j, const Context& at) {
+  const Eigen::Vector3d v = vector_at(j, at);
+  if (v.norm() < 1e-300)
+    at.fail("expected a non-zero vector");
+  return v.normalized();
+}
+
+int body_at(const Scene& scene, const Json& j, const Context& at) {
+  const std::string name = json::string_at(j, at);
+  for (std::size_t b = 0; b < scene.bodies.size(); ++b)
+    if (scene.bodies[b].name == name)
+      return static_cast<int>(b);
+  at.fail("no body named \"" + name + "\"");
+}
+
+/// Runs f; an error of the geometry or analysis (which does not name the scene) gets `at`.
+template <class F> auto located(const Context& at, F&& f) {
+  try {
+    return f();
+  } catch (const Error& e) {
+    if (std::string(e.what()).find(at.source) == 0)
+      throw;
+    at.fail(e.what());
+  }
+}
+
+MasterSurface master_at(const Scene& scene, const Json& j, const Context& at, int slave_body) {
+  json::expect_keys(j, at, {}, {"plane", "body", "face", "geometry"});
+  MasterSurface master;
+  const int kinds = j.contains("plane") + j.contains("body") + j.contains("geometry");
+  if (kinds != 1)
+    at.fail("expected exactly one of plane (a rigid plane), body (a deformable body) or geometry "
+            "(a rigid NURBS surface from a file)");
+  if (j.contains("plane")) {
+    if (j.contains("face"))
+      at["face"].fail("a plane has no faces");
+    const Json& p = j["plane"];
+    json::expect_keys(p, at["plane"], {"point", "normal"}, {});
+    master.name = "plane";
+    master.plane = RigidPlane{vector_at(p["point"], at["plane"]["point"]),
+                              unit_vector_at(p["normal"], at["plane"]["normal"])};
+    return master;
+  }
+  if (!j.contains("face"))
+    at.fail("expected \"face\": the master surface's boundary name");
+  const std::string face = json::string_at(j["face"], at["face"]);
+  if (j.contains("body")) {
+    master.body = body_at(scene, j["body"], at["body"]);
+    if (master.body == slave_body)
+      at["body"].fail("self-contact is not supported: the master must be another body");
+    const SceneBody& model = scene.models[master.body];
+    if (!model.nurbs)
+      at["body"].fail("body \"" + scene.bodies[master.body].name +
+                      "\" is a Lagrange body; masters are NURBS bodies, rigid NURBS surfaces or "
+                      "planes (Lagrange masters are not implemented yet)");
+    master.name = scene.bodies[master.body].name + "/" + face;
+    master.patches =
+        located(at["face"], [&] { return master_patches(*model.nurbs, model.patch_nodes, face); });
+    return master;
+  }
+  const std::string file = json::string_at(j["geometry"], at["geometry"]);
+  const std::string path = (std::filesystem::path(scene.directory) / file).string();
+  const MultiPatch obstacle = located(at["geometry"], [&] { return read_geometry(path); });
+  master.name = file + "/" + face;
+  master.patches = located(at["face"], [&] { return master_patches(obstacle, {}, face); });
+  return master;
+}
+
+} // namespace
+
+ContactScene read_contact(const Scene& scene) {
+  ContactScene result;
+  if (scene.contact_section.empty())
+    return result;
+  const Json root = Json::parse(scene.contact_section);
+  const Context top = Context{scene.source, ""}["contact"];
+  const Json& list = json::array_at(root, top);
+  for (std::size_t k = 0; k < list.size(); ++k) {
+    const Json& j = list[k];
+    const Context at = top[k];
+    json::expect_keys(
+        j, at, {"slave", "master"},
+        {"name", "method", "eps_N", "gauss_points", "search_margin", "initial_gap", "profile"});
+    ContactPair pair;
+    const Json& s = j["slave"];
+    json::expect_keys(s, at["slave"], {"body", "face"}, {});
+    const int slave_body = body_at(scene, s["body"], at["slave"]["body"]);
+    const std::string slave_face = json::string_at(s["face"], at["slave"]["face"]);
+    int n_gauss = 6;
+    if (j.contains("gauss_points")) {
+      n_gauss = json::integer_at(j["gauss_points"], at["gauss_points"]);
+      if (n_gauss < 1 || n_gauss > 20)
+        at["gauss_points"].fail("expected 1 to 20 Gauss points per direction");
+    }
+    pair.slave = located(at["slave"]["face"], [&] {
+      return slave_surface(scene.bodies[slave_body].mesh, slave_body, slave_face, n_gauss);
+    });
+    pair.master = master_at(scene, j["master"], at["master"], slave_body);
+    pair.name = j.contains("name")
+                    ? json::string_at(j["name"], at["name"])
+                    : scene.bodies[slave_body].name + "/" + slave_face + "-" + pair.master.name;
+    for (std::size_t other = 0; other < k; ++other)
+      if (result.pairs[other].name == pair.name)
+        at["name"].fail("a second contact pair named \"" + pair.name + "\"");
+    if (j.contains("method")) {
+      const std::string method = json::string_at(j["method"], at["method"]);
+      if (method == "penalty")
+        pair.method = ContactMethod::penalty;
+      else if (method != "al")
+        at["method"].fail("unknown method \"" + method +
+                          "\"; expected al (augmented Lagrangian) or penalty");
+    }
+    if (j.contains("eps_N"))
+      pair.eps_N = json::positive_number_at(j["eps_N"], at["eps_N"]);
+    if (j.contains("search_margin"))
+      pair.search_margin = json::positive_number_at(j["search_margin"], at["search_margin"]);
+    if (j.contains("initial_gap")) {
+      pair.initial_gap = json::number_at(j["initial_gap"], at["initial_gap"]);
+      if (pair.initial_gap < 0)
+        at["initial_gap"].fail("expected a gap >= 0 (leave the key out to switch it off)");
+    }
+    std::optional<RadialProfile> profile;
+    if (j.contains("profile")) {
+      const Json& p = j["profile"];
+      const Context pc = at["profile"];
+      json::expect_keys(p, pc, {"center", "axis"}, {"hertz"});
+      profile = RadialProfile{
+          vector_at(p["center"], pc["center"]), unit_vector_at(p["axis"], pc["axis"]), {}, {}};
+      if (p.contains("hertz")) {
+        json::expect_keys(p["hertz"], pc["hertz"], {"a", "p0"}, {});
+        profile->hertz_a = json::positive_number_at(p["hertz"]["a"], pc["hertz"]["a"]);
+        profile->hertz_p0 = json::positive_number_at(p["hertz"]["p0"], pc["hertz"]["p0"]);
+      }
+    }
+    result.pairs.push_back(std::move(pair));
+    result.profiles.push_back(profile);
+  }
+  return result;
+}
+
+} // namespace mortise
