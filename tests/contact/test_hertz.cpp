@@ -1,0 +1,73 @@
+// The Hertz benchmark (benchmarks.md sect. 1) through the sample scenes, as `mortise analyze`
+// runs them: N2 on the graded mesh against the exact solution, and the same with L2.
+#include "analysis/io/scene_file.hpp"
+#include "contact/io/contact_results.hpp"
+
+#include <gtest/gtest.h>
+
+#include <iostream>
+#include <numbers>
+#include <sstream>
+
+using namespace mortise;
+
+namespace {
+
+struct HertzRun {
+  bool converged = false;
+  std::string log;
+  ContactState state;
+  ProfileSummary profile;
+  double size = 1.0; ///< the body's size (the sphere's radius)
+};
+
+HertzRun run(const std::string& file) {
+  Scene scene = read_scene(std::string(MORTISE_SAMPLES_DIR) + "/hertz/" + file);
+  ContactScene contact_scene = read_contact(scene);
+  StaticSolver solver(scene.bodies, scene.loads, scene.newton, scene.linear_solver);
+  MortarContact contact(std::move(contact_scene.pairs), solver.dofs());
+  solver.add_contribution(contact);
+  std::ostringstream log;
+  const StepRecord last = solver.run(
+      scene.steps, [](const StepRecord&) {}, Verbosity::verbose, log);
+  HertzRun r;
+  r.converged = last.converged;
+  r.log = log.str();
+  r.state = contact.states()[0];
+  r.profile = pressure_profile(scene, contact.pairs()[0], r.state, *contact_scene.profiles[0],
+                               solver.displacement(), solver.dofs());
+  return r;
+}
+
+} // namespace
+
+TEST(Hertz, NurbsN2OnTheGradedMeshMatchesTheExactSolution) {
+  const HertzRun n2 = run("hertz.json");
+  ASSERT_TRUE(n2.converged) << n2.log;
+  // the plane carries the quarter model's load P / 4 = pi R^2 pe / 4
+  EXPECT_NEAR(n2.state.force.z(), std::numbers::pi * 1e-4 / 4, 1e-12);
+  EXPECT_EQ(n2.state.n_failed, 0);
+  for (int a = 0; a < n2.state.weighted_gap.size(); ++a) {
+    if (n2.state.active[a]) {
+      EXPECT_LT(std::abs(n2.state.weighted_gap[a]), 1e-10 * n2.size);
+    }
+  }
+  std::cout << "Hertz N2: peak error " << n2.profile.peak_error << ", contact radius error "
+            << n2.profile.radius_error << ", L2 error " << n2.profile.l2_error
+            << ", min pressure / p0 " << n2.profile.min_pressure / 0.0418719 << "\n";
+  EXPECT_LT(std::abs(n2.profile.peak_error), 0.03);
+  EXPECT_LT(std::abs(n2.profile.radius_error), 0.05);
+  EXPECT_GT(n2.profile.min_pressure, -1e-3 * 0.0418719);
+
+  // L2 at the same contact surface resolution: runs, and is worse (the paper's Fig. 2)
+  const HertzRun l2 = run("hertz_l2.json");
+  ASSERT_TRUE(l2.converged) << l2.log;
+  // (the loads act on the interpolated sphere, whose projected areas differ from the exact ones
+  // by the interpolation error)
+  EXPECT_NEAR(l2.state.force.z(), std::numbers::pi * 1e-4 / 4, 1e-3 * std::numbers::pi * 1e-4 / 4);
+  std::cout << "Hertz L2: peak error " << l2.profile.peak_error << ", contact radius error "
+            << l2.profile.radius_error << ", L2 error " << l2.profile.l2_error
+            << ", min pressure / p0 " << l2.profile.min_pressure / 0.0418719 << "\n";
+  EXPECT_GT(l2.profile.l2_error, n2.profile.l2_error);
+  EXPECT_LT(l2.profile.min_pressure, n2.profile.min_pressure);
+}
