@@ -1,9 +1,11 @@
 #include "contact/master_surface.hpp"
 
+#include "geometry/bspline_basis.hpp"
 #include "geometry/error.hpp"
 
 #include <algorithm>
 #include <limits>
+#include <map>
 
 namespace mortise {
 
@@ -30,6 +32,42 @@ std::vector<MasterPatch> master_patches(const MultiPatch& multipatch,
   return result;
 }
 
+std::vector<MasterFacet> master_facets(const BodyDiscretization& mesh, const std::string& name) {
+  const auto found = mesh.faces.find(name);
+  if (found == mesh.faces.end()) {
+    std::string known;
+    for (const auto& [n, f] : mesh.faces)
+      known += (known.empty() ? "" : ", ") + n;
+    throw Error("no boundary named \"" + name + "\" (known: " + known + ")");
+  }
+  std::vector<MasterFacet> facets;
+  for (const FaceGeometry& f : found->second)
+    facets.push_back({f.nodes, f.basis});
+  return facets;
+}
+
+namespace {
+
+/// The matrix T with P = T X: the Bernstein control points P of the polynomial quadrilateral
+/// that interpolates the Lagrange nodes X (tensor product of the inverse of B_j(t_i)).
+Eigen::MatrixXd lagrange_to_bezier(const LocalBasis& basis) {
+  const int p = basis.degree[0];
+  Eigen::MatrixXd M(p + 1, p + 1), B(1, p + 1);
+  for (int i = 0; i <= p; ++i) {
+    bernstein_derivatives(p, basis.lagrange_nodes[i], 0, B);
+    M.row(i) = B.row(0);
+  }
+  const Eigen::MatrixXd inverse = M.inverse();
+  const int n = (p + 1) * (p + 1);
+  Eigen::MatrixXd T(n, n);
+  for (int a = 0; a < n; ++a)
+    for (int b = 0; b < n; ++b)
+      T(a, b) = inverse(a % (p + 1), b % (p + 1)) * inverse(a / (p + 1), b / (p + 1));
+  return T;
+}
+
+} // namespace
+
 MasterConfiguration::MasterConfiguration(const MasterSurface& master, const Eigen::VectorXd& x,
                                          const DofMap& dofs, double margin)
     : master_(master), margin_(margin) {
@@ -43,6 +81,42 @@ MasterConfiguration::MasterConfiguration(const MasterSurface& master, const Eige
     facets_.push_back(master_facets(current_.back(), margin));
     search_.emplace_back(facets_.back().boxes);
   }
+  if (master.facets.empty())
+    return;
+  std::map<std::pair<int, int>, int> edge_count;
+  Eigen::MatrixXd T;
+  int T_degree = -1;
+  for (const MasterFacet& f : master.facets) {
+    const int p = f.basis.degree[0];
+    MORTISE_ASSERT(f.basis.degree[1] == p && !f.basis.is_nurbs());
+    if (p != T_degree) {
+      T = lagrange_to_bezier(f.basis);
+      T_degree = p;
+    }
+    ControlNet X(f.nodes.size(), 3);
+    for (std::size_t a = 0; a < f.nodes.size(); ++a)
+      for (int i = 0; i < 3; ++i)
+        X(a, i) = master.reference_nodes(f.nodes[a], i) +
+                  (master.rigid() ? 0.0 : x[dofs.dof(master.body, f.nodes[a], i)]);
+    std::vector<double> knots(2 * (p + 1), 0.0);
+    std::fill(knots.begin() + p + 1, knots.end(), 1.0);
+    const KnotVector kv(p, knots);
+    bezier_.emplace_back(std::vector<KnotVector>{kv, kv}, ControlNet(T * X));
+    AxisAlignedBox box;
+    for (int a = 0; a < X.rows(); ++a)
+      box.extend(Eigen::Vector3d(bezier_.back().control_points().row(a).transpose()));
+    box.lo.array() -= margin;
+    box.hi.array() += margin;
+    facet_boxes_.push_back(box);
+    const int n = p + 1;
+    const std::array<int, 4> corner{f.nodes[0], f.nodes[p], f.nodes[n * n - 1], f.nodes[n * p]};
+    for (int e = 0; e < 4; ++e)
+      ++edge_count[std::minmax(corner[e], corner[(e + 1) % 4])];
+  }
+  for (const auto& [edge, count] : edge_count)
+    if (count >= 2)
+      interior_edges_.insert(edge);
+  facet_search_.emplace(facet_boxes_);
 }
 
 MasterPoint MasterConfiguration::project(const Eigen::Vector3d& x_s) const {
@@ -52,6 +126,8 @@ MasterPoint MasterConfiguration::project(const Eigen::Vector3d& x_s) const {
     result.projection = closest_point_projection(*master_.plane, x_s);
     return result;
   }
+  if (!master_.facets.empty())
+    return project_on_facets(x_s);
   int best_patch = -1;
   double best_distance = std::numeric_limits<double>::infinity();
   bool any_outside = false, any_failed = false;
@@ -118,6 +194,99 @@ MasterPoint MasterConfiguration::project(const Eigen::Vector3d& x_s) const {
       result.nodes.push_back(patch.nodes[a]);
     result.values = basis.values;
     result.derivatives = basis.first;
+  }
+  return result;
+}
+
+} // namespace mortise
+
+namespace mortise {
+
+MasterPoint MasterConfiguration::project_on_facets(const Eigen::Vector3d& x_s) const {
+  MasterPoint result;
+  const std::vector<int> candidates = facet_search_->candidates(x_s);
+  if (candidates.empty())
+    return result; // far
+  int best = -1, best_edge = -1;
+  double best_distance = std::numeric_limits<double>::infinity(),
+         best_edge_distance = best_distance;
+  Projection edge_projection;
+  bool any_failed = false;
+  // Nearest boxes first; a facet whose (not enlarged) box is farther than the best point found
+  // cannot hold a nearer one (the convex hull property of its Bezier points).
+  std::vector<std::pair<double, int>> by_distance;
+  for (const int f : candidates) {
+    const Eigen::Vector3d lo = facet_boxes_[f].lo.array() + margin_;
+    const Eigen::Vector3d hi = facet_boxes_[f].hi.array() - margin_;
+    by_distance.emplace_back((x_s - x_s.cwiseMax(lo).cwiseMin(hi)).norm(), f);
+  }
+  std::sort(by_distance.begin(), by_distance.end());
+  for (const auto& [bound, f] : by_distance) {
+    if (bound > std::min(best_distance, best_edge_distance))
+      break;
+    const NurbsPatch& facet = bezier_[f];
+    Projection projection;
+    try {
+      projection = closest_point_projection(facet, x_s);
+    } catch (const Error&) {
+      projection.status = Projection::Status::failed;
+    }
+    if (projection.status == Projection::Status::failed) {
+      any_failed = true;
+      continue;
+    }
+    const double distance = (x_s - projection.frame.point).norm();
+    if (projection.status == Projection::Status::converged) {
+      if (distance < best_distance) {
+        best_distance = distance;
+        best = f;
+        result.projection = projection;
+      }
+      continue;
+    }
+    // outside this facet: the clamped point lies on an edge; is that edge shared?
+    const MasterFacet& m = master_.facets[f];
+    const int p = m.basis.degree[0], n = p + 1;
+    const std::array<int, 4> corner{m.nodes[0], m.nodes[p], m.nodes[n * n - 1], m.nodes[n * p]};
+    const double u = projection.xi[0], v = projection.xi[1];
+    const std::array<bool, 4> on_edge{v <= 0.0, u >= 1.0, v >= 1.0, u <= 0.0};
+    bool interior = false;
+    for (int e = 0; e < 4; ++e)
+      interior = interior ||
+                 (on_edge[e] && interior_edges_.count(std::minmax(corner[e], corner[(e + 1) % 4])));
+    if (distance < best_edge_distance) { // the nearest point off every facet's interior
+      best_edge_distance = distance;
+      best_edge = interior ? f : -1; // on the master's own boundary: the point is outside
+      edge_projection = projection;
+    }
+  }
+  const bool edge_nearest = best_edge_distance < best_distance - 1e-14 * (1 + best_edge_distance);
+  if (edge_nearest && best_edge < 0) {
+    result.status = MasterPoint::Status::outside;
+    return result;
+  }
+  if (edge_nearest) {
+    // At a convex kink the gap is the distance to the edge point, along the line to it.
+    best = best_edge;
+    result.projection = edge_projection;
+    result.projection.status = Projection::Status::converged;
+    const Eigen::Vector3d d = x_s - edge_projection.frame.point;
+    if (d.norm() > 0) {
+      const double sign = d.dot(edge_projection.frame.normal) < 0 ? -1.0 : 1.0;
+      result.projection.gap = sign * d.norm();
+      result.projection.frame.normal = sign * d.normalized();
+      result.projection.frame.curvature.setZero();
+    }
+  }
+  if (best < 0) {
+    result.status = any_failed ? MasterPoint::Status::failed : MasterPoint::Status::outside;
+    return result;
+  }
+  result.status = MasterPoint::Status::projected;
+  if (!master_.rigid()) {
+    const MasterFacet& m = master_.facets[best];
+    evaluate_local_basis(m.basis, result.projection.xi, result.values, result.derivatives);
+    result.nodes = m.nodes;
   }
   return result;
 }

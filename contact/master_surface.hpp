@@ -5,10 +5,12 @@
 // points (with which basis values and derivatives) carry it.
 
 #include "analysis/assembly.hpp"
+#include "analysis/discretization.hpp"
 #include "contact/closest_point_projection.hpp"
 #include "contact/contact_search.hpp"
 
 #include <optional>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -19,13 +21,24 @@ struct MasterPatch {
   std::vector<int> nodes; ///< body node of every surface control point (empty: rigid)
 };
 
+/// One quadrilateral of a C0 Lagrange master (a face element of a Lagrange body).
+struct MasterFacet {
+  std::vector<int> nodes; ///< body node of every local function
+  LocalBasis basis;       ///< Lagrange, on [0, 1]^2
+};
+
 struct MasterSurface {
   std::string name;
-  std::optional<RigidPlane> plane; ///< a rigid analytic plane, or else the patches
-  int body = -1;                   ///< the deformable master body, or -1 for a rigid master
-  std::vector<MasterPatch> patches;
+  std::optional<RigidPlane> plane;  ///< a rigid analytic plane, or else the patches or facets
+  int body = -1;                    ///< the deformable master body, or -1 for a rigid master
+  std::vector<MasterPatch> patches; ///< NURBS: whole patches
+  std::vector<MasterFacet> facets;  ///< Lagrange: facets, C0 across their edges
+  ControlNet reference_nodes;       ///< Lagrange: the body's nodes in the reference configuration
   bool rigid() const { return body < 0; }
 };
+
+/// The facets of boundary `name` of a Lagrange body. Throws naming the boundary.
+std::vector<MasterFacet> master_facets(const BodyDiscretization& mesh, const std::string& name);
 
 /// The faces of boundary `name` of a NURBS multipatch, outward, with their body nodes
 /// (`patch_nodes`: per patch, the body node of each control point). Throws naming the boundary.
@@ -55,17 +68,28 @@ public:
   /// x: the system's unknowns (displacements by `dofs`).
   MasterConfiguration(const MasterSurface& master, const Eigen::VectorXd& x, const DofMap& dofs,
                       double margin);
-  /// Closest point projection of x_s: over the candidate facets' patches, each patch as a whole
-  /// (initial guess: the nearest of 3 x 3 samples of the candidate facets); the nearest
-  /// converged projection wins.
+  /// Closest point projection of x_s. NURBS: over the candidate facets' patches, each patch as
+  /// a whole (initial guess: the nearest of 3 x 3 samples of the candidate facets); the nearest
+  /// converged projection wins. Lagrange: facet by facet over the candidates, so that the
+  /// projection crosses facet edges: the nearest projection inside a facet wins, unless the
+  /// nearest point lies on an edge between two facets (outside both, at a convex kink of the C0
+  /// surface): then that edge point is the projection, the gap its signed distance and the
+  /// normal the direction to x_s (no curvature).
   MasterPoint project(const Eigen::Vector3d& x_s) const;
 
 private:
+  MasterPoint project_on_facets(const Eigen::Vector3d& x_s) const;
+
   const MasterSurface& master_;
   double margin_ = 0.0;
   std::vector<NurbsPatch> current_;
   std::vector<MasterFacets> facets_;
   std::vector<BoundingVolumeHierarchy> search_;
+  /// Lagrange facets as Bezier patches in the current configuration (the same polynomial map)
+  std::vector<NurbsPatch> bezier_;
+  std::vector<AxisAlignedBox> facet_boxes_;
+  std::optional<BoundingVolumeHierarchy> facet_search_;
+  std::set<std::pair<int, int>> interior_edges_; ///< corner node pairs shared by two facets
 };
 
 } // namespace mortise

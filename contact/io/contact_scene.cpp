@@ -67,13 +67,15 @@ MasterSurface master_at(const Scene& scene, const Json& j, const Context& at, in
     if (master.body == slave_body)
       at["body"].fail("self-contact is not supported: the master must be another body");
     const SceneBody& model = scene.models[master.body];
-    if (!model.nurbs)
-      at["body"].fail("body \"" + scene.bodies[master.body].name +
-                      "\" is a Lagrange body; masters are NURBS bodies, rigid NURBS surfaces or "
-                      "planes (Lagrange masters are not implemented yet)");
     master.name = scene.bodies[master.body].name + "/" + face;
-    master.patches =
-        located(at["face"], [&] { return master_patches(*model.nurbs, model.patch_nodes, face); });
+    if (model.nurbs) {
+      master.patches = located(
+          at["face"], [&] { return master_patches(*model.nurbs, model.patch_nodes, face); });
+    } else {
+      const BodyDiscretization& mesh = scene.bodies[master.body].mesh;
+      master.facets = located(at["face"], [&] { return master_facets(mesh, face); });
+      master.reference_nodes = mesh.reference_nodes;
+    }
     return master;
   }
   const std::string file = json::string_at(j["geometry"], at["geometry"]);

@@ -2,24 +2,32 @@
 #include "contact/contact_kinematics.hpp"
 #include "contact/mortar_contact.hpp"
 #include "geometry/constructors.hpp"
+#include "geometry/lagrange_mesh.hpp"
 #include "geometry/refinement.hpp"
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <limits>
 #include <random>
+#include <set>
 
 using namespace mortise;
 
 namespace {
 
+enum class MasterKind { nurbs, rigid_nurbs, lagrange };
+
 /// A slave block (its top face, degree 2, 3 x 3 facets) pressed against the outer surface of a
-/// cylindrical shell (axis y, radius 1, degree 2 along the arc): near x = 0 the block's face is
-/// inside the cylinder, near x = +-0.3 it is open.
+/// cylindrical shell (axis y, radius 1, degree 2 along the arc, C0 at its bottom line): near
+/// x = 0 the block's face is inside the cylinder, near x = +-0.3 it is open. The cylinder is a
+/// NURBS body, a rigid NURBS surface, or a Lagrange body of order 2 converted from it.
 struct CylinderScene {
   std::vector<Body> bodies;
   MultiPatch cylinder;
   std::vector<std::vector<int>> cylinder_nodes;
-  CylinderScene() {
+  MasterKind kind;
+  explicit CylinderScene(MasterKind master = MasterKind::nurbs) : kind(master) {
     MultiPatch block = box({-0.3, -0.3, -1.3}, {0.6, 0.6, 0.31});
     for (int d = 0; d < 2; ++d)
       block.patches[0] =
@@ -28,19 +36,30 @@ struct CylinderScene {
     cylinder.patches[0] = refine_uniformly(refine_uniformly(cylinder.patches[0], 0, 8), 2, 4);
     int n_global = 0;
     cylinder_nodes = global_control_points(cylinder, n_global);
-    bodies.push_back({"block", discretize(block, QuadratureChoice::p_plus_1),
-                      LinearElastic{LameParameters::from_young_poisson(1.0, 0.3)}});
-    bodies.push_back({"cylinder", discretize(cylinder, QuadratureChoice::p_plus_1),
-                      LinearElastic{LameParameters::from_young_poisson(1.0, 0.3)}});
+    const Material material = LinearElastic{LameParameters::from_young_poisson(1.0, 0.3)};
+    bodies.push_back({"block", discretize(block, QuadratureChoice::p_plus_1), material});
+    if (kind == MasterKind::lagrange)
+      bodies.push_back({"cylinder",
+                        discretize(to_lagrange(cylinder, {2, NodePlacement::equispaced, false, ""}),
+                                   QuadratureChoice::p_plus_1),
+                        material});
+    else
+      bodies.push_back({"cylinder", discretize(cylinder, QuadratureChoice::p_plus_1), material});
   }
-  ContactPair pair(ContactMethod method, bool deformable_master) const {
+  ContactPair pair(ContactMethod method) const {
     ContactPair p;
     p.name = "block-cylinder";
     p.slave = slave_surface(bodies[0].mesh, 0, "zmax", 6);
     p.master.name = "outer";
-    p.master.patches = master_patches(
-        cylinder, deformable_master ? cylinder_nodes : std::vector<std::vector<int>>{}, "outer");
-    p.master.body = deformable_master ? 1 : -1;
+    p.master.body = kind == MasterKind::rigid_nurbs ? -1 : 1;
+    if (kind == MasterKind::lagrange) {
+      p.master.facets = master_facets(bodies[1].mesh, "outer");
+      p.master.reference_nodes = bodies[1].mesh.reference_nodes;
+    } else {
+      p.master.patches = master_patches(
+          cylinder, kind == MasterKind::nurbs ? cylinder_nodes : std::vector<std::vector<int>>{},
+          "outer");
+    }
     p.method = method;
     p.eps_N = 10;
     return p;
@@ -80,8 +99,9 @@ struct TangentCase {
   std::unique_ptr<MortarContact> contact;
   Eigen::VectorXd x;
   std::vector<int> columns;
-  TangentCase(ContactMethod method, bool geometric) {
-    ContactPair pair = scene.pair(method, true);
+  TangentCase(ContactMethod method, bool geometric, MasterKind master = MasterKind::nurbs)
+      : scene(master) {
+    ContactPair pair = scene.pair(method);
     pair.geometric_tangent = geometric;
     std::vector<ContactPair> pairs;
     pairs.push_back(std::move(pair));
@@ -104,10 +124,14 @@ struct TangentCase {
     for (const int node : p.slave.nodes)
       for (int i = 0; i < 3; ++i)
         columns.push_back(dofs.dof(0, node, i));
+    std::set<int> master_nodes;
     for (const MasterPatch& m : p.master.patches)
-      for (const int node : m.nodes)
-        for (int i = 0; i < 3; ++i)
-          columns.push_back(dofs.dof(1, node, i));
+      master_nodes.insert(m.nodes.begin(), m.nodes.end());
+    for (const MasterFacet& m : p.master.facets)
+      master_nodes.insert(m.nodes.begin(), m.nodes.end());
+    for (const int node : master_nodes)
+      for (int i = 0; i < 3; ++i)
+        columns.push_back(dofs.dof(1, node, i));
     for (int a = 0; a < contact->n_unknowns(); ++a)
       columns.push_back(dofs.n_dofs + a);
   }
@@ -143,51 +167,118 @@ TEST(MortarContact, PenaltyTangentEqualsFiniteDifferencesOnACylinder) {
 }
 
 TEST(ContactKinematics, GapVariationsEqualFiniteDifferencesOnACylinder) {
-  const CylinderScene scene;
-  const DofMap dofs(scene.bodies);
-  const ContactPair pair = scene.pair(ContactMethod::augmented_lagrangian, true);
-  Eigen::VectorXd x = Eigen::VectorXd::Zero(dofs.n_dofs);
-  std::mt19937 rng(7);
-  std::uniform_real_distribution<double> unit(-1.0, 1.0);
-  for (int d = 0; d < dofs.n_dofs; ++d)
-    x[d] = 0.002 * unit(rng);
-  for (const int f : {0, 4, 7})
-    for (const int g : {0, 14, 35}) {
-      auto at = [&](const Eigen::VectorXd& y, double& gap) {
-        const MasterConfiguration master(pair.master, y, dofs, 0.5);
-        const Eigen::Vector3d xs = slave_points(pair.slave, f, y, dofs).row(g).transpose();
-        const MasterPoint m = master.project(xs);
-        EXPECT_EQ(m.status, MasterPoint::Status::projected);
-        gap = m.projection.gap;
-        std::vector<int> slave_dofs;
-        for (const int a : pair.slave.facets[f].points)
-          for (int i = 0; i < 3; ++i)
-            slave_dofs.push_back(dofs.dof(0, pair.slave.nodes[a], i));
-        return std::make_pair(contact_kinematics(pair.slave.facets[f].values.row(g).transpose(),
-                                                 slave_dofs, m, 1, dofs),
-                              m);
-      };
-      double gap = 0;
-      const auto [v, m] = at(x, gap);
-      const Eigen::MatrixXd H = gap_second_variation(v, m.projection.frame, gap);
-      const double h = 1e-6;
-      double first_error = 0, first_norm = 0, second_error = 0, second_norm = 0;
-      for (std::size_t j = 0; j < v.dofs.size(); ++j) {
-        Eigen::VectorXd xp = x, xm = x;
-        xp[v.dofs[j]] += h;
-        xm[v.dofs[j]] -= h;
-        double gp = 0, gm = 0;
-        const auto [vp, mp] = at(xp, gp);
-        const auto [vm, mm] = at(xm, gm);
-        ASSERT_EQ(vp.dofs, v.dofs);
-        ASSERT_EQ(vm.dofs, v.dofs);
-        first_error += std::pow((gp - gm) / (2 * h) - v.N[j], 2);
-        first_norm += v.N[j] * v.N[j];
-        const Eigen::VectorXd dN = (vp.N - vm.N) / (2 * h);
-        second_error += (dN - H.col(j)).squaredNorm();
-        second_norm += H.col(j).squaredNorm();
+  for (const MasterKind kind : {MasterKind::nurbs, MasterKind::lagrange}) {
+    const CylinderScene scene(kind);
+    const DofMap dofs(scene.bodies);
+    const ContactPair pair = scene.pair(ContactMethod::augmented_lagrangian);
+    Eigen::VectorXd x = Eigen::VectorXd::Zero(dofs.n_dofs);
+    std::mt19937 rng(7);
+    std::uniform_real_distribution<double> unit(-1.0, 1.0);
+    for (int d = 0; d < dofs.n_dofs; ++d)
+      x[d] = 0.002 * unit(rng);
+    for (const int f : {0, 4, 7})
+      for (const int g : {0, 14, 35}) {
+        auto at = [&](const Eigen::VectorXd& y, double& gap) {
+          const MasterConfiguration master(pair.master, y, dofs, 0.5);
+          const Eigen::Vector3d xs = slave_points(pair.slave, f, y, dofs).row(g).transpose();
+          const MasterPoint m = master.project(xs);
+          EXPECT_EQ(m.status, MasterPoint::Status::projected);
+          gap = m.projection.gap;
+          std::vector<int> slave_dofs;
+          for (const int a : pair.slave.facets[f].points)
+            for (int i = 0; i < 3; ++i)
+              slave_dofs.push_back(dofs.dof(0, pair.slave.nodes[a], i));
+          return std::make_pair(contact_kinematics(pair.slave.facets[f].values.row(g).transpose(),
+                                                   slave_dofs, m, 1, dofs),
+                                m);
+        };
+        double gap = 0;
+        const auto [v, m] = at(x, gap);
+        const Eigen::MatrixXd H = gap_second_variation(v, m.projection.frame, gap);
+        const double h = 1e-6;
+        double first_error = 0, first_norm = 0, second_error = 0, second_norm = 0;
+        for (std::size_t j = 0; j < v.dofs.size(); ++j) {
+          Eigen::VectorXd xp = x, xm = x;
+          xp[v.dofs[j]] += h;
+          xm[v.dofs[j]] -= h;
+          double gp = 0, gm = 0;
+          const auto [vp, mp] = at(xp, gp);
+          const auto [vm, mm] = at(xm, gm);
+          ASSERT_EQ(vp.dofs, v.dofs);
+          ASSERT_EQ(vm.dofs, v.dofs);
+          first_error += std::pow((gp - gm) / (2 * h) - v.N[j], 2);
+          first_norm += v.N[j] * v.N[j];
+          const Eigen::VectorXd dN = (vp.N - vm.N) / (2 * h);
+          second_error += (dN - H.col(j)).squaredNorm();
+          second_norm += H.col(j).squaredNorm();
+        }
+        EXPECT_LT(std::sqrt(first_error / first_norm), 1e-7) << "facet " << f << ", point " << g;
+        EXPECT_LT(std::sqrt(second_error / second_norm), 1e-6) << "facet " << f << ", point " << g;
       }
-      EXPECT_LT(std::sqrt(first_error / first_norm), 1e-7) << "facet " << f << ", point " << g;
-      EXPECT_LT(std::sqrt(second_error / second_norm), 1e-6) << "facet " << f << ", point " << g;
+  }
+}
+
+TEST(MortarContact, TangentEqualsFiniteDifferencesOnARigidNurbsAndALagrangeMaster) {
+  for (const MasterKind kind : {MasterKind::rigid_nurbs, MasterKind::lagrange}) {
+    TangentCase c(ContactMethod::augmented_lagrangian, true, kind);
+    Eigen::VectorXd R = Eigen::VectorXd::Zero(c.x.size());
+    c.contact->add(c.x, c.dofs.n_dofs, {1, 1.0}, R, nullptr);
+    const ContactState& s = c.contact->states()[0];
+    EXPECT_GT(s.n_active, 5);
+    EXPECT_EQ(s.n_failed, 0);
+    EXPECT_LT(tangent_error(*c.contact, c.x, c.dofs.n_dofs, c.columns), 1e-6)
+        << (kind == MasterKind::lagrange ? "Lagrange" : "rigid NURBS");
+  }
+}
+
+TEST(MasterConfiguration, LagrangeProjectionCrossesFacetEdgesAndHandlesConvexKinks) {
+  // An L1 cylinder: flat facets, convex kinks at their edges. Points outside it project onto
+  // the facet below them, or onto the edge where they lie above a kink.
+  CylinderScene scene(MasterKind::nurbs);
+  const MultiPatch& cylinder = scene.cylinder;
+  std::vector<Body> bodies;
+  bodies.push_back({"cylinder",
+                    discretize(to_lagrange(cylinder, {1, NodePlacement::equispaced, false, ""}),
+                               QuadratureChoice::p_plus_1),
+                    LinearElastic{LameParameters::from_young_poisson(1.0, 0.3)}});
+  const DofMap dofs(bodies);
+  MasterSurface master;
+  master.body = 0;
+  master.facets = master_facets(bodies[0].mesh, "outer");
+  master.reference_nodes = bodies[0].mesh.reference_nodes;
+  const MasterConfiguration configuration(master, Eigen::VectorXd::Zero(dofs.n_dofs), dofs, 0.3);
+  // the polygon of the facets in the xz-plane (the nodes on y = 0 of the outer surface)
+  std::vector<Eigen::Vector2d> polygon;
+  for (int a = 0; a < master.reference_nodes.rows(); ++a) {
+    const Eigen::Vector3d X = master.reference_nodes.row(a);
+    if (std::abs(X.y()) < 1e-12 && std::abs(X.norm() - 1.0) < 1e-12)
+      polygon.emplace_back(X.x(), X.z());
+  }
+  std::sort(polygon.begin(), polygon.end(),
+            [](const auto& a, const auto& b) { return a.x() < b.x(); });
+  ASSERT_EQ(polygon.size(), 17u);
+  auto distance_to_polygon = [&](const Eigen::Vector2d& q) {
+    double d = std::numeric_limits<double>::infinity();
+    for (std::size_t k = 0; k + 1 < polygon.size(); ++k) {
+      const Eigen::Vector2d e = polygon[k + 1] - polygon[k];
+      const double t = std::clamp((q - polygon[k]).dot(e) / e.squaredNorm(), 0.0, 1.0);
+      d = std::min(d, (q - polygon[k] - t * e).norm());
     }
+    return d;
+  };
+  int kinks = 0;
+  for (int k = 0; k <= 200; ++k) {
+    const double angle = -0.7 + 1.4 * k / 200.0; // from -x through the bottom to +x
+    const Eigen::Vector3d x_s(1.05 * std::sin(angle), 0.1, -1.05 * std::cos(angle));
+    const MasterPoint m = configuration.project(x_s);
+    ASSERT_EQ(m.status, MasterPoint::Status::projected) << "angle " << angle;
+    EXPECT_NEAR(m.projection.gap, distance_to_polygon({x_s.x(), x_s.z()}), 1e-12)
+        << "angle " << angle;
+    const ParametricPoint& xi = m.projection.xi;
+    kinks += xi[1] <= 0.0 || xi[1] >= 1.0; // (the facets' second direction runs along the arc)
+  }
+  EXPECT_GT(kinks, 10); // points above the kinks project onto the edges
+  // beyond the master's end: outside
+  EXPECT_EQ(configuration.project({1.05 * std::sin(0.9), 0.1, -1.05 * std::cos(0.9)}).status,
+            MasterPoint::Status::outside);
 }
