@@ -298,3 +298,61 @@ TEST_F(Cli, AnalyzeBadScene) {
                  "bad.json: bodies[0].material.E: Young's modulus must be positive", path("bad"));
   expect_failure("analyze " + path("nope.json"), "nope.json: no such file", path("nope"));
 }
+
+TEST_F(Cli, AnalyzeContactWritesPressureGapAndForce) {
+  // A block on a rigid plane under a uniform pressure p on its top: contact pressure p on its
+  // bottom, total contact force p times the area.
+  const std::string scene = write("contact.json", R"({
+ "mortise_scene": 1,
+ "bodies": [{"name": "block", "geometry": {"box": {"origin": [0, 0, 0], "size": [2, 1, 1]}},
+             "refine": {"elevate": ["u=1", "v=1"], "h": ["u=3", "v=2"]},
+             "material": {"model": "linear_elastic", "E": 1.0, "nu": 0.3}}],
+ "boundary_conditions": [{"body": "block", "face": "xmin", "fix": ["x"]},
+                         {"body": "block", "face": "ymin", "fix": ["y"]}],
+ "loads": [{"body": "block", "face": "zmax", "pressure": 0.01}],
+ "contact": [{"name": "floor", "slave": {"body": "block", "face": "zmin"},
+              "master": {"plane": {"point": [0, 0, 0], "normal": [0, 0, 1]}}}]
+})");
+  const Result r = run("analyze " + scene + " -o " + path("contact"));
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_NE(r.output.find("contact floor: augmented Lagrangian, eps_N 10"), std::string::npos)
+      << r.output;
+  const nlohmann::json summary = read_json(path("contact/summary.json"));
+  ASSERT_EQ(summary["contact"].size(), 1u);
+  const nlohmann::json& floor = summary["contact"][0];
+  EXPECT_EQ(floor["name"], "floor");
+  EXPECT_EQ(floor["slave_points"], 5 * 4);
+  EXPECT_EQ(floor["steps"][0]["active"], 20);
+  EXPECT_EQ(floor["steps"][0]["projection_failures"], 0);
+  EXPECT_NEAR(floor["steps"][0]["force"][2].get<double>(), 0.02, 1e-12);
+  std::ifstream csv(path("contact/contact.csv"));
+  std::string header, row;
+  std::getline(csv, header);
+  std::getline(csv, row);
+  EXPECT_EQ(header, "step,time,pair,Fx,Fy,Fz,active,points,projected,outside,far,failed");
+  EXPECT_EQ(row.substr(0, 10), "1,1,floor,");
+  EXPECT_TRUE(fs::exists(path("contact/floor.pvd")));
+  vtkNew<vtkXMLUnstructuredGridReader> reader;
+  reader->SetFileName(path("contact/floor_0001.vtu").c_str());
+  reader->Update();
+  vtkUnstructuredGrid* grid = reader->GetOutput();
+  EXPECT_EQ(grid->GetNumberOfCells(), 6);
+  vtkDataArray* p = grid->GetPointData()->GetArray("contact_pressure");
+  vtkDataArray* g = grid->GetPointData()->GetArray("weighted_gap");
+  ASSERT_NE(p, nullptr);
+  ASSERT_NE(g, nullptr);
+  ASSERT_NE(grid->GetPointData()->GetArray("active"), nullptr);
+  for (vtkIdType i = 0; i < grid->GetNumberOfPoints(); ++i) {
+    EXPECT_NEAR(p->GetTuple1(i), 0.01, 1e-12);
+    EXPECT_LT(std::abs(g->GetTuple1(i)), 1e-12);
+  }
+}
+
+TEST_F(Cli, AnalyzeBadContactScene) {
+  const std::string scene = write("bad_contact.json", R"({"mortise_scene": 1, "bodies": [
+   {"name": "b", "geometry": {"box": {"origin": [0,0,0], "size": [1,1,1]}},
+    "material": {"model": "linear_elastic", "E": 1, "nu": 0.3}}],
+   "contact": [{"slave": {"body": "b", "face": "zmin"}, "master": {"plane": {"point": [0, 0, 0]}}}]})");
+  expect_failure("analyze " + scene + " -o " + path("bad"),
+                 "bad_contact.json: contact[0].master.plane: missing key \"normal\"", path("bad"));
+}

@@ -1,0 +1,2 @@
+set(MORTISE_TEST_LIBS mortise_contact_io)
+mortise_test(test_contact_scene test_contact_scene.cpp)
