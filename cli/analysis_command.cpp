@@ -127,6 +127,23 @@ void add_analysis_command(CLI::App& app, std::function<int()>& run) {
       writer.finish(solver, nullptr, seconds);
       std::cout << directory << ": " << scene.steps << " steps converged, " << solver.n_solves()
                 << " linear solves, " << std::setprecision(3) << seconds << " s\n";
+      if (contact)
+        for (std::size_t k = 0; k < contact->pairs().size(); ++k) {
+          const std::optional<ProfileSummary>& p = contact_writer->profile(static_cast<int>(k));
+          if (!p)
+            continue;
+          const std::optional<RadialProfile>& h = contact_scene.profiles[k];
+          std::cout << "  " << contact->pairs()[k].name << ": peak pressure "
+                    << std::setprecision(6) << p->peak_pressure << ", contact radius "
+                    << p->contact_radius << ", min pressure " << p->min_pressure;
+          if (h->hertz_a)
+            std::cout << "\n    against Hertz (a " << *h->hertz_a << ", p0 " << *h->hertz_p0
+                      << "): peak " << std::showpos << std::setprecision(3) << 100 * p->peak_error
+                      << "%, radius " << 100 * p->radius_error << std::noshowpos
+                      << "%, L2 error of p " << 100 * p->l2_error << "%, min pressure "
+                      << p->min_pressure / *h->hertz_p0 << " p0";
+          std::cout << "\n";
+        }
       for (const auto& [body, face] : scene.reaction_faces) {
         const Eigen::Vector3d r = solver.face_reaction(body, face);
         std::cout << "  reaction on " << scene.bodies[body].name << "/" << face << ": ["

@@ -45,6 +45,9 @@ public:
   void write_step(const StepRecord& record, const StaticSolver& solver,
                   const MortarContact& contact, bool vtu, ResultWriter& writer);
 
+  /// The profile of pair k at the last step written (none without a "profile" entry).
+  const std::optional<ProfileSummary>& profile(int k) const { return profiles_[k]; }
+
 private:
   const Scene& scene_;
   const ContactScene& contact_;
