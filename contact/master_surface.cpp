@@ -52,12 +52,17 @@ namespace {
 /// that interpolates the Lagrange nodes X (tensor product of the inverse of B_j(t_i)).
 Eigen::MatrixXd lagrange_to_bezier(const LocalBasis& basis) {
   const int p = basis.degree[0];
-  Eigen::MatrixXd M(p + 1, p + 1), B(1, p + 1);
+  // At most 5 x 5 (order 4), without heap storage: a dynamic-size Eigen LU here would be the same
+  // template instance as libgmsh's, built with another allocator (a bad free under ASan).
+  using Small = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, 5, 5>;
+  MORTISE_ASSERT(p <= 4);
+  Small M(p + 1, p + 1);
+  Eigen::MatrixXd B(1, p + 1);
   for (int i = 0; i <= p; ++i) {
     bernstein_derivatives(p, basis.lagrange_nodes[i], 0, B);
     M.row(i) = B.row(0);
   }
-  const Eigen::MatrixXd inverse = M.inverse();
+  const Small inverse = M.inverse();
   const int n = (p + 1) * (p + 1);
   Eigen::MatrixXd T(n, n);
   for (int a = 0; a < n; ++a)

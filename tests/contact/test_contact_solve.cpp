@@ -217,3 +217,27 @@ TEST(ContactSolve, NewtonConvergesQuadraticallyOnceTheActiveSetSettles) {
   const double r2 = it[k].residual / it[0].residual;
   EXPECT_GT(std::log(r2 / r1) / std::log(r1 / r0), 1.8) << r.log;
 }
+
+TEST(ContactSolve, PenaltyPenetrationFallsAsOneOverEpsN) {
+  BlockOnCylinder al_scene(10.0);
+  const Solved al = solve(al_scene, 2);
+  ASSERT_TRUE(al.converged) << al.log;
+  std::vector<double> penetration, distance;
+  // (large enough for the active set to be the AL one: then the penalty answer is the AL one
+  // plus O(1 / eps_N))
+  for (const double eps_N : {1e4, 1e5}) {
+    BlockOnCylinder scene(eps_N, ContactMethod::penalty);
+    const Solved r = solve(scene, 2);
+    ASSERT_TRUE(r.converged) << "eps_N " << eps_N << "\n" << r.log;
+    EXPECT_EQ(r.multipliers.size(), 0);
+    penetration.push_back(-r.state.weighted_gap.minCoeff());
+    EXPECT_EQ(r.state.active, al.state.active) << "eps_N " << eps_N;
+    const Eigen::VectorXd u_al = al.x.head(r.x.size()); // the displacements
+    distance.push_back((r.x - u_al).norm() / u_al.norm());
+  }
+  // g_NA = lambda / eps_N on the active set, lambda about fixed: ten times eps_N, a tenth of it
+  EXPECT_GT(penetration[0], 0.0);
+  EXPECT_NEAR(penetration[0] / penetration[1], 10.0, 1.0);
+  // and the penalty answer approaches the AL one at the same rate
+  EXPECT_NEAR(distance[0] / distance[1], 10.0, 1.5);
+}

@@ -124,11 +124,17 @@ struct TangentCase {
     for (const int node : p.slave.nodes)
       for (int i = 0; i < 3; ++i)
         columns.push_back(dofs.dof(0, node, i));
+    // the master nodes the residual depends on: those of the master elements that carry the
+    // projections of the slave Gauss points (the others do not enter it at all)
     std::set<int> master_nodes;
-    for (const MasterPatch& m : p.master.patches)
-      master_nodes.insert(m.nodes.begin(), m.nodes.end());
-    for (const MasterFacet& m : p.master.facets)
-      master_nodes.insert(m.nodes.begin(), m.nodes.end());
+    const MasterConfiguration configuration(p.master, x, dofs, p.search_margin);
+    for (int f = 0; f < static_cast<int>(p.slave.facets.size()); ++f) {
+      const Eigen::MatrixXd xs = slave_points(p.slave, f, x, dofs);
+      for (int g = 0; g < xs.rows(); ++g) {
+        const MasterPoint m = configuration.project(xs.row(g).transpose());
+        master_nodes.insert(m.nodes.begin(), m.nodes.end());
+      }
+    }
     for (const int node : master_nodes)
       for (int i = 0; i < 3; ++i)
         columns.push_back(dofs.dof(1, node, i));
