@@ -8,17 +8,23 @@
 #include <map>
 
 namespace mortise {
+namespace {
+
+template <class Map> [[noreturn]] void unknown_boundary(const std::string& name, const Map& known) {
+  std::string names;
+  for (const auto& entry : known)
+    names += (names.empty() ? "" : ", ") + entry.first;
+  throw Error("no boundary named \"" + name + "\"; the body has " + names);
+}
+
+} // namespace
 
 std::vector<MasterPatch> master_patches(const MultiPatch& multipatch,
                                         const std::vector<std::vector<int>>& patch_nodes,
                                         const std::string& name) {
   const auto found = multipatch.boundaries.find(name);
-  if (found == multipatch.boundaries.end()) {
-    std::string known;
-    for (const auto& [n, sides] : multipatch.boundaries)
-      known += (known.empty() ? "" : ", ") + n;
-    throw Error("no boundary named \"" + name + "\" (known: " + known + ")");
-  }
+  if (found == multipatch.boundaries.end())
+    unknown_boundary(name, multipatch.boundaries);
   std::vector<MasterPatch> result;
   for (const PatchSide& s : found->second) {
     const NurbsPatch& patch = multipatch.patches[s.patch];
@@ -34,12 +40,8 @@ std::vector<MasterPatch> master_patches(const MultiPatch& multipatch,
 
 std::vector<MasterFacet> master_facets(const BodyDiscretization& mesh, const std::string& name) {
   const auto found = mesh.faces.find(name);
-  if (found == mesh.faces.end()) {
-    std::string known;
-    for (const auto& [n, f] : mesh.faces)
-      known += (known.empty() ? "" : ", ") + n;
-    throw Error("no boundary named \"" + name + "\" (known: " + known + ")");
-  }
+  if (found == mesh.faces.end())
+    unknown_boundary(name, mesh.faces);
   std::vector<MasterFacet> facets;
   for (const FaceGeometry& f : found->second)
     facets.push_back({f.nodes, f.basis});
@@ -85,6 +87,8 @@ MasterConfiguration::MasterConfiguration(const MasterSurface& master, const Eige
     current_.emplace_back(p.reference.knot_vectors(), points, p.reference.weights());
     facets_.push_back(master_facets(current_.back(), margin));
     search_.emplace_back(facets_.back().boxes);
+    for (const AxisAlignedBox& b : facets_.back().boxes)
+      bounds_.extend(b);
   }
   if (master.facets.empty())
     return;
@@ -113,6 +117,7 @@ MasterConfiguration::MasterConfiguration(const MasterSurface& master, const Eige
     box.lo.array() -= margin;
     box.hi.array() += margin;
     facet_boxes_.push_back(box);
+    bounds_.extend(box);
     const int n = p + 1;
     const std::array<int, 4> corner{f.nodes[0], f.nodes[p], f.nodes[n * n - 1], f.nodes[n * p]};
     for (int e = 0; e < 4; ++e)
@@ -122,6 +127,10 @@ MasterConfiguration::MasterConfiguration(const MasterSurface& master, const Eige
     if (count >= 2)
       interior_edges_.insert(edge);
   facet_search_.emplace(facet_boxes_);
+}
+
+bool MasterConfiguration::meets(const AxisAlignedBox& box) const {
+  return master_.plane.has_value() || bounds_.meets(box);
 }
 
 MasterPoint MasterConfiguration::project(const Eigen::Vector3d& x_s) const {

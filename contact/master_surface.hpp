@@ -77,6 +77,10 @@ public:
   /// normal the direction to x_s (no curvature).
   MasterPoint project(const Eigen::Vector3d& x_s) const;
 
+  /// Whether a slave point in `box` could have a candidate facet at all (false: the boxes of
+  /// every master facet, enlarged by the margin, miss it). A rigid plane meets everything.
+  bool meets(const AxisAlignedBox& box) const;
+
 private:
   MasterPoint project_on_facets(const Eigen::Vector3d& x_s) const;
 
@@ -90,6 +94,7 @@ private:
   std::vector<AxisAlignedBox> facet_boxes_;
   std::optional<BoundingVolumeHierarchy> facet_search_;
   std::set<std::pair<int, int>> interior_edges_; ///< corner node pairs shared by two facets
+  AxisAlignedBox bounds_;                        ///< of all enlarged facet boxes
 };
 
 } // namespace mortise

@@ -48,6 +48,90 @@ void merge(std::vector<std::pair<int, double>>& v) {
   v.resize(out);
 }
 
+/// Search and projection of every slave Gauss point in the current configuration (3): per
+/// facet, per Gauss point.
+std::vector<std::vector<MasterPoint>>
+project_slave_points(const ContactPair& pair, const Eigen::VectorXd& x, const DofMap& dofs) {
+  const SlaveSurface& slave = pair.slave;
+  const MasterConfiguration master(pair.master, x, dofs, pair.search_margin);
+  const int n_facets = static_cast<int>(slave.facets.size());
+  std::vector<std::vector<MasterPoint>> projected(n_facets);
+  // A slave surface whose box meets no enlarged master facet box is far everywhere: no projection.
+  AxisAlignedBox slave_box;
+  for (int f = 0; f < n_facets; ++f) {
+    const Eigen::MatrixXd xs = slave_points(slave, f, x, dofs);
+    for (int g = 0; g < xs.rows(); ++g)
+      slave_box.extend(Eigen::Vector3d(xs.row(g).transpose()));
+  }
+  if (!master.meets(slave_box)) {
+    for (int f = 0; f < n_facets; ++f)
+      projected[f].resize(slave.facets[f].values.rows()); // MasterPoint::Status::far
+    return projected;
+  }
+#pragma omp parallel for schedule(dynamic)
+  for (int f = 0; f < n_facets; ++f) {
+    const Eigen::MatrixXd xs = slave_points(slave, f, x, dofs);
+    projected[f].resize(xs.rows());
+    for (int g = 0; g < xs.rows(); ++g)
+      projected[f][g] = master.project(xs.row(g).transpose());
+  }
+  return projected;
+}
+
+/// Per slave control point: int R_A g_N over the projected Gauss points (the numerator of (42)),
+/// whether a Gauss point of its support is far from the master, and the smallest g_N in its
+/// support. Also fills the state's projected areas A'_A and projection counts.
+struct WeightedGaps {
+  Eigen::VectorXd integral;
+  std::vector<char> far;
+  Eigen::VectorXd nearest;
+};
+
+WeightedGaps weighted_gaps(const SlaveSurface& slave,
+                           const std::vector<std::vector<MasterPoint>>& projected,
+                           ContactState& state) {
+  const int n = slave.n_points();
+  state = ContactState{};
+  state.weighted_gap.setZero(n);
+  state.projected_area.setZero(n);
+  state.multiplier.setZero(n);
+  state.lambda_eff.setZero(n);
+  state.active.assign(n, 0);
+  WeightedGaps gaps{Eigen::VectorXd::Zero(n), std::vector<char>(n, 0),
+                    Eigen::VectorXd::Constant(n, std::numeric_limits<double>::infinity())};
+  for (std::size_t f = 0; f < slave.facets.size(); ++f) {
+    const SlaveFacet& facet = slave.facets[f];
+    for (std::size_t g = 0; g < projected[f].size(); ++g) {
+      const MasterPoint& m = projected[f][g];
+      switch (m.status) {
+      case MasterPoint::Status::projected:
+        ++state.n_projected;
+        break;
+      case MasterPoint::Status::outside:
+        ++state.n_outside;
+        continue;
+      case MasterPoint::Status::failed:
+        ++state.n_failed;
+        continue;
+      case MasterPoint::Status::far:
+        ++state.n_far;
+        for (const int a : facet.points)
+          gaps.far[a] = 1;
+        continue;
+      }
+      for (std::size_t a = 0; a < facet.points.size(); ++a) {
+        const int A = facet.points[a];
+        const double Rw = facet.values(g, a) * facet.weights[g];
+        state.projected_area[A] += Rw;
+        gaps.integral[A] += Rw * m.projection.gap;
+        if (facet.values(g, a) != 0.0)
+          gaps.nearest[A] = std::min(gaps.nearest[A], m.projection.gap);
+      }
+    }
+  }
+  return gaps;
+}
+
 } // namespace
 
 void MortarContact::add(const Eigen::VectorXd& x, int first, const Evaluation& at,
@@ -60,58 +144,11 @@ void MortarContact::add(const Eigen::VectorXd& x, int first, const Evaluation& a
     const int n = slave.n_points();
     const int n_facets = static_cast<int>(slave.facets.size());
     const int n_g = slave.n_gauss * slave.n_gauss;
-
-    // Search and projection of every slave Gauss point in the current configuration (3).
-    const MasterConfiguration master(pair.master, x, dofs_, pair.search_margin);
-    std::vector<std::vector<MasterPoint>> projected(n_facets);
-#pragma omp parallel for schedule(dynamic)
-    for (int f = 0; f < n_facets; ++f) {
-      const Eigen::MatrixXd xs = slave_points(slave, f, x, dofs_);
-      projected[f].resize(n_g);
-      for (int g = 0; g < n_g; ++g)
-        projected[f][g] = master.project(xs.row(g).transpose());
-    }
-
-    // Weighted gaps (42) over the projected Gauss points.
-    state = ContactState{};
-    state.weighted_gap.setZero(n);
-    state.projected_area.setZero(n);
-    state.multiplier.setZero(n);
-    state.lambda_eff.setZero(n);
-    state.active.assign(n, 0);
-    Eigen::VectorXd gap_integral = Eigen::VectorXd::Zero(n);
-    std::vector<char> far(n, 0);
-    // the smallest gap at a projected Gauss point of the control point's support
-    Eigen::VectorXd nearest = Eigen::VectorXd::Constant(n, std::numeric_limits<double>::infinity());
-    for (int f = 0; f < n_facets; ++f) {
-      const SlaveFacet& facet = slave.facets[f];
-      for (int g = 0; g < n_g; ++g) {
-        const MasterPoint& m = projected[f][g];
-        switch (m.status) {
-        case MasterPoint::Status::projected:
-          ++state.n_projected;
-          break;
-        case MasterPoint::Status::outside:
-          ++state.n_outside;
-          continue;
-        case MasterPoint::Status::failed:
-          ++state.n_failed;
-          continue;
-        case MasterPoint::Status::far:
-          ++state.n_far;
-          for (const int a : facet.points)
-            far[a] = 1;
-          continue;
-        }
-        for (std::size_t a = 0; a < facet.points.size(); ++a) {
-          const double Rw = facet.values(g, a) * facet.weights[g];
-          state.projected_area[facet.points[a]] += Rw;
-          gap_integral[facet.points[a]] += Rw * m.projection.gap;
-          if (facet.values(g, a) != 0.0)
-            nearest[facet.points[a]] = std::min(nearest[facet.points[a]], m.projection.gap);
-        }
-      }
-    }
+    const std::vector<std::vector<MasterPoint>> projected = project_slave_points(pair, x, dofs_);
+    const WeightedGaps gaps = weighted_gaps(slave, projected, state);
+    const Eigen::VectorXd& gap_integral = gaps.integral;
+    const std::vector<char>& far = gaps.far;
+    const Eigen::VectorXd& nearest = gaps.nearest;
 
     // Active set (41): lambda_hat_A = lambda_A + eps_N g_NA <= 0.
     const int offset = al ? first + multiplier_offset_[k] : -1;

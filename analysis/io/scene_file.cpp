@@ -17,11 +17,6 @@ namespace {
 using json::Context;
 using json::Json;
 
-Eigen::Vector3d vector_at(const Json& j, const Context& at) {
-  const std::vector<double> v = json::numbers_at(j, at, 3);
-  return {v[0], v[1], v[2]};
-}
-
 /// "ramp" (default), "constant", or [[t, f], ...] with increasing t.
 TimeFunction function_at(const Json& parent, const std::string& key, const Context& at) {
   if (!parent.contains(key))
@@ -69,12 +64,14 @@ MultiPatch constructed_geometry(const Json& j, const Context& at) {
   try {
     if (kind == "box") {
       json::expect_keys(args, a, {"origin", "size"}, {});
-      return box(vector_at(args["origin"], a["origin"]), vector_at(args["size"], a["size"]));
+      return box(json::vector3_at(args["origin"], a["origin"]),
+                 json::vector3_at(args["size"], a["size"]));
     }
     if (kind == "sphere_shell") {
       json::expect_keys(args, a, {"r_inner", "r_outer"}, {"center"});
-      return spherical_shell_octant(args.contains("center") ? vector_at(args["center"], a["center"])
-                                                            : Eigen::Vector3d::Zero(),
+      return spherical_shell_octant(args.contains("center")
+                                        ? json::vector3_at(args["center"], a["center"])
+                                        : Eigen::Vector3d::Zero(),
                                     json::positive_number_at(args["r_inner"], a["r_inner"]),
                                     json::positive_number_at(args["r_outer"], a["r_outer"]));
     }
@@ -85,7 +82,7 @@ MultiPatch constructed_geometry(const Json& j, const Context& at) {
       for (std::size_t k = 0; k < json::array_at(args["layers"], a["layers"]).size(); ++k)
         layers.push_back(json::positive_number_at(args["layers"][k], a["layers"][k]));
       return cylindrical_shell_sector(
-          vector_at(args["center"], a["center"]),
+          json::vector3_at(args["center"], a["center"]),
           json::positive_number_at(args["inner_radius"], a["inner_radius"]), layers,
           json::positive_number_at(args["angle_degrees"], a["angle_degrees"]) * std::numbers::pi /
               180.0,
@@ -345,11 +342,11 @@ Scene parse_scene(const std::string& text, const std::string& source,
         motion.body = body;
         motion.nodes = nodes;
         if (r.contains("translation"))
-          motion.translation = vector_at(r["translation"], rc["translation"]);
+          motion.translation = json::vector3_at(r["translation"], rc["translation"]);
         if (r.contains("center"))
-          motion.center = vector_at(r["center"], rc["center"]);
+          motion.center = json::vector3_at(r["center"], rc["center"]);
         if (r.contains("axis"))
-          motion.axis = vector_at(r["axis"], rc["axis"]);
+          motion.axis = json::vector3_at(r["axis"], rc["axis"]);
         if (motion.axis.norm() == 0.0)
           rc["axis"].fail("the rotation axis has zero length");
         if (r.contains("angle_degrees"))
@@ -382,7 +379,8 @@ Scene parse_scene(const std::string& text, const std::string& source,
         at.fail("expected exactly one of pressure, traction, projected, body_force");
       const TimeFunction f = function_at(l, "function", at);
       if (l.contains("body_force")) {
-        scene.loads.body_forces.push_back({body, vector_at(l["body_force"], at["body_force"]), f});
+        scene.loads.body_forces.push_back(
+            {body, json::vector3_at(l["body_force"], at["body_force"]), f});
         continue;
       }
       if (!l.contains("face"))
@@ -402,13 +400,13 @@ Scene parse_scene(const std::string& text, const std::string& source,
         load.magnitude = json::number_at(l["pressure"], at["pressure"]);
       } else if (l.contains("traction")) {
         load.kind = FaceLoad::Kind::traction;
-        load.vector = vector_at(l["traction"], at["traction"]);
+        load.vector = json::vector3_at(l["traction"], at["traction"]);
       } else {
         const Json& p = l["projected"];
         json::expect_keys(p, at["projected"], {"magnitude", "direction"}, {});
         load.kind = FaceLoad::Kind::projected;
         load.magnitude = json::number_at(p["magnitude"], at["projected"]["magnitude"]);
-        load.vector = vector_at(p["direction"], at["projected"]["direction"]);
+        load.vector = json::vector3_at(p["direction"], at["projected"]["direction"]);
         if (load.vector.norm() == 0.0)
           at["projected"]["direction"].fail("the direction has zero length");
         load.vector.normalize();

@@ -11,18 +11,6 @@ namespace {
 using json::Context;
 using json::Json;
 
-Eigen::Vector3d vector_at(const Json& j, const Context& at) {
-  const std::vector<double> v = json::numbers_at(j, at, 3);
-  return {v[0], v[1], v[2]};
-}
-
-Eigen::Vector3d unit_vector_at(const Json& j, const Context& at) {
-  const Eigen::Vector3d v = vector_at(j, at);
-  if (v.norm() < 1e-300)
-    at.fail("expected a non-zero vector");
-  return v.normalized();
-}
-
 int body_at(const Scene& scene, const Json& j, const Context& at) {
   const std::string name = json::string_at(j, at);
   for (std::size_t b = 0; b < scene.bodies.size(); ++b)
@@ -55,8 +43,8 @@ MasterSurface master_at(const Scene& scene, const Json& j, const Context& at, in
     const Json& p = j["plane"];
     json::expect_keys(p, at["plane"], {"point", "normal"}, {});
     master.name = "plane";
-    master.plane = RigidPlane{vector_at(p["point"], at["plane"]["point"]),
-                              unit_vector_at(p["normal"], at["plane"]["normal"])};
+    master.plane = RigidPlane{json::vector3_at(p["point"], at["plane"]["point"]),
+                              json::unit_vector3_at(p["normal"], at["plane"]["normal"])};
     return master;
   }
   if (!j.contains("face"))
@@ -144,8 +132,10 @@ ContactScene read_contact(const Scene& scene) {
       const Json& p = j["profile"];
       const Context pc = at["profile"];
       json::expect_keys(p, pc, {"center", "axis"}, {"hertz"});
-      profile = RadialProfile{
-          vector_at(p["center"], pc["center"]), unit_vector_at(p["axis"], pc["axis"]), {}, {}};
+      profile = RadialProfile{json::vector3_at(p["center"], pc["center"]),
+                              json::unit_vector3_at(p["axis"], pc["axis"]),
+                              {},
+                              {}};
       if (p.contains("hertz")) {
         json::expect_keys(p["hertz"], pc["hertz"], {"a", "p0"}, {});
         profile->hertz_a = json::positive_number_at(p["hertz"]["a"], pc["hertz"]["a"]);

@@ -86,4 +86,16 @@ std::vector<std::string> strings_at(const Json& j, const Context& at) {
   return values;
 }
 
+Eigen::Vector3d vector3_at(const Json& j, const Context& at) {
+  const std::vector<double> v = numbers_at(j, at, 3);
+  return {v[0], v[1], v[2]};
+}
+
+Eigen::Vector3d unit_vector3_at(const Json& j, const Context& at) {
+  const Eigen::Vector3d v = vector3_at(j, at);
+  if (v.norm() < 1e-300)
+    at.fail("expected a non-zero vector");
+  return v.normalized();
+}
+
 } // namespace mortise::json

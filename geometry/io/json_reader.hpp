@@ -4,6 +4,7 @@
 
 #include "geometry/error.hpp"
 
+#include <Eigen/Core>
 #include <nlohmann/json.hpp>
 
 #include <set>
@@ -44,6 +45,10 @@ bool boolean_at(const Json& j, const Context& at);
 std::string string_at(const Json& j, const Context& at);
 /// An array of n numbers.
 std::vector<double> numbers_at(const Json& j, const Context& at, std::size_t n);
+/// An array of 3 numbers as a vector.
+Eigen::Vector3d vector3_at(const Json& j, const Context& at);
+/// An array of 3 numbers, not all zero, as a unit vector.
+Eigen::Vector3d unit_vector3_at(const Json& j, const Context& at);
 /// An array of strings.
 std::vector<std::string> strings_at(const Json& j, const Context& at);
 

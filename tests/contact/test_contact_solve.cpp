@@ -21,7 +21,8 @@ MultiPatch refined_block(const Eigen::Vector3d& origin, const Eigen::Vector3d& s
   return block;
 }
 
-struct StackedBlocks {
+/// Bodies, their conditions and loads, and contact pairs.
+struct ContactProblem {
   std::vector<Body> bodies;
   LoadCase loads;
   std::vector<ContactPair> pairs;
@@ -30,8 +31,8 @@ struct StackedBlocks {
 /// Two unit-square blocks stacked in z (lower z in [0, 0.5], upper z in [0.5, 1]), degree 2 in x
 /// and y with n_lower and n_upper elements per direction, uniform pressure p on the top. The
 /// exact solution is uniaxial stress: contact pressure p everywhere.
-StackedBlocks stacked_blocks(int n_lower, int n_upper, int n_gauss, double p, double eps_N) {
-  StackedBlocks s;
+ContactProblem stacked_blocks(int n_lower, int n_upper, int n_gauss, double p, double eps_N) {
+  ContactProblem s;
   s.bodies.push_back(
       {"lower",
        discretize(refined_block({0, 0, 0}, {1, 1, 0.5}, n_lower), QuadratureChoice::p_plus_1),
@@ -72,7 +73,7 @@ struct Solved {
   std::string log;
 };
 
-Solved solve(StackedBlocks& s, int steps = 1) {
+Solved solve(ContactProblem& s, int steps = 1) {
   const DofMap dofs(s.bodies);
   MortarContact contact(s.pairs, dofs);
   StaticSolver solver(s.bodies, s.loads, NewtonSettings{});
@@ -101,7 +102,7 @@ double largest_pressure_error(const Solved& r, double p) {
 
 TEST(ContactSolve, PatchTestMatchingMeshesGivesTheExactPressure) {
   const double p = 0.01;
-  StackedBlocks s = stacked_blocks(2, 2, 6, p, 10.0);
+  ContactProblem s = stacked_blocks(2, 2, 6, p, 10.0);
   const Solved r = solve(s);
   ASSERT_TRUE(r.converged) << r.log;
   EXPECT_EQ(r.state.n_active, s.pairs[0].slave.n_points());
@@ -114,7 +115,7 @@ TEST(ContactSolve, PatchTestNonMatchingMeshesConvergesWithTheGaussPoints) {
   const double p = 0.01;
   std::vector<double> errors;
   for (const int n_gauss : {2, 6, 12}) {
-    StackedBlocks s = stacked_blocks(3, 2, n_gauss, p, 10.0);
+    ContactProblem s = stacked_blocks(3, 2, n_gauss, p, 10.0);
     const Solved r = solve(s);
     ASSERT_TRUE(r.converged) << r.log;
     errors.push_back(largest_pressure_error(r, p));
@@ -129,60 +130,39 @@ namespace {
 /// A block (degree 2, 3 x 3 elements on its top, the slave) pushed up by 0.02 against the outer
 /// surface of a cylindrical shell (the master, curved, C0 at its bottom line), fixed on its inner
 /// surface; the gap is 0.001 at the start. Neo-Hookean bodies.
-struct BlockOnCylinder {
-  std::vector<Body> bodies;
-  LoadCase loads;
-  std::vector<ContactPair> pairs;
-  explicit BlockOnCylinder(double eps_N,
-                           ContactMethod method = ContactMethod::augmented_lagrangian) {
-    const LameParameters lame = LameParameters::from_young_poisson(1.0, 0.3);
-    const MultiPatch block = refined_block({-0.3, -0.3, -1.301}, {0.6, 0.6, 0.3}, 3);
-    MultiPatch cylinder = cylindrical_shell_sector({0, 0, 0}, 0.8, {0.2}, 1.6, 1.0);
-    cylinder.patches[0] = refine_uniformly(refine_uniformly(cylinder.patches[0], 0, 8), 2, 4);
-    bodies.push_back({"block", discretize(block, QuadratureChoice::p_plus_1), NeoHookean{lame}});
-    bodies.push_back(
-        {"cylinder", discretize(cylinder, QuadratureChoice::p_plus_1), NeoHookean{lame}});
-    for (int i = 0; i < 3; ++i) {
-      loads.displacements.push_back(
-          {0, bodies[0].mesh.boundary_nodes("zmin"), i, i == 2 ? 0.02 : 0.0, {}});
-      loads.displacements.push_back({1, bodies[1].mesh.boundary_nodes("inner"), i, 0.0, {}});
-    }
-    ContactPair pair;
-    pair.name = "block-cylinder";
-    pair.slave = slave_surface(bodies[0].mesh, 0, "zmax", 6);
-    int n_global = 0;
-    pair.master.name = "cylinder/outer";
-    pair.master.body = 1;
-    pair.master.patches =
-        master_patches(cylinder, global_control_points(cylinder, n_global), "outer");
-    pair.eps_N = eps_N;
-    pair.method = method;
-    pairs.push_back(std::move(pair));
+ContactProblem block_on_cylinder(double eps_N,
+                                 ContactMethod method = ContactMethod::augmented_lagrangian) {
+  ContactProblem s;
+  const LameParameters lame = LameParameters::from_young_poisson(1.0, 0.3);
+  const MultiPatch block = refined_block({-0.3, -0.3, -1.301}, {0.6, 0.6, 0.3}, 3);
+  MultiPatch cylinder = cylindrical_shell_sector({0, 0, 0}, 0.8, {0.2}, 1.6, 1.0);
+  cylinder.patches[0] = refine_uniformly(refine_uniformly(cylinder.patches[0], 0, 8), 2, 4);
+  s.bodies.push_back({"block", discretize(block, QuadratureChoice::p_plus_1), NeoHookean{lame}});
+  s.bodies.push_back(
+      {"cylinder", discretize(cylinder, QuadratureChoice::p_plus_1), NeoHookean{lame}});
+  for (int i = 0; i < 3; ++i) {
+    s.loads.displacements.push_back(
+        {0, s.bodies[0].mesh.boundary_nodes("zmin"), i, i == 2 ? 0.02 : 0.0, {}});
+    s.loads.displacements.push_back({1, s.bodies[1].mesh.boundary_nodes("inner"), i, 0.0, {}});
   }
-};
-
-Solved solve(BlockOnCylinder& s, int steps) {
-  const DofMap dofs(s.bodies);
-  MortarContact contact(s.pairs, dofs);
-  StaticSolver solver(s.bodies, s.loads, NewtonSettings{});
-  solver.add_contribution(contact);
-  std::ostringstream log;
-  Solved result;
-  const StepRecord last = solver.run(
-      steps, [&](const StepRecord& r) { result.iterations = r.iterations; }, Verbosity::verbose,
-      log);
-  result.converged = last.converged;
-  result.log = log.str();
-  result.x = solver.displacement();
-  result.multipliers = solver.displacement().tail(contact.n_unknowns());
-  result.state = contact.states()[0];
-  return result;
+  ContactPair pair;
+  pair.name = "block-cylinder";
+  pair.slave = slave_surface(s.bodies[0].mesh, 0, "zmax", 6);
+  int n_global = 0;
+  pair.master.name = "cylinder/outer";
+  pair.master.body = 1;
+  pair.master.patches =
+      master_patches(cylinder, global_control_points(cylinder, n_global), "outer");
+  pair.eps_N = eps_N;
+  pair.method = method;
+  s.pairs.push_back(std::move(pair));
+  return s;
 }
 
 } // namespace
 
 TEST(ContactSolve, AugmentedLagrangianEnforcesExactlyAndDoesNotDependOnEpsN) {
-  BlockOnCylinder reference_scene(10.0);
+  ContactProblem reference_scene = block_on_cylinder(10.0);
   const Solved reference = solve(reference_scene, 2);
   ASSERT_TRUE(reference.converged) << reference.log;
   const ContactState& s = reference.state;
@@ -197,7 +177,7 @@ TEST(ContactSolve, AugmentedLagrangianEnforcesExactlyAndDoesNotDependOnEpsN) {
   }
   EXPECT_LT(s.force.z(), 0.0); // the cylinder pushes the block down
   for (const double eps_N : {0.1, 1e4}) {
-    BlockOnCylinder scene(eps_N);
+    ContactProblem scene = block_on_cylinder(eps_N);
     const Solved r = solve(scene, 2);
     ASSERT_TRUE(r.converged) << "eps_N " << eps_N << "\n" << r.log;
     EXPECT_LT((r.x - reference.x).norm(), 1e-8 * reference.x.norm()) << "eps_N " << eps_N;
@@ -205,7 +185,7 @@ TEST(ContactSolve, AugmentedLagrangianEnforcesExactlyAndDoesNotDependOnEpsN) {
 }
 
 TEST(ContactSolve, NewtonConvergesQuadraticallyOnceTheActiveSetSettles) {
-  BlockOnCylinder scene(10.0);
+  ContactProblem scene = block_on_cylinder(10.0);
   const Solved r = solve(scene, 2);
   ASSERT_TRUE(r.converged) << r.log;
   const auto& it = r.iterations;
@@ -219,14 +199,14 @@ TEST(ContactSolve, NewtonConvergesQuadraticallyOnceTheActiveSetSettles) {
 }
 
 TEST(ContactSolve, PenaltyPenetrationFallsAsOneOverEpsN) {
-  BlockOnCylinder al_scene(10.0);
+  ContactProblem al_scene = block_on_cylinder(10.0);
   const Solved al = solve(al_scene, 2);
   ASSERT_TRUE(al.converged) << al.log;
   std::vector<double> penetration, distance;
   // (large enough for the active set to be the AL one: then the penalty answer is the AL one
   // plus O(1 / eps_N))
   for (const double eps_N : {1e4, 1e5}) {
-    BlockOnCylinder scene(eps_N, ContactMethod::penalty);
+    ContactProblem scene = block_on_cylinder(eps_N, ContactMethod::penalty);
     const Solved r = solve(scene, 2);
     ASSERT_TRUE(r.converged) << "eps_N " << eps_N << "\n" << r.log;
     EXPECT_EQ(r.multipliers.size(), 0);

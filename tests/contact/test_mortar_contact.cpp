@@ -288,3 +288,28 @@ TEST(MasterConfiguration, LagrangeProjectionCrossesFacetEdgesAndHandlesConvexKin
   EXPECT_EQ(configuration.project({1.05 * std::sin(0.9), 0.1, -1.05 * std::cos(0.9)}).status,
             MasterPoint::Status::outside);
 }
+
+TEST(MortarContact, AFarSlaveSurfaceIsNotProjectedAndCarriesNothing) {
+  CylinderScene scene;
+  const DofMap dofs(scene.bodies);
+  std::vector<ContactPair> pairs;
+  pairs.push_back(scene.pair(ContactMethod::augmented_lagrangian));
+  MortarContact contact(std::move(pairs), dofs);
+  Eigen::VectorXd x = Eigen::VectorXd::Zero(dofs.n_dofs + contact.n_unknowns());
+  for (const int node : contact.pairs()[0].slave.nodes)
+    x[dofs.dof(0, node, 0)] = 10.0; // the block moved 10 away along x
+  x.tail(contact.n_unknowns()).setConstant(-0.5);
+  Eigen::VectorXd R = Eigen::VectorXd::Zero(x.size());
+  std::vector<Eigen::Triplet<double>> K;
+  contact.add(x, dofs.n_dofs, {1, 1.0}, R, &K);
+  const ContactState& s = contact.states()[0];
+  EXPECT_EQ(s.n_far, 9 * 36);
+  EXPECT_EQ(s.n_projected + s.n_outside + s.n_failed, 0);
+  EXPECT_EQ(s.n_active, 0);
+  EXPECT_EQ(R.head(dofs.n_dofs).norm(), 0.0);
+  // the multipliers' equations: -lambda_A A_A / eps_N
+  const ContactPair& pair = contact.pairs()[0];
+  for (int a = 0; a < pair.slave.n_points(); ++a)
+    EXPECT_NEAR(R[dofs.n_dofs + a], 0.5 * pair.slave.areas[a] / pair.eps_N, 1e-15);
+  EXPECT_EQ(K.size(), static_cast<std::size_t>(pair.slave.n_points()));
+}

@@ -1,6 +1,8 @@
 #include "analysis/io/scene_file.hpp"
 #include "geometry/error.hpp"
 
+#include "support/text.hpp"
+
 #include <gtest/gtest.h>
 
 using namespace mortise;
@@ -27,11 +29,7 @@ std::string error_of(const std::string& text) {
   return "(no error)";
 }
 
-std::string with(std::string text, const std::string& from, const std::string& to) {
-  const std::size_t at = text.find(from);
-  EXPECT_NE(at, std::string::npos) << from;
-  return text.replace(at, from.size(), to);
-}
+using test::with;
 
 } // namespace
 

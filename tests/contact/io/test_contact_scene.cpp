@@ -2,6 +2,8 @@
 #include "contact/io/contact_scene.hpp"
 #include "geometry/error.hpp"
 
+#include "support/text.hpp"
+
 #include <gtest/gtest.h>
 
 using namespace mortise;
@@ -38,11 +40,7 @@ std::string error_of(const std::string& text) {
   return "(no error)";
 }
 
-std::string with(std::string text, const std::string& from, const std::string& to) {
-  const std::size_t at = text.find(from);
-  EXPECT_NE(at, std::string::npos) << from;
-  return text.replace(at, from.size(), to);
-}
+using test::with;
 
 } // namespace
 
