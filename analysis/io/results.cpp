@@ -27,13 +27,24 @@ std::vector<Eigen::MatrixXd> per_patch(const SceneBody& model, const Eigen::Matr
   return result;
 }
 
-std::string step_file(const std::string& body, int index) {
-  std::ostringstream name;
-  name << body << "_" << std::setw(4) << std::setfill('0') << index << ".vtu";
-  return name.str();
+} // namespace
+
+std::string step_file(const std::string& name, int index) {
+  std::ostringstream file;
+  file << name << "_" << std::setw(4) << std::setfill('0') << index << ".vtu";
+  return file.str();
 }
 
-} // namespace
+void write_pvd(const std::string& path, const std::vector<std::pair<double, std::string>>& series) {
+  std::ostringstream pvd;
+  pvd << std::setprecision(12)
+      << "<?xml version=\"1.0\"?>\n<VTKFile type=\"Collection\" version=\"0.1\">\n"
+         " <Collection>\n";
+  for (const auto& [time, file] : series)
+    pvd << "  <DataSet timestep=\"" << time << "\" part=\"0\" file=\"" << file << "\"/>\n";
+  pvd << " </Collection>\n</VTKFile>\n";
+  write_text_file_atomically(path, pvd.str());
+}
 
 ResultWriter::ResultWriter(const Scene& scene, std::string directory)
     : scene_(scene), directory_(std::move(directory)) {
@@ -100,15 +111,10 @@ void ResultWriter::write_step(const StepRecord& record, const StaticSolver& solv
     written_.push_back(written);
     // one .pvd time series per body
     for (std::size_t b = 0; b < scene_.bodies.size(); ++b) {
-      std::ostringstream pvd;
-      pvd << std::setprecision(12)
-          << "<?xml version=\"1.0\"?>\n<VTKFile type=\"Collection\" version=\"0.1\">\n"
-             " <Collection>\n";
+      std::vector<std::pair<double, std::string>> series;
       for (const Written& w : written_)
-        pvd << "  <DataSet timestep=\"" << w.time << "\" part=\"0\" file=\"" << w.files[b]
-            << "\"/>\n";
-      pvd << " </Collection>\n</VTKFile>\n";
-      write_text_file_atomically(directory_ + "/" + scene_.bodies[b].name + ".pvd", pvd.str());
+        series.emplace_back(w.time, w.files[b]);
+      write_pvd(directory_ + "/" + scene_.bodies[b].name + ".pvd", series);
     }
   }
   write_summary(solver, nullptr, -1.0);

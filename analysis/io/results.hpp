@@ -14,6 +14,11 @@
 
 namespace mortise {
 
+/// "NAME_NNNN.vtu": the file of output step `index` (1-based) of a series.
+std::string step_file(const std::string& name, int index);
+/// A ParaView time series (.pvd) of (time, file) entries, written atomically.
+void write_pvd(const std::string& path, const std::vector<std::pair<double, std::string>>& series);
+
 class ResultWriter {
 public:
   /// Creates `directory` if needed.

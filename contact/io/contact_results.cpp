@@ -67,12 +67,6 @@ void write_slave_vtu(const Scene& scene, const ContactPair& pair, const ContactS
                              {{"contact_pressure", p}, {"weighted_gap", g}, {"active", f}});
 }
 
-std::string step_file(const std::string& name, int index) {
-  std::ostringstream file;
-  file << name << "_" << std::setw(4) << std::setfill('0') << index << ".vtu";
-  return file.str();
-}
-
 /// A pair name as a file name: characters other than letters, digits, '-' and '_' become '_'.
 std::string file_name(const std::string& name) {
   std::string result = name;
@@ -215,14 +209,10 @@ void ContactResultWriter::write_step(const StepRecord& record, const StaticSolve
     }
     written_.emplace_back(record.time, files);
     for (std::size_t k = 0; k < pairs.size(); ++k) {
-      std::ostringstream pvd;
-      pvd << std::setprecision(12)
-          << "<?xml version=\"1.0\"?>\n<VTKFile type=\"Collection\" version=\"0.1\">\n"
-             " <Collection>\n";
+      std::vector<std::pair<double, std::string>> series;
       for (const auto& [time, names] : written_)
-        pvd << "  <DataSet timestep=\"" << time << "\" part=\"0\" file=\"" << names[k] << "\"/>\n";
-      pvd << " </Collection>\n</VTKFile>\n";
-      write_text_file_atomically(directory_ + "/" + file_name(pairs[k].name) + ".pvd", pvd.str());
+        series.emplace_back(time, names[k]);
+      write_pvd(directory_ + "/" + file_name(pairs[k].name) + ".pvd", series);
     }
   }
 
