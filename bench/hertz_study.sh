@@ -17,19 +17,20 @@ declare -A levels=([coarse]='"u=max:20:0.75:0.1", "w=max:6:0.75:0.1"|v=3'
                    [base]='"u=max:40:0.75:0.1", "w=max:12:0.75:0.1"|v=6')
 echo "| mesh | discretization | dofs | slave points | Newton iterations | seconds (median of $repetitions) | peak error | radius error | L2 error | min p / p0 |"
 echo "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |"
-for level in coarse base; do
+for level in ${LEVELS:-coarse base}; do
   IFS='|' read -r grade split <<< "${levels[$level]}"
   for variant in N2 N3 N4 L1 L2 L3 L4; do
     name="${level}_${variant}"
     scene="$out/$name.json"
     p=${variant:1}
+    refine="\"grade\": [$grade], \"h\": [\"$split\"]"
+    discretization=''
     case $variant in
-      N*) refine="\"grade\": [$grade], \"h\": [\"$split\"], \"elevate\": [\"u=$((p - 2))\", \"v=$((p - 2))\"]"
-          discretization='' ;;
-      L*) refine="\"grade\": [$grade], \"h\": [\"$split\"]"
-          discretization="\"discretization\": {\"type\": \"lagrange\", \"order\": $p, \"matched\": \"outer\"}," ;;
+      N2) ;;
+      N*) refine="$refine, \"elevate\": [\"u=$((p - 2))\", \"v=$((p - 2))\"]" ;;
+      L*) discretization=", \"discretization\": {\"type\": \"lagrange\", \"order\": $p, \"matched\": \"outer\"}" ;;
     esac
-    sed -e "s#\"refine\": {[^}]*}#\"refine\": {$refine}, $discretization#" \
+    sed -e "s#\"refine\": {[^}]*}#\"refine\": {$refine}$discretization#" \
         -e "s#\"../geometry/#\"$root/samples/geometry/#" "$base" > "$scene"
     times=()
     for ((k = 0; k < repetitions; ++k)); do

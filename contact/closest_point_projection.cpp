@@ -117,11 +117,15 @@ Projection closest_point_projection(const NurbsPatch& master, const Eigen::Vecto
     if (step.norm() > limit)
       step *= limit / step.norm();
     // Backtrack until the distance or |f| decreases. (Near the solution the distance is flat to
-    // round-off, so |f|, which is first order there, decides.)
+    // round-off, so |f|, which is first order there, decides; on a bound only the free
+    // components of f count: the one pushing out of the domain stays.)
+    const Eigen::Vector2d free_mask(active[0] ? 0.0 : 1.0, active[1] ? 0.0 : 1.0);
     auto acceptable = [&](const Eigen::Vector2d& candidate) {
       const PatchDerivatives c = evaluate_derivatives(master, {candidate[0], candidate[1], 0}, 1);
       const Eigen::Vector3d rc = x_s - c.point;
-      return rc.squaredNorm() < r.squaredNorm() || (c.first.transpose() * rc).norm() < f.norm();
+      const Eigen::Vector2d fc = c.first.transpose() * rc;
+      return rc.squaredNorm() < r.squaredNorm() ||
+             fc.cwiseProduct(free_mask).norm() < f.cwiseProduct(free_mask).norm();
     };
     Eigen::Vector2d next = clamp(xi + step);
     for (int k = 0; k < 40 && !acceptable(next); ++k) {

@@ -91,3 +91,23 @@ TEST(ClosestPointProjection, RigidPlane) {
   EXPECT_LT((p.frame.tangents.col(0).cross(p.frame.tangents.col(1)) - plane.normal).norm(),
             test::tight_round_off);
 }
+
+TEST(ClosestPointProjection, PointsBesideANarrowMasterEndOnItsEdgeWithoutFailing) {
+  // A narrow cylinder (|y| <= 0.075, axis y): points beside it project onto its edge y = 0.075,
+  // as "outside", with the arc parameter of the closest edge point (Newton along the edge only).
+  MultiPatch c = cylindrical_shell_sector({0, 0, 0}, 0.8, {0.2}, 1.6, 0.15);
+  c.patches[0] = refine_uniformly(refine_uniformly(c.patches[0], 0, 8), 2, 4);
+  const NurbsPatch outer = boundary(c.patches[0], Side::v_max); // (y, arc) parameters
+  for (double y = 0.08; y <= 0.3; y += 0.01)
+    for (double x = -0.3; x <= 0.3; x += 0.05) {
+      const Projection p = closest_point_projection(outer, Eigen::Vector3d(x, y, -0.99));
+      ASSERT_EQ(p.status, Projection::Status::outside) << x << ", " << y;
+      EXPECT_EQ(p.xi[0], 1.0);
+      // the closest point of the edge circle (radius 1 in the plane y = 0.075) lies on the ray
+      // from the axis through (x, -0.99)
+      const Eigen::Vector3d expected = Eigen::Vector3d(x, 0, -0.99).normalized();
+      EXPECT_NEAR(p.frame.point.x(), expected.x(), 1e-12);
+      EXPECT_NEAR(p.frame.point.z(), expected.z(), 1e-12);
+      EXPECT_NEAR(p.frame.point.y(), 0.075, 1e-12);
+    }
+}

@@ -131,7 +131,8 @@ namespace {
 /// surface of a cylindrical shell (the master, curved, C0 at its bottom line), fixed on its inner
 /// surface; the gap is 0.001 at the start. Neo-Hookean bodies.
 ContactProblem block_on_cylinder(double eps_N,
-                                 ContactMethod method = ContactMethod::augmented_lagrangian) {
+                                 ContactMethod method = ContactMethod::augmented_lagrangian,
+                                 bool rigid_master = false) {
   ContactProblem s;
   const LameParameters lame = LameParameters::from_young_poisson(1.0, 0.3);
   const MultiPatch block = refined_block({-0.3, -0.3, -1.301}, {0.6, 0.6, 0.3}, 3);
@@ -150,9 +151,11 @@ ContactProblem block_on_cylinder(double eps_N,
   pair.slave = slave_surface(s.bodies[0].mesh, 0, "zmax", 6);
   int n_global = 0;
   pair.master.name = "cylinder/outer";
-  pair.master.body = 1;
-  pair.master.patches =
-      master_patches(cylinder, global_control_points(cylinder, n_global), "outer");
+  pair.master.body = rigid_master ? -1 : 1;
+  pair.master.patches = master_patches(cylinder,
+                                       rigid_master ? std::vector<std::vector<int>>{}
+                                                    : global_control_points(cylinder, n_global),
+                                       "outer");
   pair.eps_N = eps_N;
   pair.method = method;
   s.pairs.push_back(std::move(pair));
@@ -220,4 +223,25 @@ TEST(ContactSolve, PenaltyPenetrationFallsAsOneOverEpsN) {
   EXPECT_NEAR(penetration[0] / penetration[1], 10.0, 1.0);
   // and the penalty answer approaches the AL one at the same rate
   EXPECT_NEAR(distance[0] / distance[1], 10.0, 1.5);
+}
+
+TEST(ContactSolve, ARigidNurbsMasterEnforcesExactly) {
+  ContactProblem scene = block_on_cylinder(10.0, ContactMethod::augmented_lagrangian, true);
+  ASSERT_TRUE(scene.pairs[0].master.rigid());
+  const Solved r = solve(scene, 2);
+  ASSERT_TRUE(r.converged) << r.log;
+  const ContactState& s = r.state;
+  EXPECT_GT(s.n_active, 3);
+  for (int a = 0; a < static_cast<int>(s.active.size()); ++a) {
+    if (s.active[a]) {
+      EXPECT_LT(std::abs(s.weighted_gap[a]), 1e-10) << "control point " << a;
+    }
+  }
+  // a rigid cylinder takes the whole approach: the block is pressed harder than by the
+  // deformable one
+  ContactProblem deformable = block_on_cylinder(10.0);
+  const Solved d = solve(deformable, 2);
+  ASSERT_TRUE(d.converged) << d.log;
+  EXPECT_LT(s.force.z(), d.state.force.z());
+  EXPECT_LT(s.force.z(), 0.0);
 }

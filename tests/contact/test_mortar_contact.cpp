@@ -27,12 +27,12 @@ struct CylinderScene {
   MultiPatch cylinder;
   std::vector<std::vector<int>> cylinder_nodes;
   MasterKind kind;
-  explicit CylinderScene(MasterKind master = MasterKind::nurbs) : kind(master) {
+  explicit CylinderScene(MasterKind master = MasterKind::nurbs, double width = 1.0) : kind(master) {
     MultiPatch block = box({-0.3, -0.3, -1.3}, {0.6, 0.6, 0.31});
     for (int d = 0; d < 2; ++d)
       block.patches[0] =
           refine(block.patches[0], d, 1, uniform_split_knots(block.patches[0].knot_vector(d), 3));
-    cylinder = cylindrical_shell_sector({0, 0, 0}, 0.8, {0.2}, 1.6, 1.0);
+    cylinder = cylindrical_shell_sector({0, 0, 0}, 0.8, {0.2}, 1.6, width);
     cylinder.patches[0] = refine_uniformly(refine_uniformly(cylinder.patches[0], 0, 8), 2, 4);
     int n_global = 0;
     cylinder_nodes = global_control_points(cylinder, n_global);
@@ -312,4 +312,60 @@ TEST(MortarContact, AFarSlaveSurfaceIsNotProjectedAndCarriesNothing) {
   for (int a = 0; a < pair.slave.n_points(); ++a)
     EXPECT_NEAR(R[dofs.n_dofs + a], 0.5 * pair.slave.areas[a] / pair.eps_N, 1e-15);
   EXPECT_EQ(K.size(), static_cast<std::size_t>(pair.slave.n_points()));
+}
+
+TEST(MortarContact, SlavePointsOutsideTheMasterAreLeftOutOfTheWeightedGaps) {
+  // The cylinder is 0.15 wide (|y| <= 0.075), the block's face 0.6 (|y| <= 0.3): Gauss points
+  // with |y| > 0.075 project outside the master and are left out of both integrals of (42).
+  CylinderScene scene(MasterKind::nurbs, 0.15);
+  const DofMap dofs(scene.bodies);
+  std::vector<ContactPair> pairs;
+  pairs.push_back(scene.pair(ContactMethod::augmented_lagrangian));
+  MortarContact contact(std::move(pairs), dofs);
+  const Eigen::VectorXd x = Eigen::VectorXd::Zero(dofs.n_dofs + contact.n_unknowns());
+  Eigen::VectorXd R = Eigen::VectorXd::Zero(x.size());
+  contact.add(x, dofs.n_dofs, {1, 1.0}, R, nullptr);
+  const ContactState& s = contact.states()[0];
+  const SlaveSurface& slave = contact.pairs()[0].slave;
+  EXPECT_GT(s.n_outside, 0);
+  EXPECT_GT(s.n_projected, 0);
+  EXPECT_EQ(s.n_outside + s.n_projected, 9 * 36) << s.n_far << " far, " << s.n_failed << " failed";
+  const BodyDiscretization& mesh = scene.bodies[0].mesh;
+  int edge_points = 0;
+  for (int a = 0; a < slave.n_points(); ++a) {
+    const double y = mesh.reference_nodes(slave.nodes[a], 1);
+    if (std::abs(y) > 0.29) { // the edge rows' support, 0.1 <= |y| <= 0.3: nothing projects
+      ++edge_points;
+      EXPECT_EQ(s.projected_area[a], 0.0);
+      EXPECT_FALSE(s.active[a]);
+    } else { // the others project in part
+      EXPECT_GT(s.projected_area[a], 0.0);
+      EXPECT_LT(s.projected_area[a], slave.areas[a]);
+    }
+  }
+  EXPECT_EQ(edge_points, 10);
+  // recompute one partly projected control point's g_NA from its projected Gauss points
+  const MasterConfiguration master(contact.pairs()[0].master, x, dofs, 1.0);
+  for (int a = 0; a < slave.n_points(); ++a) {
+    if (!(s.projected_area[a] > 0 && s.projected_area[a] < slave.areas[a] - 1e-12))
+      continue;
+    double gap = 0, area = 0;
+    for (int f = 0; f < static_cast<int>(slave.facets.size()); ++f) {
+      const SlaveFacet& facet = slave.facets[f];
+      const Eigen::MatrixXd xs = slave_points(slave, f, x, dofs);
+      for (std::size_t k = 0; k < facet.points.size(); ++k) {
+        if (facet.points[k] != a)
+          continue;
+        for (int g = 0; g < xs.rows(); ++g) {
+          const MasterPoint m = master.project(xs.row(g).transpose());
+          if (m.status != MasterPoint::Status::projected)
+            continue;
+          gap += facet.values(g, k) * facet.weights[g] * m.projection.gap;
+          area += facet.values(g, k) * facet.weights[g];
+        }
+      }
+    }
+    EXPECT_NEAR(s.projected_area[a], area, 1e-15);
+    EXPECT_NEAR(s.weighted_gap[a], gap / area, 1e-14);
+  }
 }
