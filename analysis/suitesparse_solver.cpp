@@ -52,6 +52,7 @@ private:
 /// costs little next to the factorization.
 class UmfPackLongSolver final : public LinearSolver {
 public:
+  UmfPackLongSolver() { solver_.umfpackControl()(UMFPACK_ORDERING) = UMFPACK_ORDERING_METIS; }
   using LongMatrix = Eigen::SparseMatrix<double, Eigen::ColMajor, SuiteSparse_long>;
   void factorize(const SparseMatrix& K) override {
     K_long_ = K;
