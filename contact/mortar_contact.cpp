@@ -10,6 +10,10 @@
 
 namespace mortise {
 
+/// A control point whose support is open everywhere by more than this fraction of the support's
+/// size is not in contact, whatever its weighted gap (see the header).
+constexpr double open_support = 0.01;
+
 Eigen::MatrixXd slave_points(const SlaveSurface& slave, int facet, const Eigen::VectorXd& x,
                              const DofMap& dofs) {
   const SlaveFacet& f = slave.facets[facet];
@@ -160,7 +164,8 @@ void MortarContact::add(const Eigen::VectorXd& x, int first, const Evaluation& a
         continue;
       state.weighted_gap[a] = gap_integral[a] / state.projected_area[a];
       lambda_hat[a] = state.multiplier[a] + pair.eps_N * state.weighted_gap[a];
-      state.active[a] = (al ? lambda_hat[a] <= 0 : lambda_hat[a] < 0) && nearest[a] <= 0;
+      state.active[a] = (al ? lambda_hat[a] <= 0 : lambda_hat[a] < 0) &&
+                        nearest[a] <= open_support * slave.support_size[a];
     }
     if (at.iteration == 0 && pair.initial_gap >= 0 &&
         std::none_of(state.active.begin(), state.active.end(), [](char c) { return c; }))

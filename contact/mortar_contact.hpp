@@ -16,10 +16,12 @@
 // full area A_A (the mean area where A_A <= 0: Lagrange corner functions at a collapsed pole).
 //
 // Open supports: a control point is active only if some projected Gauss point of its support
-// has g_N <= 0. With NURBS (R_A >= 0) this follows from g_NA <= 0 and changes nothing; the
-// interpolatory Lagrange functions have negative lobes, so that next to a large element g_NA can
-// be negative where the surface is open everywhere (a phantom contact ring on the graded Hertz
-// mesh with L2): those points stay inactive.
+// has g_N <= 1% of the support's size. With NURBS (R_A >= 0) this follows from g_NA <= 0 and
+// changes nothing; the interpolatory Lagrange functions have negative lobes, so that next to a
+// large element g_NA can be negative where the surface is clearly open everywhere (a phantom
+// contact ring on the graded Hertz mesh with L2, its gaps 3% of the support): those points stay
+// inactive. (With the bound at 0 instead of 1%, points at the edge of a contact zone, whose gaps
+// hover about 0 during the iterations, switch on and off for ever.)
 
 #include "analysis/system_contribution.hpp"
 #include "contact/master_surface.hpp"

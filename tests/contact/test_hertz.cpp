@@ -69,5 +69,8 @@ TEST(Hertz, NurbsN2OnTheGradedMeshMatchesTheExactSolution) {
             << l2.profile.radius_error << ", L2 error " << l2.profile.l2_error
             << ", min pressure / p0 " << l2.profile.min_pressure / 0.0418719 << "\n";
   EXPECT_GT(l2.profile.l2_error, n2.profile.l2_error);
+  // no phantom contact ring where the surface is open (the open-support rule of
+  // mortar_contact.hpp): the contact radius is right
+  EXPECT_LT(std::abs(l2.profile.radius_error), 0.05);
   EXPECT_LT(l2.profile.min_pressure, n2.profile.min_pressure);
 }
