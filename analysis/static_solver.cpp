@@ -35,13 +35,13 @@ namespace {
 /// entries. Returns true if the pattern differs from `K`'s previous one.
 bool combine_tangent(const SparseMatrix& bulk, std::vector<Eigen::Triplet<double>>& entries,
                      int n_total, SparseMatrix& K) {
-  for (int c = 0; c < bulk.outerSize(); ++c)
-    for (SparseMatrix::InnerIterator it(bulk, c); it; ++it)
-      entries.emplace_back(it.row(), c, it.value());
   for (int d = bulk.rows(); d < n_total; ++d) // a structural diagonal for every own unknown
     entries.emplace_back(d, d, 0.0);
-  SparseMatrix next(n_total, n_total);
-  next.setFromTriplets(entries.begin(), entries.end());
+  SparseMatrix contributions(n_total, n_total);
+  contributions.setFromTriplets(entries.begin(), entries.end());
+  SparseMatrix embedded = bulk;
+  embedded.conservativeResize(n_total, n_total);
+  SparseMatrix next = embedded + contributions; // (a merge of the sorted columns)
   next.makeCompressed();
   const bool changed =
       next.nonZeros() != K.nonZeros() || next.rows() != K.rows() ||
