@@ -63,9 +63,9 @@ struct ContactState {
   Eigen::Vector3d force = Eigen::Vector3d::Zero(); ///< total contact force on the slave
   int n_active = 0;
   int n_projected = 0, n_outside = 0, n_far = 0, n_failed = 0; ///< slave Gauss points
-  /// The contact pressure -lambda_eff interpolated with the slave basis at slave Gauss point g
-  /// of facet f is sum_a R_a p_A: see pressure_at.
 };
+// (The contact pressure on the slave surface is p = -sum_A R_A lambda_eff_A: the multipliers
+// interpolated like the geometry, contact/io/contact_results.hpp.)
 
 class MortarContact final : public SystemContribution {
 public:
