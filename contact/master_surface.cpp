@@ -38,7 +38,8 @@ std::vector<MasterPatch> master_patches(const MultiPatch& multipatch,
   return result;
 }
 
-std::vector<MasterFacet> master_facets(const BodyDiscretization& mesh, const std::string& name) {
+std::vector<MasterFacet> lagrange_master_facets(const BodyDiscretization& mesh,
+                                                const std::string& name) {
   const auto found = mesh.faces.find(name);
   if (found == mesh.faces.end())
     unknown_boundary(name, mesh.faces);

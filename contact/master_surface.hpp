@@ -38,7 +38,8 @@ struct MasterSurface {
 };
 
 /// The facets of boundary `name` of a Lagrange body. Throws naming the boundary.
-std::vector<MasterFacet> master_facets(const BodyDiscretization& mesh, const std::string& name);
+std::vector<MasterFacet> lagrange_master_facets(const BodyDiscretization& mesh,
+                                                const std::string& name);
 
 /// The faces of boundary `name` of a NURBS multipatch, outward, with their body nodes
 /// (`patch_nodes`: per patch, the body node of each control point). Throws naming the boundary.

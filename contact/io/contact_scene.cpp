@@ -61,7 +61,7 @@ MasterSurface master_at(const Scene& scene, const Json& j, const Context& at, in
           at["face"], [&] { return master_patches(*model.nurbs, model.patch_nodes, face); });
     } else {
       const BodyDiscretization& mesh = scene.bodies[master.body].mesh;
-      master.facets = located(at["face"], [&] { return master_facets(mesh, face); });
+      master.facets = located(at["face"], [&] { return lagrange_master_facets(mesh, face); });
       master.reference_nodes = mesh.reference_nodes;
     }
     return master;

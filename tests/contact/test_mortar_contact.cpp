@@ -53,7 +53,7 @@ struct CylinderScene {
     p.master.name = "outer";
     p.master.body = kind == MasterKind::rigid_nurbs ? -1 : 1;
     if (kind == MasterKind::lagrange) {
-      p.master.facets = master_facets(bodies[1].mesh, "outer");
+      p.master.facets = lagrange_master_facets(bodies[1].mesh, "outer");
       p.master.reference_nodes = bodies[1].mesh.reference_nodes;
     } else {
       p.master.patches = master_patches(
@@ -250,7 +250,7 @@ TEST(MasterConfiguration, LagrangeProjectionCrossesFacetEdgesAndHandlesConvexKin
   const DofMap dofs(bodies);
   MasterSurface master;
   master.body = 0;
-  master.facets = master_facets(bodies[0].mesh, "outer");
+  master.facets = lagrange_master_facets(bodies[0].mesh, "outer");
   master.reference_nodes = bodies[0].mesh.reference_nodes;
   const MasterConfiguration configuration(master, Eigen::VectorXd::Zero(dofs.n_dofs), dofs, 0.3);
   // the polygon of the facets in the xz-plane (the nodes on y = 0 of the outer surface)
