@@ -38,17 +38,6 @@ std::vector<MasterPatch> master_patches(const MultiPatch& multipatch,
   return result;
 }
 
-std::vector<MasterFacet> lagrange_master_facets(const BodyDiscretization& mesh,
-                                                const std::string& name) {
-  const auto found = mesh.faces.find(name);
-  if (found == mesh.faces.end())
-    unknown_boundary(name, mesh.faces);
-  std::vector<MasterFacet> facets;
-  for (const FaceGeometry& f : found->second)
-    facets.push_back({f.nodes, f.basis});
-  return facets;
-}
-
 namespace {
 
 /// The matrix T with P = T X: the Bernstein control points P of the polynomial quadrilateral
@@ -76,6 +65,39 @@ Eigen::MatrixXd lagrange_to_bezier(const LocalBasis& basis) {
 
 } // namespace
 
+std::vector<MasterFacet> lagrange_master_facets(const BodyDiscretization& mesh,
+                                                const std::string& name) {
+  const auto found = mesh.faces.find(name);
+  if (found == mesh.faces.end())
+    unknown_boundary(name, mesh.faces);
+  std::vector<MasterFacet> facets;
+  std::map<std::pair<int, int>, int> edge_count; // facets per edge (its corner nodes)
+  auto edges = [](const MasterFacet& f) {
+    const int p = f.basis.degree[0], n = p + 1;
+    const std::array<int, 4> corner{f.nodes[0], f.nodes[p], f.nodes[n * n - 1], f.nodes[n * p]};
+    std::array<std::pair<int, int>, 4> result;
+    for (int e = 0; e < 4; ++e)
+      result[e] = std::minmax(corner[e], corner[(e + 1) % 4]);
+    return result;
+  };
+  for (const FaceGeometry& g : found->second) {
+    MORTISE_ASSERT(g.basis.degree[1] == g.basis.degree[0] && !g.basis.is_nurbs());
+    MasterFacet f{g.nodes, g.basis, {}, {}};
+    f.to_bezier = facets.empty() || facets.back().basis.degree[0] != g.basis.degree[0]
+                      ? lagrange_to_bezier(g.basis)
+                      : facets.back().to_bezier;
+    for (const auto& edge : edges(f))
+      ++edge_count[edge];
+    facets.push_back(std::move(f));
+  }
+  for (MasterFacet& f : facets) {
+    const auto e = edges(f);
+    for (int k = 0; k < 4; ++k)
+      f.interior[k] = edge_count[e[k]] >= 2;
+  }
+  return facets;
+}
+
 MasterConfiguration::MasterConfiguration(const MasterSurface& master, const Eigen::VectorXd& x,
                                          const DofMap& dofs, double margin)
     : master_(master), margin_(margin) {
@@ -93,16 +115,8 @@ MasterConfiguration::MasterConfiguration(const MasterSurface& master, const Eige
   }
   if (master.facets.empty())
     return;
-  std::map<std::pair<int, int>, int> edge_count;
-  Eigen::MatrixXd T;
-  int T_degree = -1;
   for (const MasterFacet& f : master.facets) {
     const int p = f.basis.degree[0];
-    MORTISE_ASSERT(f.basis.degree[1] == p && !f.basis.is_nurbs());
-    if (p != T_degree) {
-      T = lagrange_to_bezier(f.basis);
-      T_degree = p;
-    }
     ControlNet X(f.nodes.size(), 3);
     for (std::size_t a = 0; a < f.nodes.size(); ++a)
       for (int i = 0; i < 3; ++i)
@@ -111,7 +125,7 @@ MasterConfiguration::MasterConfiguration(const MasterSurface& master, const Eige
     std::vector<double> knots(2 * (p + 1), 0.0);
     std::fill(knots.begin() + p + 1, knots.end(), 1.0);
     const KnotVector kv(p, knots);
-    bezier_.emplace_back(std::vector<KnotVector>{kv, kv}, ControlNet(T * X));
+    bezier_.emplace_back(std::vector<KnotVector>{kv, kv}, ControlNet(f.to_bezier * X));
     AxisAlignedBox box;
     for (int a = 0; a < X.rows(); ++a)
       box.extend(Eigen::Vector3d(bezier_.back().control_points().row(a).transpose()));
@@ -119,14 +133,7 @@ MasterConfiguration::MasterConfiguration(const MasterSurface& master, const Eige
     box.hi.array() += margin;
     facet_boxes_.push_back(box);
     bounds_.extend(box);
-    const int n = p + 1;
-    const std::array<int, 4> corner{f.nodes[0], f.nodes[p], f.nodes[n * n - 1], f.nodes[n * p]};
-    for (int e = 0; e < 4; ++e)
-      ++edge_count[std::minmax(corner[e], corner[(e + 1) % 4])];
   }
-  for (const auto& [edge, count] : edge_count)
-    if (count >= 2)
-      interior_edges_.insert(edge);
   facet_search_.emplace(facet_boxes_);
 }
 
@@ -213,10 +220,6 @@ MasterPoint MasterConfiguration::project(const Eigen::Vector3d& x_s) const {
   return result;
 }
 
-} // namespace mortise
-
-namespace mortise {
-
 MasterPoint MasterConfiguration::project_on_facets(const Eigen::Vector3d& x_s) const {
   MasterPoint result;
   const std::vector<int> candidates = facet_search_->candidates(x_s);
@@ -260,15 +263,11 @@ MasterPoint MasterConfiguration::project_on_facets(const Eigen::Vector3d& x_s) c
       continue;
     }
     // outside this facet: the clamped point lies on an edge; is that edge shared?
-    const MasterFacet& m = master_.facets[f];
-    const int p = m.basis.degree[0], n = p + 1;
-    const std::array<int, 4> corner{m.nodes[0], m.nodes[p], m.nodes[n * n - 1], m.nodes[n * p]};
     const double u = projection.xi[0], v = projection.xi[1];
     const std::array<bool, 4> on_edge{v <= 0.0, u >= 1.0, v >= 1.0, u <= 0.0};
     bool interior = false;
     for (int e = 0; e < 4; ++e)
-      interior = interior ||
-                 (on_edge[e] && interior_edges_.count(std::minmax(corner[e], corner[(e + 1) % 4])));
+      interior = interior || (on_edge[e] && master_.facets[f].interior[e]);
     if (distance < best_edge_distance) { // the nearest point off every facet's interior
       best_edge_distance = distance;
       best_edge = interior ? f : -1; // on the master's own boundary: the point is outside

@@ -9,8 +9,8 @@
 #include "contact/closest_point_projection.hpp"
 #include "contact/contact_search.hpp"
 
+#include <array>
 #include <optional>
-#include <set>
 #include <string>
 #include <vector>
 
@@ -23,8 +23,10 @@ struct MasterPatch {
 
 /// One quadrilateral of a C0 Lagrange master (a face element of a Lagrange body).
 struct MasterFacet {
-  std::vector<int> nodes; ///< body node of every local function
-  LocalBasis basis;       ///< Lagrange, on [0, 1]^2
+  std::vector<int> nodes;         ///< body node of every local function
+  LocalBasis basis;               ///< Lagrange, on [0, 1]^2
+  Eigen::MatrixXd to_bezier;      ///< P = T X: the Bezier points of the same polynomial map
+  std::array<bool, 4> interior{}; ///< edges v = 0, u = 1, v = 1, u = 0 shared with another facet
 };
 
 struct MasterSurface {
@@ -37,7 +39,8 @@ struct MasterSurface {
   bool rigid() const { return body < 0; }
 };
 
-/// The facets of boundary `name` of a Lagrange body. Throws naming the boundary.
+/// The facets of boundary `name` of a Lagrange body, with their Bezier maps and shared edges.
+/// Throws naming the boundary.
 std::vector<MasterFacet> lagrange_master_facets(const BodyDiscretization& mesh,
                                                 const std::string& name);
 
@@ -94,8 +97,7 @@ private:
   std::vector<NurbsPatch> bezier_;
   std::vector<AxisAlignedBox> facet_boxes_;
   std::optional<BoundingVolumeHierarchy> facet_search_;
-  std::set<std::pair<int, int>> interior_edges_; ///< corner node pairs shared by two facets
-  AxisAlignedBox bounds_;                        ///< of all enlarged facet boxes
+  AxisAlignedBox bounds_; ///< of all enlarged facet boxes
 };
 
 } // namespace mortise
