@@ -6,7 +6,9 @@
 #include <chrono>
 #include <cmath>
 #include <iomanip>
+#include <limits>
 #include <ostream>
+#include <sstream>
 
 namespace mortise {
 
@@ -16,6 +18,16 @@ StaticSolver::StaticSolver(const std::vector<Body>& bodies, LoadCase loads, Newt
       solver_(make_linear_solver(has_follower_loads(loads_) ? LinearSolverKind::lu : solver)) {
   u_.setZero(assembler_.dofs().n_dofs);
   reactions_.setZero(assembler_.dofs().n_dofs);
+  Eigen::Vector3d low = Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity());
+  Eigen::Vector3d high = -low;
+  for (const Body& body : bodies_) {
+    const Eigen::MatrixXd& X = body.mesh.reference_nodes;
+    if (X.rows() == 0)
+      continue;
+    low = low.cwiseMin(X.colwise().minCoeff().transpose());
+    high = high.cwiseMax(X.colwise().maxCoeff().transpose());
+  }
+  model_size_ = bodies_.empty() ? 1.0 : (high - low).norm();
 }
 
 void StaticSolver::add_contribution(SystemContribution& contribution) {
@@ -30,6 +42,12 @@ void StaticSolver::add_contribution(SystemContribution& contribution) {
 }
 
 namespace {
+
+std::string scientific(double value) {
+  std::ostringstream out;
+  out << std::scientific << std::setprecision(3) << value;
+  return out.str();
+}
 
 /// The bulk tangent (n x n) embedded in the system of all unknowns, plus the contributions'
 /// entries. Returns true if the pattern differs from `K`'s previous one.
@@ -65,95 +83,172 @@ StepRecord StaticSolver::solve_to(double t, Verbosity verbosity, std::ostream& l
   constrained.resize(n_total, 0);
   Eigen::VectorXd f_ext = Eigen::VectorXd::Zero(n_total);
   f_ext.head(n) = external_forces(bodies_, assembler_.dofs(), loads_, t);
-  Eigen::VectorXd u = u_;
+  // The prescribed increment: a load for the free dofs through the tangent in the first solve
+  // (the predictor), so that the free dofs next to a moved face follow it.
+  Eigen::VectorXd increment = Eigen::VectorXd::Zero(n_total);
   for (int d = 0; d < n; ++d)
     if (constrained[d])
-      u[d] = prescribed[d];
+      increment[d] = prescribed[d] - u_[d];
   const bool follower = has_follower_loads(loads_);
-  Eigen::VectorXd R_bulk, R(n_total);
+  Eigen::VectorXd R_bulk, R(n_total), r(n_total), out_of_balance;
   std::vector<Eigen::Triplet<double>> entries;
-  double r0 = 0.0, e0 = 0.0;
-  auto fail = [&](const std::string& why) {
+  auto fail = [&](const std::string& why, bool fatal = false) {
     record.failure = why;
+    record.fatal = fatal;
     record.converged = false;
     record.seconds =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     return record;
   };
-  for (int iteration = 0; iteration <= settings_.max_iterations; ++iteration) {
+  auto accept = [&](const Eigen::VectorXd& u, double norm) {
+    record.iterations.push_back(
+        {norm, 0.0, record.iterations.empty() ? 1.0 : record.iterations.back().step_length});
+    u_ = u;
+    reactions_ = out_of_balance;
+    time_ = t;
+    record.converged = true;
+    record.seconds =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    return record;
+  };
+
+  Eigen::VectorXd u = u_;
+  Eigen::VectorXd u_start, du_free, du_fixed; // the last update: u = u_start + du_fixed + s du_free
+  double norm_start = 0.0, step_length = 1.0, r0 = 0.0, e0 = 0.0;
+  std::vector<char> state_start;
+  int backtracks = 0;
+  for (int iteration = 0; iteration <= settings_.max_iterations;) {
+    // The residual (and tangent) at u.
     const SystemAssembler::Result assembled = assembler_.assemble(u.head(n), R_bulk, true);
+    double norm = std::numeric_limits<double>::quiet_NaN(), scale = 0.0;
+    std::string status;
+    std::vector<char> discrete_state;
+    if (assembled.valid) {
+      R.setZero();
+      R.head(n) = R_bulk;
+      entries.clear();
+      for (std::size_t k = 0; k < contributions_.size(); ++k) {
+        contributions_[k]->add(u, offsets_[k], {iteration, t}, R, &entries);
+        status += (status.empty() ? "" : ", ") + contributions_[k]->status();
+        const std::vector<char> state = contributions_[k]->discrete_state();
+        discrete_state.insert(discrete_state.end(), state.begin(), state.end());
+      }
+      Eigen::VectorXd f = f_ext;
+      if (follower) {
+        Eigen::VectorXd f_u = f.head(n);
+        add_follower_loads(bodies_, assembler_.dofs(), loads_, t, u.head(n), f_u, &assembler_);
+        f.head(n) = f_u;
+      }
+      r = R - f;
+      out_of_balance = r;
+      for (int d = 0; d < n; ++d)
+        if (constrained[d])
+          r[d] = 0.0;
+      norm = r.stableNorm();
+      scale = std::max(f.head(n).stableNorm(), R_bulk.stableNorm());
+    }
+    const bool usable = assembled.valid && std::isfinite(norm);
+
+    // Line search: halve a free update that inverts an element, or raises |r| on the branch
+    // (active set) it started from.
+    if (iteration > 0 && backtracks < settings_.max_line_search &&
+        (!usable || (norm > norm_start && discrete_state == state_start))) {
+      ++backtracks;
+      step_length /= 2;
+      if (verbosity == Verbosity::verbose)
+        log << "      line search: "
+            << (usable ? "|r| = " + scientific(norm) : std::string("inverted or not a number"))
+            << ", step length " << step_length << "\n";
+      u = u_start + du_fixed + step_length * du_free;
+      continue;
+    }
     if (!assembled.valid)
       return fail("element " + std::to_string(assembled.element) + " of body \"" +
                   bodies_[assembled.body].name + "\" is inverted (det F <= 0)");
-    R.setZero();
-    R.head(n) = R_bulk;
-    entries.clear();
-    std::string status;
-    for (std::size_t k = 0; k < contributions_.size(); ++k) {
-      contributions_[k]->add(u, offsets_[k], {iteration, t}, R, &entries);
-      status += (status.empty() ? "" : ", ") + contributions_[k]->status();
-    }
-    Eigen::VectorXd f = f_ext;
-    if (follower) {
-      Eigen::VectorXd f_u = f.head(n);
-      add_follower_loads(bodies_, assembler_.dofs(), loads_, t, u.head(n), f_u, &assembler_);
-      f.head(n) = f_u;
-    }
-    Eigen::VectorXd r = R - f;
-    const Eigen::VectorXd out_of_balance = r;
-    for (int d = 0; d < n; ++d)
-      if (constrained[d])
-        r[d] = 0.0;
-    const double norm = r.norm();
     if (!std::isfinite(norm))
       return fail("the residual is not a number");
-    if (iteration == 0)
-      r0 = norm;
-    const bool residual_small =
-        norm <= settings_.residual_tolerance * r0 || norm <= settings_.absolute_tolerance;
-    const bool energy_small = iteration > 0 && !record.iterations.empty() &&
-                              record.iterations.back().energy <= settings_.energy_tolerance * e0;
+    const double force_floor = settings_.force_tolerance * scale;
     if (verbosity != Verbosity::quiet) {
       log << "    iteration " << std::setw(2) << iteration << "  |r| = " << std::scientific
           << std::setprecision(3) << norm;
       if (iteration)
         log << "  |r|/|r0| = " << (r0 > 0 ? norm / r0 : 0.0);
+      if (step_length < 1.0)
+        log << "  step length " << std::defaultfloat << step_length << std::scientific;
       log << (status.empty() ? "" : "  " + status) << "\n" << std::defaultfloat;
     }
-    if (iteration > 0 && (residual_small || energy_small)) {
-      record.iterations.push_back({norm, 0.0});
-      u_ = u;
-      reactions_ = out_of_balance;
-      time_ = t;
-      record.converged = true;
-      record.seconds =
-          std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-      return record;
+    if (iteration > 0) {
+      // Divergence first: a huge residual is never "converged" by another criterion.
+      if (norm > settings_.divergence_factor * std::max(r0, force_floor))
+        return fail("Newton diverges at iteration " + std::to_string(iteration) +
+                    ": |r| = " + scientific(norm) + ", |r0| = " + scientific(r0));
+      if (norm <= settings_.residual_tolerance * r0 || norm <= force_floor)
+        return accept(u, norm);
+      if (iteration == settings_.max_iterations)
+        return fail("no convergence in " + std::to_string(settings_.max_iterations) +
+                    " iterations, |r| = " + scientific(norm) + " (tolerance " +
+                    scientific(std::max(settings_.residual_tolerance * r0, force_floor)) + ")");
     }
-    if (iteration > 0 && norm > settings_.divergence_factor * std::max(r0, 1e-300))
-      return fail("Newton diverges: |r| = " + std::to_string(norm));
-    if (iteration == settings_.max_iterations)
-      return fail("no convergence in " + std::to_string(settings_.max_iterations) +
-                  " iterations, |r| = " + std::to_string(norm));
+
     SparseMatrix* K = &assembler_.tangent();
     if (!contributions_.empty()) {
       if (combine_tangent(*K, entries, n_total, full_tangent_))
         solver_->reset();
       K = &full_tangent_;
     }
+    Eigen::VectorXd rhs = -r;
+    if (iteration == 0) {
+      // Predictor: K_ff du_f = -r_f - K_fp du_p with du_p the prescribed increment.
+      rhs -= *K * increment;
+      for (int d = 0; d < n; ++d)
+        if (constrained[d])
+          rhs[d] = 0.0;
+    }
     eliminate_dofs(*K, constrained);
+    const bool first = iteration == 0;
     try {
       solver_->factorize(*K);
     } catch (const Error& e) {
-      return fail(e.what());
+      return fail(std::string(e.what()) +
+                      (first ? " at the start of the step: a rigid body mode that nothing "
+                               "restrains (a body held only by contact needs the pair's "
+                               "initial_gap)"
+                             : ""),
+                  first);
     }
-    const Eigen::VectorXd du = solver_->solve(-r);
+    du_free = solver_->solve(rhs);
     ++n_solves_;
-    const double energy = std::abs(du.dot(r));
-    if (iteration == 0)
+    du_fixed = Eigen::VectorXd::Zero(n_total);
+    for (int d = 0; d < n; ++d)
+      if (constrained[d]) {
+        du_free[d] = 0.0;
+        du_fixed[d] = first ? increment[d] : 0.0;
+      }
+    if (!du_free.allFinite() ||
+        du_free.head(n).lpNorm<Eigen::Infinity>() > settings_.singular_factor * model_size_)
+      return fail("the tangent is singular: the update is " +
+                      scientific(du_free.head(n).lpNorm<Eigen::Infinity>()) +
+                      " for a model of size " + scientific(model_size_) +
+                      (first ? " (a rigid body mode that nothing restrains; a body held only "
+                               "by contact needs the pair's initial_gap)"
+                             : ""),
+                  first);
+    const double energy = std::abs(du_free.dot(rhs));
+    if (first) {
+      r0 = rhs.stableNorm();
       e0 = energy;
-    record.iterations.push_back({norm, energy});
-    u += du;
+    } else if (energy <= settings_.energy_tolerance * e0 && norm <= r0) {
+      // (a huge tangent makes |du . r| small whatever r: never accept a residual above the first)
+      return accept(u, norm);
+    }
+    record.iterations.push_back({norm, energy, step_length});
+    u_start = u;
+    state_start = discrete_state;
+    norm_start = first ? r0 : norm;
+    step_length = 1.0;
+    backtracks = 0;
+    u = u_start + du_fixed + du_free;
+    ++iteration;
   }
   return fail("no convergence");
 }
@@ -178,9 +273,9 @@ StepRecord StaticSolver::run(int n_steps, const std::function<void(const StepRec
       if (!attempt.converged) {
         if (verbosity != Verbosity::quiet)
           log << "  step " << step << " failed at t = " << t << ": " << attempt.failure << "\n";
-        if (++cutbacks > settings_.max_cutbacks) {
+        if (attempt.fatal || ++cutbacks > settings_.max_cutbacks) {
           attempt.step = step;
-          attempt.cutbacks = cutbacks - 1;
+          attempt.cutbacks = attempt.fatal ? cutbacks : cutbacks - 1;
           attempt.seconds = seconds;
           return attempt;
         }

@@ -1,7 +1,11 @@
 #pragma once
 // Quasi-static solution by load or displacement steps and Newton-Raphson with the consistent
-// tangent. A step that fails (NaN, an inverted element, too many iterations, divergence) is cut
-// back by bisection a limited number of times; after easy steps the step grows again.
+// tangent. Each step starts with a consistent predictor (the prescribed increment applied through
+// the tangent of the last converged state) and damps its iterations by a backtracking line search.
+// A step that fails (NaN, an inverted element, too many iterations, divergence) is cut back by
+// bisection a limited number of times; after easy steps the step grows again. A singular tangent
+// at a step's start (an unrestrained rigid body mode) does not depend on the step size: it ends
+// the run at once.
 
 #include "analysis/boundary_conditions.hpp"
 #include "analysis/linear_solver.hpp"
@@ -17,14 +21,30 @@ namespace mortise {
 
 struct NewtonSettings {
   int max_iterations = 20;
-  /// Converged when |r| <= residual_tolerance |r_0| (r_0: the step's first residual), or
-  /// |r| <= absolute_tolerance, or the energy norm |du . r| <= energy_tolerance times its first
-  /// value. r is the out-of-balance force on the free dofs.
+  /// Converged (at iteration k >= 1) when |r_k| <= residual_tolerance |r_0|, or
+  /// |r_k| <= force_tolerance F, or the energy norm |du_k . r_k| <= energy_tolerance |du_0 . r_0|
+  /// with |r_k| <= |r_0| (a huge tangent makes the energy small whatever the residual).
+  /// r is the out-of-balance force on the free dofs (and the contributions' own equations), r_0
+  /// the predictor's right-hand side (the load increment plus the prescribed increment through
+  /// the tangent), F the force scale of the state: max(|f_ext|, |R_int|) over every dof, so that
+  /// no tolerance depends on the units. Norms are computed without underflow (stableNorm).
   double residual_tolerance = 1e-10;
-  double absolute_tolerance = 1e-12;
+  double force_tolerance = 1e-12;
   double energy_tolerance = 1e-22;
-  /// A residual this many times the first one is divergence.
+  /// |r_k| > divergence_factor max(|r_0|, force_tolerance F) is divergence; it is tested before
+  /// any convergence test, as is a residual that is not finite.
   double divergence_factor = 1e8;
+  /// Backtracking line search on |r|: a Newton update that inverts an element, gives a residual
+  /// that is not finite, or raises |r| while no contribution changes its discrete state (the
+  /// contact active set), is halved up to max_line_search times (0: off). The prescribed dofs are
+  /// not damped. An update that changes the active set is let through: the semi-smooth Newton of
+  /// the augmented Lagrangian then solves another branch of its equations, whose residual may be
+  /// larger at first, and damping it only slows it. Fallback: where no trial is good, the
+  /// smallest valid trial is taken and Newton goes on (the iteration limit and the cutback
+  /// still apply).
+  int max_line_search = 4;
+  /// A displacement update larger than this many times the model's size is a singular tangent.
+  double singular_factor = 1e6;
   int max_cutbacks = 8;
   /// A step that converges in at most this many iterations lets the next one grow (doubling, up
   /// to the nominal step).
@@ -36,6 +56,7 @@ enum class Verbosity { quiet, normal, verbose };
 struct IterationRecord {
   double residual = 0.0;
   double energy = 0.0;
+  double step_length = 1.0; ///< the line search's factor of the update that led here
 };
 
 struct StepRecord {
@@ -45,6 +66,7 @@ struct StepRecord {
   int cutbacks = 0;
   std::vector<IterationRecord> iterations; ///< of the final, successful attempt
   std::string failure;                     ///< why the last attempt failed, if it did
+  bool fatal = false; ///< a failure that a smaller step cannot mend (a singular first tangent)
   double seconds = 0.0;
 };
 
@@ -95,6 +117,7 @@ private:
   Eigen::VectorXd u_;
   Eigen::VectorXd reactions_;
   double time_ = 0.0;
+  double model_size_ = 0.0; ///< the diagonal of the bodies' reference bounding box
   int n_solves_ = 0;
 };
 

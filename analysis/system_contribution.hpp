@@ -28,6 +28,10 @@ public:
   virtual void add(const Eigen::VectorXd& x, int first, const Evaluation& at, Eigen::VectorXd& R,
                    std::vector<Eigen::Triplet<double>>* K) = 0;
 
+  /// The discrete part of the state of the last evaluation (the contact active set): Newton's
+  /// line search lets an update through that changes it.
+  virtual std::vector<char> discrete_state() const { return {}; }
+
   /// One line on the state of the last evaluation for the Newton printout (e.g. active points).
   virtual std::string status() const { return {}; }
 };

@@ -257,6 +257,13 @@ void MortarContact::add(const Eigen::VectorXd& x, int first, const Evaluation& a
   }
 }
 
+std::vector<char> MortarContact::discrete_state() const {
+  std::vector<char> active;
+  for (const ContactState& s : states_)
+    active.insert(active.end(), s.active.begin(), s.active.end());
+  return active;
+}
+
 std::string MortarContact::status() const {
   std::ostringstream out;
   for (std::size_t k = 0; k < pairs_.size(); ++k) {

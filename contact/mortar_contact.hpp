@@ -76,6 +76,8 @@ public:
   void add(const Eigen::VectorXd& x, int first, const Evaluation& at, Eigen::VectorXd& R,
            std::vector<Eigen::Triplet<double>>* K) override;
   std::string status() const override;
+  /// The active flags of every pair's control points, pair after pair.
+  std::vector<char> discrete_state() const override;
 
   const std::vector<ContactPair>& pairs() const { return pairs_; }
   const std::vector<ContactState>& states() const { return states_; }

@@ -422,24 +422,33 @@ Scene parse_scene(const std::string& text, const std::string& source,
   if (root.contains("solver")) {
     const Json& s = root["solver"];
     const Context sc = top["solver"];
+    if (s.is_object() && s.contains("absolute_tolerance"))
+      sc["absolute_tolerance"].fail("replaced by force_tolerance, which is relative to the force "
+                                    "scale of the problem (docs/scene-format.md)");
     json::expect_keys(s, sc, {},
-                      {"max_iterations", "residual_tolerance", "absolute_tolerance",
-                       "energy_tolerance", "max_cutbacks", "linear_solver"});
+                      {"max_iterations", "residual_tolerance", "force_tolerance",
+                       "energy_tolerance", "max_cutbacks", "line_search", "linear_solver"});
     NewtonSettings& n = scene.newton;
     if (s.contains("max_iterations"))
       n.max_iterations = json::integer_at(s["max_iterations"], sc["max_iterations"]);
     if (s.contains("residual_tolerance"))
       n.residual_tolerance =
           json::positive_number_at(s["residual_tolerance"], sc["residual_tolerance"]);
-    if (s.contains("absolute_tolerance"))
-      n.absolute_tolerance =
-          json::positive_number_at(s["absolute_tolerance"], sc["absolute_tolerance"]);
+    if (s.contains("force_tolerance"))
+      n.force_tolerance = json::positive_number_at(s["force_tolerance"], sc["force_tolerance"]);
+    if (s.contains("line_search")) {
+      n.max_line_search = json::integer_at(s["line_search"], sc["line_search"]);
+      if (n.max_line_search < 0 || n.max_line_search > 30)
+        sc["line_search"].fail("expected the number of halvings, 0 (off) to 30");
+    }
     if (s.contains("energy_tolerance"))
       n.energy_tolerance = json::positive_number_at(s["energy_tolerance"], sc["energy_tolerance"]);
     if (s.contains("max_cutbacks"))
       n.max_cutbacks = json::integer_at(s["max_cutbacks"], sc["max_cutbacks"]);
     if (n.max_iterations < 1)
       sc["max_iterations"].fail("expected at least 1");
+    if (n.max_cutbacks < 0)
+      sc["max_cutbacks"].fail("expected 0 or more");
     if (s.contains("linear_solver")) {
       const std::string solver = json::string_at(s["linear_solver"], sc["linear_solver"]);
       if (solver == "lu")

@@ -1,0 +1,204 @@
+// Newton's honesty and robustness: no diverging or unbalanced step reported as converged,
+// tolerances that do not depend on the units, a singular tangent reported at once, the
+// predictor for prescribed motions and the line search (static_solver.hpp).
+#include "analysis/static_solver.hpp"
+#include "geometry/constructors.hpp"
+#include "geometry/refinement.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <sstream>
+
+using namespace mortise;
+
+namespace {
+
+/// A unit cube of neo-Hookean (or linear elastic) material, n elements per direction, degree p.
+std::vector<Body> cube(int n, int p, Material material) {
+  MultiPatch model = box({0, 0, 0}, {1, 1, 1});
+  for (int d = 0; d < 3; ++d)
+    model.patches[0] = refine_uniformly(elevate_degree(model.patches[0], d, p - 1), d, n);
+  std::vector<Body> bodies;
+  bodies.push_back({"cube", discretize(model, QuadratureChoice::p_plus_1), material});
+  return bodies;
+}
+
+/// Symmetry planes on the three min faces.
+LoadCase symmetry_planes(const BodyDiscretization& mesh) {
+  LoadCase loads;
+  loads.displacements.push_back({0, mesh.boundary_nodes("xmin"), 0, 0.0, {}});
+  loads.displacements.push_back({0, mesh.boundary_nodes("ymin"), 1, 0.0, {}});
+  loads.displacements.push_back({0, mesh.boundary_nodes("zmin"), 2, 0.0, {}});
+  return loads;
+}
+
+/// One unknown x of its own with the residual x - 1 and a tangent that lies: `first` at the
+/// step's first iteration, `later` after it (a model of a wrong or ill-scaled tangent).
+class LyingContribution final : public SystemContribution {
+public:
+  LyingContribution(double first, double later) : first_(first), later_(later) {}
+  int n_unknowns() const override { return 1; }
+  void add(const Eigen::VectorXd& x, int first, const Evaluation& at, Eigen::VectorXd& R,
+           std::vector<Eigen::Triplet<double>>* K) override {
+    R[first] += x[first] - 1.0;
+    if (K)
+      K->emplace_back(first, first, at.iteration == 0 ? first_ : later_);
+  }
+
+private:
+  double first_, later_;
+};
+
+/// One unknown x of its own with the residual atan(x - 3) and its true tangent.
+class ArcTangent final : public SystemContribution {
+public:
+  int n_unknowns() const override { return 1; }
+  void add(const Eigen::VectorXd& x, int first, const Evaluation&, Eigen::VectorXd& R,
+           std::vector<Eigen::Triplet<double>>* K) override {
+    const double y = x[first] - 3.0;
+    R[first] += std::atan(y);
+    if (K)
+      K->emplace_back(first, first, 1.0 / (1.0 + y * y));
+  }
+};
+
+LoadCase clamped(const BodyDiscretization& mesh) {
+  LoadCase loads;
+  std::vector<int> all(mesh.n_nodes());
+  for (int a = 0; a < mesh.n_nodes(); ++a)
+    all[a] = a;
+  for (int i = 0; i < 3; ++i)
+    loads.displacements.push_back({0, all, i, 0.0, {}});
+  return loads;
+}
+
+} // namespace
+
+TEST(Newton, ADivergingIterationIsNeverReportedAsConverged) {
+  // The first update takes the extra unknown to 1e9 (|r| from 1 to 1e9); the tangent is then
+  // 1e30, so |du . r| is 1e-12 of the first energy: an energy test alone would call it converged.
+  const LameParameters lame = LameParameters::from_young_poisson(1.0, 0.3);
+  const std::vector<Body> bodies = cube(1, 1, LinearElastic{lame});
+  for (const int line_search : {0, 4}) {
+    NewtonSettings settings;
+    settings.max_line_search = line_search;
+    StaticSolver solver(bodies, clamped(bodies[0].mesh), settings);
+    LyingContribution lying(1e-9, 1e30);
+    solver.add_contribution(lying);
+    std::ostringstream log;
+    const StepRecord step = solver.solve_to(1.0, Verbosity::verbose, log);
+    EXPECT_FALSE(step.converged) << log.str();
+    if (line_search == 0) // (with the line search the update is damped below the bound)
+      EXPECT_NE(step.failure.find("diverges"), std::string::npos) << step.failure;
+  }
+}
+
+TEST(Newton, TheEnergyCriterionNeverAcceptsAResidualAboveTheFirst) {
+  // |r| stays at 61.5 after a damped first update; the huge later tangent makes every
+  // |du . r| tiny.
+  const LameParameters lame = LameParameters::from_young_poisson(1.0, 0.3);
+  const std::vector<Body> bodies = cube(1, 1, LinearElastic{lame});
+  StaticSolver solver(bodies, clamped(bodies[0].mesh), NewtonSettings{});
+  LyingContribution lying(1e-3, 1e30);
+  solver.add_contribution(lying);
+  std::ostringstream log;
+  const StepRecord step = solver.solve_to(1.0, Verbosity::verbose, log);
+  EXPECT_FALSE(step.converged) << log.str();
+  EXPECT_NE(step.failure.find("no convergence"), std::string::npos) << step.failure;
+}
+
+TEST(Newton, ToleranceIsIndependentOfTheUnits) {
+  // The same stretch with E = 1 and E = 1e-300: the same iterations, and the reaction scaled by E
+  // (with an absolute tolerance, or a norm that underflows, the tiny E would "converge" at once).
+  double reaction_1 = 0.0;
+  std::size_t iterations_1 = 0;
+  for (const double E : {1.0, 1e-300}) {
+    const LameParameters lame = LameParameters::from_young_poisson(E, 0.3);
+    const std::vector<Body> bodies = cube(2, 2, NeoHookean{lame});
+    LoadCase loads = symmetry_planes(bodies[0].mesh);
+    loads.displacements.push_back({0, bodies[0].mesh.boundary_nodes("xmax"), 0, 0.3, {}});
+    StaticSolver solver(bodies, loads, NewtonSettings{});
+    std::ostringstream log;
+    const StepRecord step = solver.solve_to(1.0, Verbosity::verbose, log);
+    ASSERT_TRUE(step.converged) << step.failure << "\n" << log.str();
+    const double reaction = solver.face_reaction(0, "xmax").x() / E;
+    if (E == 1.0) {
+      reaction_1 = reaction;
+      iterations_1 = step.iterations.size();
+      EXPECT_GE(iterations_1, 4u);
+    } else {
+      EXPECT_EQ(step.iterations.size(), iterations_1) << log.str();
+      EXPECT_NEAR(reaction, reaction_1, 1e-9 * reaction_1);
+    }
+  }
+}
+
+TEST(Newton, AnUnrestrainedBodyIsReportedAtOnce) {
+  // A traction on a cube held by nothing: the tangent is singular whatever the step size, so the
+  // run stops at its first attempt instead of bisecting.
+  const LameParameters lame = LameParameters::from_young_poisson(1.0, 0.3);
+  const std::vector<Body> bodies = cube(2, 1, LinearElastic{lame});
+  LoadCase loads;
+  FaceLoad load;
+  load.kind = FaceLoad::Kind::traction;
+  load.face = "xmax";
+  load.vector = Eigen::Vector3d(1e-3, 0, 0);
+  loads.face_loads.push_back(load);
+  StaticSolver solver(bodies, loads, NewtonSettings{});
+  std::ostringstream log;
+  const StepRecord last = solver.run(
+      1, [](const StepRecord&) {}, Verbosity::normal, log);
+  EXPECT_FALSE(last.converged);
+  EXPECT_TRUE(last.fatal);
+  EXPECT_EQ(last.cutbacks, 0);
+  EXPECT_NE(last.failure.find("rigid body mode"), std::string::npos) << last.failure;
+}
+
+TEST(Newton, ThePredictorCarriesTheFreeDofsAlongWithAPrescribedMotion) {
+  // The xmax face of a cube of 4 elements is pushed to x = 0.55 in one step, no cutback. Left
+  // where they were, the free nodes of the next layer (x = 0.75) would be beyond the face: every
+  // element of that layer inverted at once. The predictor moves them with the face.
+  const LameParameters lame = LameParameters::from_young_poisson(1.0, 0.3);
+  const std::vector<Body> bodies = cube(4, 1, NeoHookean{lame});
+  LoadCase loads = symmetry_planes(bodies[0].mesh);
+  loads.displacements.push_back({0, bodies[0].mesh.boundary_nodes("xmax"), 0, -0.45, {}});
+  NewtonSettings settings;
+  settings.max_cutbacks = 0;
+  StaticSolver solver(bodies, loads, settings);
+  std::ostringstream log;
+  const StepRecord last = solver.run(
+      1, [](const StepRecord&) {}, Verbosity::verbose, log);
+  ASSERT_TRUE(last.converged) << last.failure << "\n" << log.str();
+  EXPECT_LE(last.iterations.size(), 8u) << log.str();
+  // Homogeneous compression: the node at x = 0.75 ends at 0.75 * 0.55.
+  const BodyDiscretization& mesh = bodies[0].mesh;
+  for (int a = 0; a < mesh.n_nodes(); ++a)
+    EXPECT_NEAR(mesh.reference_nodes(a, 0) + solver.displacement()[solver.dofs().dof(0, a, 0)],
+                0.55 * mesh.reference_nodes(a, 0), 1e-9);
+}
+
+TEST(Newton, TheLineSearchTamesAnUpdateThatOvershoots) {
+  // An extra unknown with the residual atan(x - 3) from x = 0: full Newton updates overshoot
+  // further each time (12.5, -133, ...), halved ones reach the root's basin at once.
+  const LameParameters lame = LameParameters::from_young_poisson(1.0, 0.3);
+  const std::vector<Body> bodies = cube(1, 1, LinearElastic{lame});
+  bool converged[2] = {false, false};
+  for (const int line_search : {0, 4}) {
+    NewtonSettings settings;
+    settings.max_line_search = line_search;
+    StaticSolver solver(bodies, clamped(bodies[0].mesh), settings);
+    ArcTangent residual;
+    solver.add_contribution(residual);
+    std::ostringstream log;
+    const StepRecord step = solver.solve_to(1.0, Verbosity::verbose, log);
+    converged[line_search ? 1 : 0] = step.converged;
+    if (line_search) {
+      ASSERT_TRUE(step.converged) << step.failure << "\n" << log.str();
+      EXPECT_NEAR(solver.displacement()[solver.contribution_offset(0)], 3.0, 1e-10);
+      EXPECT_NE(log.str().find("line search"), std::string::npos) << log.str();
+      EXPECT_LE(step.iterations.size(), 8u) << log.str();
+    }
+  }
+  EXPECT_FALSE(converged[0]) << "the case does not need a line search";
+}
