@@ -79,9 +79,10 @@ SystemAssembler::Result SystemAssembler::assemble(const Eigen::VectorXd& u, Eige
           for (int i = 0; i < 3; ++i)
             u_e(a, i) = u[dofs_.dof(b, element.nodes[a], i)];
         Local& local = locals[k];
-        local.valid = element_residual_tangent(element, body.material, u_e, local.R,
+        const Material& material = body.material_of(element.region);
+        local.valid = element_residual_tangent(element, material, u_e, local.R,
                                                with_tangent ? &local.K : nullptr);
-        local.energy = local.valid ? element_energy(element, body.material, u_e) : 0.0;
+        local.energy = local.valid ? element_energy(element, material, u_e) : 0.0;
       }
       // Scatter in element order: the same sums whatever the number of threads.
       for (int k = 0; k < count; ++k) {

@@ -8,6 +8,7 @@
 
 #include <Eigen/SparseCore>
 
+#include <map>
 #include <string>
 #include <vector>
 
@@ -18,7 +19,13 @@ using SparseMatrix = Eigen::SparseMatrix<double, Eigen::ColMajor, int>;
 struct Body {
   std::string name;
   BodyDiscretization mesh;
-  Material material;
+  Material material; ///< of every element whose region has no material of its own
+  /// Materials of regions (ElementGeometry::region: a NURBS patch, a physical volume of a .msh).
+  std::map<int, Material> region_materials;
+  const Material& material_of(int region) const {
+    const auto found = region_materials.find(region);
+    return found == region_materials.end() ? material : found->second;
+  }
 };
 
 /// Global dof of (body, node, component): offset[body] + 3 node + component.

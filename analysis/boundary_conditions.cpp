@@ -2,6 +2,8 @@
 
 #include "geometry/error.hpp"
 
+#include <algorithm>
+
 namespace mortise {
 
 double TimeFunction::operator()(double t) const {
@@ -18,6 +20,19 @@ double TimeFunction::operator()(double t) const {
   return points.back().second;
 }
 
+namespace {
+
+Eigen::Vector3d rigid_displacement(const RigidMotionCondition& c, const Eigen::Matrix3d& Q,
+                                   const Eigen::Vector3d& X, double t) {
+  return c.center + Q * (X - c.center) + c.f_translation(t) * c.translation - X;
+}
+
+Eigen::Matrix3d rotation(const RigidMotionCondition& c, double t) {
+  return Eigen::AngleAxisd(c.angle * c.f_rotation(t), c.axis.normalized()).toRotationMatrix();
+}
+
+} // namespace
+
 void prescribed_dofs(const std::vector<Body>& bodies, const DofMap& dofs, const LoadCase& loads,
                      double t, std::vector<char>& constrained, Eigen::VectorXd& values) {
   constrained.assign(dofs.n_dofs, 0);
@@ -26,21 +41,105 @@ void prescribed_dofs(const std::vector<Body>& bodies, const DofMap& dofs, const 
     for (const int node : c.nodes) {
       const int d = dofs.dof(c.body, node, c.component);
       constrained[d] = 1;
-      values[d] = c.value * c.f(t);
+      if (!c.hold)
+        values[d] += c.value * c.f(t);
     }
   for (const RigidMotionCondition& c : loads.rigid_motions) {
-    const Eigen::Matrix3d Q =
-        Eigen::AngleAxisd(c.angle * c.f_rotation(t), c.axis.normalized()).toRotationMatrix();
+    const Eigen::Matrix3d Q = rotation(c, t);
     for (const int node : c.nodes) {
-      const Eigen::Vector3d X = bodies[c.body].mesh.reference_nodes.row(node);
       const Eigen::Vector3d u =
-          c.center + Q * (X - c.center) + c.f_translation(t) * c.translation - X;
+          rigid_displacement(c, Q, bodies[c.body].mesh.reference_nodes.row(node).transpose(), t);
       for (int i = 0; i < 3; ++i) {
         constrained[dofs.dof(c.body, node, i)] = 1;
-        values[dofs.dof(c.body, node, i)] = u[i];
+        values[dofs.dof(c.body, node, i)] += u[i];
       }
     }
   }
+}
+
+void check_conditions(const std::vector<Body>& bodies, const LoadCase& loads) {
+  const DofMap dofs(bodies);
+  std::vector<const std::string*> held(dofs.n_dofs, nullptr); // the first hold of every dof
+  for (const DisplacementCondition& c : loads.displacements)
+    if (c.hold)
+      for (const int node : c.nodes) {
+        const std::string*& h = held[dofs.dof(c.body, node, c.component)];
+        if (!h)
+          h = &c.label;
+      }
+  auto check = [&](int d, const std::string& motion) {
+    if (held[d])
+      throw Error(*held[d] + " holds the " + std::string(1, "xyz"[d % 3]) +
+                  " component of nodes that " + motion +
+                  " moves: the two conflict (drop the hold, or that component of the motion)");
+  };
+  for (const DisplacementCondition& c : loads.displacements)
+    if (!c.hold)
+      for (const int node : c.nodes)
+        check(dofs.dof(c.body, node, c.component), c.label);
+  for (const RigidMotionCondition& c : loads.rigid_motions)
+    for (const int node : c.nodes)
+      for (int i = 0; i < 3; ++i)
+        check(dofs.dof(c.body, node, i), c.label);
+}
+
+Reaction reaction(const ReactionGroup& group, const std::vector<Body>& bodies, const DofMap& dofs,
+                  const Eigen::VectorXd& out_of_balance, const Eigen::VectorXd& u) {
+  Reaction result;
+  if (group.moment_center)
+    result.moment = Eigen::Vector3d::Zero();
+  const Body& body = bodies[group.body];
+  for (const int d : group.dofs) {
+    const int local = d - dofs.offset[group.body];
+    const int node = local / 3, i = local % 3;
+    result.force[i] += out_of_balance[d];
+    result.constrained[i] = true;
+    if (result.moment) {
+      Eigen::Vector3d x = body.mesh.reference_nodes.row(node).transpose();
+      for (int j = 0; j < 3; ++j)
+        x[j] += u[dofs.dof(group.body, node, j)];
+      Eigen::Vector3d R = Eigen::Vector3d::Zero();
+      R[i] = out_of_balance[d];
+      *result.moment += (x - *group.moment_center).cross(R);
+    }
+  }
+  return result;
+}
+
+std::vector<ReactionGroup> face_reaction_groups(const std::vector<Body>& bodies,
+                                                const LoadCase& loads) {
+  const DofMap dofs(bodies);
+  std::vector<char> counted(dofs.n_dofs, 0);
+  std::vector<ReactionGroup> groups;
+  auto group_of = [&](int body, const std::string& face) -> ReactionGroup& {
+    const std::string name = bodies[body].name + "/" + (face.empty() ? "all" : face);
+    for (ReactionGroup& g : groups)
+      if (g.name == name)
+        return g;
+    groups.push_back({name, body, {}, std::nullopt});
+    return groups.back();
+  };
+  auto claim = [&](ReactionGroup& g, int d) {
+    if (!counted[d]) {
+      counted[d] = 1;
+      g.dofs.push_back(d);
+    }
+  };
+  // (in the order of the conditions: displacements, then rigid motions, as the scene lists them)
+  for (const DisplacementCondition& c : loads.displacements) {
+    ReactionGroup& g = group_of(c.body, c.face);
+    for (const int node : c.nodes)
+      claim(g, dofs.dof(c.body, node, c.component));
+  }
+  for (const RigidMotionCondition& c : loads.rigid_motions) {
+    ReactionGroup& g = group_of(c.body, c.face);
+    for (const int node : c.nodes)
+      for (int i = 0; i < 3; ++i)
+        claim(g, dofs.dof(c.body, node, i));
+  }
+  for (ReactionGroup& g : groups)
+    std::sort(g.dofs.begin(), g.dofs.end());
+  return groups;
 }
 
 Eigen::VectorXd external_forces(const std::vector<Body>& bodies, const DofMap& dofs,

@@ -25,7 +25,7 @@ NodalFields nodal_fields(const Body& body, const DofMap& dofs, int body_index,
       u_e.row(a) = f.displacement.row(element.nodes[a]);
     for (int q = 0; q < element.n_quadrature_points(); ++q) {
       const Eigen::Matrix3d F = deformation_gradient(element, q, u_e);
-      const StressResponse s = stress_response(body.material, F);
+      const StressResponse s = stress_response(body.material_of(element.region), F);
       const Eigen::Matrix3d sigma = s.valid ? cauchy_stress(s.P, F) : Eigen::Matrix3d::Zero();
       Eigen::Matrix<double, 1, 6> voigt;
       voigt << sigma(0, 0), sigma(1, 1), sigma(2, 2), sigma(0, 1), sigma(1, 2), sigma(0, 2);

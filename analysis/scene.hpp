@@ -28,8 +28,9 @@ struct Scene {
   std::vector<Body> bodies;
   std::vector<SceneBody> models; ///< one per body
   LoadCase loads;
-  /// Faces with prescribed displacements whose reactions are reported: (body, face).
-  std::vector<std::pair<int, std::string>> reaction_faces;
+  /// The reactions reported: one per face with a condition (each constrained dof counted once,
+  /// in the first), then the scene's own sums over several faces with their moments.
+  std::vector<ReactionGroup> reaction_groups;
   int steps = 1;
   NewtonSettings newton;
   LinearSolverKind linear_solver = LinearSolverKind::cholesky;

@@ -16,6 +16,7 @@ StaticSolver::StaticSolver(const std::vector<Body>& bodies, LoadCase loads, Newt
                            LinearSolverKind solver)
     : bodies_(bodies), loads_(std::move(loads)), settings_(settings), assembler_(bodies),
       solver_(make_linear_solver(has_follower_loads(loads_) ? LinearSolverKind::lu : solver)) {
+  check_conditions(bodies_, loads_);
   u_.setZero(assembler_.dofs().n_dofs);
   reactions_.setZero(assembler_.dofs().n_dofs);
   Eigen::Vector3d low = Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity());
@@ -105,6 +106,7 @@ StepRecord StaticSolver::solve_to(double t, Verbosity verbosity, std::ostream& l
         {norm, 0.0, record.iterations.empty() ? 1.0 : record.iterations.back().step_length});
     u_ = u;
     reactions_ = out_of_balance;
+    constrained_ = constrained;
     time_ = t;
     record.converged = true;
     record.seconds =
@@ -300,8 +302,11 @@ StepRecord StaticSolver::run(int n_steps, const std::function<void(const StepRec
 Eigen::Vector3d StaticSolver::face_reaction(int body, const std::string& face) const {
   Eigen::Vector3d total = Eigen::Vector3d::Zero();
   for (const int node : bodies_[body].mesh.boundary_nodes(face))
-    for (int i = 0; i < 3; ++i)
-      total[i] += reactions_[assembler_.dofs().dof(body, node, i)];
+    for (int i = 0; i < 3; ++i) {
+      const int d = assembler_.dofs().dof(body, node, i);
+      if (!constrained_.empty() && constrained_[d])
+        total[i] += reactions_[d];
+    }
   return total;
 }
 

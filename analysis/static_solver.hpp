@@ -99,8 +99,12 @@ public:
   /// The out-of-balance force R_int + R_contributions - f_ext of the last converged state:
   /// reactions at prescribed dofs, ~0 elsewhere (displacement entries first, as in displacement()).
   const Eigen::VectorXd& out_of_balance() const { return reactions_; }
-  /// Sum of the reactions over the nodes of a named face of a body.
+  /// Sum of the reactions over the constrained dofs of a named face of a body.
   Eigen::Vector3d face_reaction(int body, const std::string& face) const;
+  /// The reaction (and moment) on a group of constrained dofs in the last converged state.
+  Reaction reaction(const ReactionGroup& group) const {
+    return mortise::reaction(group, bodies_, dofs(), reactions_, u_);
+  }
   const DofMap& dofs() const { return assembler_.dofs(); }
   int n_solves() const { return n_solves_; }
   std::string linear_solver_name() const { return solver_->name(); }
@@ -116,6 +120,7 @@ private:
   Eigen::SparseMatrix<double, Eigen::ColMajor, int> full_tangent_; ///< with the contributions
   Eigen::VectorXd u_;
   Eigen::VectorXd reactions_;
+  std::vector<char> constrained_; ///< the prescribed dofs of the last converged state
   double time_ = 0.0;
   double model_size_ = 0.0; ///< the diagonal of the bodies' reference bounding box
   int n_solves_ = 0;

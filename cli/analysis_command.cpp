@@ -144,10 +144,21 @@ void add_analysis_command(CLI::App& app, std::function<int()>& run) {
                       << p->min_pressure / *h->hertz_p0 << " p0";
           std::cout << "\n";
         }
-      for (const auto& [body, face] : scene.reaction_faces) {
-        const Eigen::Vector3d r = solver.face_reaction(body, face);
-        std::cout << "  reaction on " << scene.bodies[body].name << "/" << face << ": ["
-                  << std::setprecision(6) << r.x() << ", " << r.y() << ", " << r.z() << "]\n";
+      for (const ReactionGroup& group : scene.reaction_groups) {
+        const Reaction r = solver.reaction(group);
+        std::cout << "  reaction on " << group.name << ": [" << std::setprecision(6);
+        for (int i = 0; i < 3; ++i) {
+          std::cout << (i ? ", " : "");
+          if (r.constrained[i])
+            std::cout << r.force[i];
+          else
+            std::cout << "-";
+        }
+        std::cout << "]";
+        if (r.moment)
+          std::cout << ", moment about the given point [" << r.moment->x() << ", " << r.moment->y()
+                    << ", " << r.moment->z() << "]";
+        std::cout << "\n";
       }
       return 0;
     };

@@ -46,6 +46,20 @@ void write_pvd(const std::string& path, const std::vector<std::pair<double, std:
   write_text_file_atomically(path, pvd.str());
 }
 
+namespace {
+
+/// A CSV field, quoted where it holds a comma, a quote or a line break (RFC 4180).
+std::string csv_field(const std::string& text) {
+  if (text.find_first_of(",\"\n\r") == std::string::npos)
+    return text;
+  std::string quoted = "\"";
+  for (const char c : text)
+    quoted += c == '"' ? std::string("\"\"") : std::string(1, c);
+  return quoted + "\"";
+}
+
+} // namespace
+
 ResultWriter::ResultWriter(const Scene& scene, std::string directory)
     : scene_(scene), directory_(std::move(directory)) {
   std::error_code error;
@@ -56,21 +70,37 @@ ResultWriter::ResultWriter(const Scene& scene, std::string directory)
 
 void ResultWriter::write_step(const StepRecord& record, const StaticSolver& solver, bool vtu) {
   steps_.push_back(record);
-  std::vector<Eigen::Vector3d> reactions;
-  for (const auto& [body, face] : scene_.reaction_faces)
-    reactions.push_back(solver.face_reaction(body, face));
+  std::vector<Reaction> reactions;
+  for (const ReactionGroup& group : scene_.reaction_groups)
+    reactions.push_back(solver.reaction(group));
   reactions_.push_back(reactions);
 
-  // reactions.csv, rewritten whole every step
+  // reactions.csv, rewritten whole every step: one row per step, per group the components its
+  // conditions constrain (a component nothing constrains has no reaction) and its moment
   std::ostringstream csv;
-  csv << std::setprecision(12) << "step,time,body,face,Rx,Ry,Rz\n";
-  for (std::size_t s = 0; s < steps_.size(); ++s)
-    for (std::size_t f = 0; f < scene_.reaction_faces.size(); ++f) {
-      const auto& [body, face] = scene_.reaction_faces[f];
-      const Eigen::Vector3d& r = reactions_[s][f];
-      csv << steps_[s].step << "," << steps_[s].time << "," << scene_.bodies[body].name << ","
-          << face << "," << r.x() << "," << r.y() << "," << r.z() << "\n";
+  csv << std::setprecision(12) << "step,time";
+  for (std::size_t g = 0; g < scene_.reaction_groups.size(); ++g) {
+    const Reaction& r = reactions_.back()[g];
+    for (int i = 0; i < 3; ++i)
+      if (r.constrained[i])
+        csv << "," << csv_field(scene_.reaction_groups[g].name + " R" + "xyz"[i]);
+    if (r.moment)
+      for (int i = 0; i < 3; ++i)
+        csv << "," << csv_field(scene_.reaction_groups[g].name + " M" + "xyz"[i]);
+  }
+  csv << "\n";
+  for (std::size_t s = 0; s < steps_.size(); ++s) {
+    csv << steps_[s].step << "," << steps_[s].time;
+    for (const Reaction& r : reactions_[s]) {
+      for (int i = 0; i < 3; ++i)
+        if (r.constrained[i])
+          csv << "," << r.force[i];
+      if (r.moment)
+        for (int i = 0; i < 3; ++i)
+          csv << "," << (*r.moment)[i];
     }
+    csv << "\n";
+  }
   write_text_file_atomically(directory_ + "/reactions.csv", csv.str());
 
   if (vtu) {
@@ -145,11 +175,18 @@ void ResultWriter::write_summary(const StaticSolver& solver, const StepRecord* f
   Json bodies = Json::array();
   for (std::size_t b = 0; b < scene_.bodies.size(); ++b) {
     const Body& body = scene_.bodies[b];
-    bodies.push_back({{"name", body.name},
-                      {"discretization", body.mesh.nurbs ? "nurbs" : "lagrange"},
-                      {"material", material_name(body.material)},
-                      {"nodes", body.mesh.n_nodes()},
-                      {"elements", body.mesh.elements.size()}});
+    Json entry = {{"name", body.name},
+                  {"discretization", body.mesh.nurbs ? "nurbs" : "lagrange"},
+                  {"material", material_name(body.material)},
+                  {"nodes", body.mesh.n_nodes()},
+                  {"elements", body.mesh.elements.size()}};
+    if (!body.region_materials.empty()) {
+      Json regions = Json::object();
+      for (const auto& [region, material] : body.region_materials)
+        regions[std::to_string(region)] = material_name(material);
+      entry["region_materials"] = regions;
+    }
+    bodies.push_back(entry);
   }
   summary["bodies"] = bodies;
   Json steps = Json::array();
@@ -159,10 +196,15 @@ void ResultWriter::write_summary(const StaticSolver& solver, const StepRecord* f
     for (const IterationRecord& it : r.iterations)
       residuals.push_back(it.residual);
     Json reactions = Json::object();
-    for (std::size_t f = 0; f < scene_.reaction_faces.size(); ++f) {
-      const auto& [body, face] = scene_.reaction_faces[f];
-      const Eigen::Vector3d& v = reactions_[s][f];
-      reactions[scene_.bodies[body].name + "/" + face] = {v.x(), v.y(), v.z()};
+    for (std::size_t g = 0; g < scene_.reaction_groups.size(); ++g) {
+      const Reaction& r = reactions_[s][g];
+      Json force = Json::array();
+      for (int i = 0; i < 3; ++i)
+        force.push_back(r.constrained[i] ? Json(r.force[i]) : Json(nullptr));
+      Json entry = {{"force", force}};
+      if (r.moment)
+        entry["moment"] = {r.moment->x(), r.moment->y(), r.moment->z()};
+      reactions[scene_.reaction_groups[g].name] = entry;
     }
     steps.push_back({{"step", r.step},
                      {"time", r.time},

@@ -46,7 +46,7 @@ private:
   };
   std::vector<Written> written_;
   std::vector<StepRecord> steps_;
-  std::vector<std::vector<Eigen::Vector3d>> reactions_; ///< per step, per reaction face
+  std::vector<std::vector<Reaction>> reactions_; ///< per step, per reaction group
   std::vector<std::pair<std::string, std::string>> sections_;
 };
 

@@ -117,35 +117,67 @@ int symmetry_component(const std::vector<FaceGeometry>& faces, const Context& at
   return axis;
 }
 
+Material material_at(const Json& m, const Context& at) {
+  json::expect_keys(m, at, {"model", "E", "nu"}, {});
+  const std::string model = json::string_at(m["model"], at["model"]);
+  const double E = json::number_at(m["E"], at["E"]);
+  const double nu = json::number_at(m["nu"], at["nu"]);
+  if (!(E > 0.0))
+    at["E"].fail("Young's modulus must be positive, got " + m["E"].dump());
+  if (!(nu > -1.0 && nu < 0.5))
+    at["nu"].fail("Poisson's ratio must lie in (-1, 0.5), got " + m["nu"].dump());
+  const LameParameters lame = LameParameters::from_young_poisson(E, nu);
+  if (model == "linear_elastic")
+    return LinearElastic{lame};
+  if (model == "neo_hookean")
+    return NeoHookean{lame};
+  at["model"].fail("unknown material \"" + model + "\"; expected linear_elastic or neo_hookean");
+}
+
+/// "region_materials": {"NAME or INDEX": material, ...}: a region is a patch of the geometry (or
+/// a physical volume of a .msh), named as in the file or numbered from 0.
+void region_materials_at(const Json& j, const Context& at, const std::vector<std::string>& names,
+                         bool has_default, Body& body) {
+  if (!j.is_object() || j.empty())
+    at.fail("expected an object {\"PATCH\": {\"model\", \"E\", \"nu\"}, ...}");
+  for (auto it = j.begin(); it != j.end(); ++it) {
+    const std::string& key = it.key();
+    int region = -1;
+    for (std::size_t r = 0; r < names.size(); ++r)
+      if (names[r] == key)
+        region = static_cast<int>(r);
+    if (region < 0 && !key.empty() && key.find_first_not_of("0123456789") == std::string::npos &&
+        key.size() < 9)
+      region = std::stoi(key);
+    if (region < 0 || region >= static_cast<int>(names.size())) {
+      std::string known;
+      for (std::size_t r = 0; r < names.size(); ++r)
+        known += (r ? ", " : "") + (names[r].empty() ? std::to_string(r) : names[r]);
+      at[key].fail("no patch or region \"" + key + "\"; the body has " + known);
+    }
+    if (body.region_materials.count(region))
+      at[key].fail("a second material for region " + std::to_string(region));
+    body.region_materials[region] = material_at(it.value(), at[key]);
+  }
+  if (!has_default && body.region_materials.size() != names.size())
+    at.fail("without a body \"material\", every patch needs one here");
+}
+
 struct ParsedBody {
   Body body;
   SceneBody model;
 };
 
 ParsedBody body_at(const Json& j, const Context& at, const std::string& directory) {
-  json::expect_keys(j, at, {"name", "geometry", "material"},
-                    {"refine", "discretization", "quadrature"});
+  json::expect_keys(j, at, {"name", "geometry"},
+                    {"material", "region_materials", "refine", "discretization", "quadrature"});
+  if (!j.contains("material") && !j.contains("region_materials"))
+    at.fail("expected \"material\" (or \"region_materials\" for every patch)");
   ParsedBody parsed;
   Body& body = parsed.body;
   body.name = json::string_at(j["name"], at["name"]);
-  // Material
-  const Json& m = j["material"];
-  json::expect_keys(m, at["material"], {"model", "E", "nu"}, {});
-  const std::string model = json::string_at(m["model"], at["material"]["model"]);
-  const double E = json::number_at(m["E"], at["material"]["E"]);
-  const double nu = json::number_at(m["nu"], at["material"]["nu"]);
-  if (!(E > 0.0))
-    at["material"]["E"].fail("Young's modulus must be positive, got " + m["E"].dump());
-  if (!(nu > -1.0 && nu < 0.5))
-    at["material"]["nu"].fail("Poisson's ratio must lie in (-1, 0.5), got " + m["nu"].dump());
-  const LameParameters lame = LameParameters::from_young_poisson(E, nu);
-  if (model == "linear_elastic")
-    body.material = LinearElastic{lame};
-  else if (model == "neo_hookean")
-    body.material = NeoHookean{lame};
-  else
-    at["material"]["model"].fail("unknown material \"" + model +
-                                 "\"; expected linear_elastic or neo_hookean");
+  if (j.contains("material"))
+    body.material = material_at(j["material"], at["material"]);
   // Quadrature
   QuadratureChoice quadrature = QuadratureChoice::two_p;
   if (j.contains("quadrature")) {
@@ -230,6 +262,13 @@ ParsedBody body_at(const Json& j, const Context& at, const std::string& director
         conversion.matched = json::boolean_at(d["matched"], dc["matched"]);
     }
   }
+  if (j.contains("region_materials")) {
+    std::vector<std::string> names =
+        nurbs ? nurbs->patch_names : parsed.model.lagrange->region_names;
+    names.resize(nurbs ? nurbs->patches.size() : names.size());
+    region_materials_at(j["region_materials"], at["region_materials"], names,
+                        j.contains("material"), body);
+  }
   try {
     if (type == "lagrange" && nurbs)
       parsed.model.lagrange = to_lagrange(*nurbs, conversion);
@@ -255,9 +294,9 @@ Scene parse_scene(const std::string& text, const std::string& source,
                   const std::string& directory) {
   const Json root = json::parse(text, source);
   const Context top{source, ""};
-  json::expect_keys(
-      root, top, {"mortise_scene", "bodies"},
-      {"boundary_conditions", "loads", "steps", "solver", "output", "description", "contact"});
+  json::expect_keys(root, top, {"mortise_scene", "bodies"},
+                    {"boundary_conditions", "loads", "steps", "solver", "output", "description",
+                     "contact", "reactions"});
   if (json::integer_at(root["mortise_scene"], top["mortise_scene"]) != 1)
     top["mortise_scene"].fail("unsupported scene version; expected 1");
   Scene scene;
@@ -309,6 +348,9 @@ Scene parse_scene(const std::string& text, const std::string& source,
                          "translation_function", "rotation_function"});
       const int body = body_of(c, at);
       const std::vector<int> nodes = nodes_of(body, c, at);
+      const std::string face = c.contains("face") ? c["face"].get<std::string>() : "";
+      const std::string label = source + ": " + at.path + " (" + scene.bodies[body].name +
+                                (face.empty() ? "" : "/" + face) + ")";
       const int kinds = c.contains("fix") + c.contains("symmetry") + c.contains("displacement") +
                         c.contains("rigid_motion");
       if (kinds != 1)
@@ -319,11 +361,11 @@ Scene parse_scene(const std::string& text, const std::string& source,
         const int component = symmetry_component(
             scene.bodies[body].mesh.faces.at(c["face"].get<std::string>()), at["face"]);
         scene.loads.displacements.push_back(
-            {body, nodes, component, 0.0, TimeFunction::constant(0.0)});
+            {body, nodes, component, 0.0, TimeFunction::constant(0.0), true, face, label});
       } else if (c.contains("fix")) {
         for (const std::string& comp : json::strings_at(c["fix"], at["fix"]))
-          scene.loads.displacements.push_back(
-              {body, nodes, component_at(comp, at["fix"]), 0.0, TimeFunction::constant(0.0)});
+          scene.loads.displacements.push_back({body, nodes, component_at(comp, at["fix"]), 0.0,
+                                               TimeFunction::constant(0.0), true, face, label});
       } else if (c.contains("displacement")) {
         const Json& d = c["displacement"];
         json::expect_keys(d, at["displacement"], {}, {"x", "y", "z"});
@@ -332,8 +374,8 @@ Scene parse_scene(const std::string& text, const std::string& source,
         const TimeFunction f = function_at(c, "function", at);
         for (const auto& [comp, value] : d.items())
           scene.loads.displacements.push_back({body, nodes, component_at(comp, at["displacement"]),
-                                               json::number_at(value, at["displacement"][comp]),
-                                               f});
+                                               json::number_at(value, at["displacement"][comp]), f,
+                                               false, face, label});
       } else {
         const Json& r = c["rigid_motion"];
         const Context rc = at["rigid_motion"];
@@ -354,14 +396,52 @@ Scene parse_scene(const std::string& text, const std::string& source,
               json::number_at(r["angle_degrees"], rc["angle_degrees"]) * std::numbers::pi / 180;
         motion.f_translation = function_at(c, "translation_function", at);
         motion.f_rotation = function_at(c, "rotation_function", at);
+        motion.face = face;
+        motion.label = label;
         scene.loads.rigid_motions.push_back(motion);
       }
-      if (c.contains("face")) {
-        const std::pair<int, std::string> face{body, c["face"].get<std::string>()};
-        if (std::find(scene.reaction_faces.begin(), scene.reaction_faces.end(), face) ==
-            scene.reaction_faces.end())
-          scene.reaction_faces.push_back(face);
+    }
+    check_conditions(scene.bodies, scene.loads);
+  }
+  scene.reaction_groups = face_reaction_groups(scene.bodies, scene.loads);
+  if (root.contains("reactions")) {
+    // Sums over several faces, and moments: each constrained dof of the faces once.
+    const DofMap dofs(scene.bodies);
+    std::vector<char> constrained;
+    Eigen::VectorXd values;
+    prescribed_dofs(scene.bodies, dofs, scene.loads, 0.0, constrained, values);
+    const Json& list = json::array_at(root["reactions"], top["reactions"]);
+    for (std::size_t k = 0; k < list.size(); ++k) {
+      const Json& r = list[k];
+      const Context at = top["reactions"][k];
+      json::expect_keys(r, at, {"name", "body", "faces"}, {"moment_about"});
+      ReactionGroup group;
+      group.name = json::string_at(r["name"], at["name"]);
+      for (const ReactionGroup& g : scene.reaction_groups)
+        if (g.name == group.name)
+          at["name"].fail("a second reaction named \"" + group.name + "\"");
+      group.body = body_of(r, at);
+      const std::vector<std::string> faces = json::strings_at(r["faces"], at["faces"]);
+      if (faces.empty())
+        at["faces"].fail("expected at least one face");
+      std::vector<char> taken(dofs.n_dofs, 0);
+      for (std::size_t f = 0; f < faces.size(); ++f) {
+        Json one = {{"face", faces[f]}};
+        for (const int node : nodes_of(group.body, one, at["faces"][f]))
+          for (int i = 0; i < 3; ++i) {
+            const int d = dofs.dof(group.body, node, i);
+            if (constrained[d] && !taken[d]) {
+              taken[d] = 1;
+              group.dofs.push_back(d);
+            }
+          }
       }
+      if (group.dofs.empty())
+        at["faces"].fail("no condition constrains these faces: they have no reaction");
+      std::sort(group.dofs.begin(), group.dofs.end());
+      if (r.contains("moment_about"))
+        group.moment_center = json::vector3_at(r["moment_about"], at["moment_about"]);
+      scene.reaction_groups.push_back(std::move(group));
     }
   }
   if (root.contains("loads")) {

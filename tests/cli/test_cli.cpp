@@ -229,8 +229,8 @@ TEST_F(Cli, AnalyzeSamplesMatchTheirClosedForms) {
   const nlohmann::json stretch = read_json(path("stretch/summary.json"));
   EXPECT_EQ(stretch["status"], "converged");
   ASSERT_EQ(stretch["steps"].size(), 5u);
-  EXPECT_NEAR(stretch["steps"][4]["reactions"]["cube/xmax"][0].get<double>(), 0.3782801763943,
-              1e-9);
+  EXPECT_NEAR(stretch["steps"][4]["reactions"]["cube/xmax"]["force"][0].get<double>(),
+              0.3782801763943, 1e-9);
   for (const auto& step : stretch["steps"])
     EXPECT_LE(step["iterations"].get<int>(), 5);
   EXPECT_TRUE(fs::exists(path("stretch/cube.pvd")));
@@ -264,7 +264,8 @@ TEST_F(Cli, AnalyzeSamplesMatchTheirClosedForms) {
   const nlohmann::json lame = read_json(path("lame/summary.json"));
   EXPECT_EQ(lame["linear_solves"], 1);
   const double load = 1e-3 * std::numbers::pi * 0.64 / 4;
-  EXPECT_NEAR(lame["steps"][0]["reactions"]["sphere/equator"][2].get<double>(), load, 1e-7 * load);
+  EXPECT_NEAR(lame["steps"][0]["reactions"]["sphere/equator"]["force"][2].get<double>(), load,
+              1e-7 * load);
 }
 
 TEST_F(Cli, AnalyzeFailureKeepsTheConvergedSteps) {

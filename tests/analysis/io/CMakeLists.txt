@@ -1,2 +1,3 @@
 set(MORTISE_TEST_LIBS mortise_analysis_io)
 mortise_test(test_scene_file test_scene_file.cpp)
+mortise_test(test_scene_conditions test_scene_conditions.cpp)

@@ -40,7 +40,7 @@ TEST(SceneFile, ReadsAGoodScene) {
   EXPECT_EQ(scene.loads.displacements.size(), 4u);
   EXPECT_EQ(scene.loads.face_loads.size(), 1u);
   EXPECT_EQ(scene.steps, 2);
-  EXPECT_EQ(scene.reaction_faces.size(), 2u);
+  EXPECT_EQ(scene.reaction_groups.size(), 2u);
   // geometry files are found relative to the scene's directory
   const Scene lame = read_scene(std::string(MORTISE_SAMPLES_DIR) + "/lame/lame.json");
   EXPECT_TRUE(lame.models[0].nurbs.has_value());
