@@ -170,15 +170,21 @@ StepRecord StaticSolver::solve_to(double t, Verbosity verbosity, std::ostream& l
     if (!std::isfinite(norm))
       return fail("the residual is not a number");
     const double force_floor = settings_.force_tolerance * scale;
-    if (verbosity != Verbosity::quiet) {
+    auto print = [&](double shown) {
+      if (verbosity == Verbosity::quiet)
+        return;
       log << "    iteration " << std::setw(2) << iteration << "  |r| = " << std::scientific
-          << std::setprecision(3) << norm;
+          << std::setprecision(3) << shown;
       if (iteration)
-        log << "  |r|/|r0| = " << (r0 > 0 ? norm / r0 : 0.0);
+        log << "  |r|/|r0| = " << (r0 > 0 ? shown / r0 : 0.0);
+      else
+        log << " (the predictor's right-hand side)";
       if (step_length < 1.0)
         log << "  step length " << std::defaultfloat << step_length << std::scientific;
       log << (status.empty() ? "" : "  " + status) << "\n" << std::defaultfloat;
-    }
+    };
+    if (iteration > 0)
+      print(norm);
     if (iteration > 0) {
       // Divergence first: a huge residual is never "converged" by another criterion.
       if (norm > settings_.divergence_factor * std::max(r0, force_floor))
@@ -239,11 +245,13 @@ StepRecord StaticSolver::solve_to(double t, Verbosity verbosity, std::ostream& l
     if (first) {
       r0 = rhs.stableNorm();
       e0 = energy;
+      print(r0);
     } else if (energy <= settings_.energy_tolerance * e0 && norm <= r0) {
       // (a huge tangent makes |du . r| small whatever r: never accept a residual above the first)
       return accept(u, norm);
     }
-    record.iterations.push_back({norm, energy, step_length});
+    // (the first entry: the predictor's right-hand side, which the convergence tests refer to)
+    record.iterations.push_back({first ? r0 : norm, energy, step_length});
     u_start = u;
     state_start = discrete_state;
     norm_start = first ? r0 : norm;

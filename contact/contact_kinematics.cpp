@@ -65,4 +65,39 @@ Eigen::MatrixXd gap_second_variation(const ContactKinematics& v, const SurfaceFr
   return K;
 }
 
+Eigen::MatrixXd kink_second_variation(const Eigen::VectorXd& slave_values, const MasterPoint& m,
+                                      double smallest_gap) {
+  const int n_s = static_cast<int>(slave_values.size());
+  const int n_m = static_cast<int>(m.nodes.size());
+  const int size = 3 * (n_s + n_m);
+  const Eigen::Vector3d n = m.projection.frame.normal;
+  const double g = m.projection.gap;
+  const double g_reg = (g < 0 ? -1.0 : 1.0) * std::max(std::abs(g), smallest_gap);
+  // N0^T e over the dofs: [R_s e, -R_b e]
+  auto along = [&](const Eigen::Vector3d& e) {
+    Eigen::VectorXd V(size);
+    for (int a = 0; a < n_s; ++a)
+      V.segment<3>(3 * a) = slave_values[a] * e;
+    for (int b = 0; b < n_m; ++b)
+      V.segment<3>(3 * (n_s + b)) = (n_m ? -m.values[b] : 0.0) * e;
+    return V;
+  };
+  Eigen::Vector3d t1 = n.unitOrthogonal();
+  Eigen::Vector3d T = Eigen::Vector3d::Zero();
+  if (m.kink_direction >= 0) {
+    T = m.projection.frame.tangents.col(m.kink_direction);
+    t1 = (T - T.dot(n) * n).normalized();
+  }
+  const Eigen::Vector3d t2 = n.cross(t1);
+  const Eigen::VectorXd V1 = along(t1), V2 = along(t2);
+  Eigen::MatrixXd K = V1 * V1.transpose() + V2 * V2.transpose();
+  if (m.kink_direction >= 0) {
+    Eigen::VectorXd v = along(T);
+    for (int b = 0; b < n_m; ++b)
+      v.segment<3>(3 * (n_s + b)) += g * m.derivatives(b, m.kink_direction) * n;
+    K -= v * v.transpose() / T.squaredNorm();
+  }
+  return K / g_reg;
+}
+
 } // namespace mortise

@@ -27,4 +27,16 @@ ContactKinematics contact_kinematics(const Eigen::VectorXd& slave_values,
 Eigen::MatrixXd gap_second_variation(const ContactKinematics& v, const SurfaceFrame& frame,
                                      double gap);
 
+/// Delta delta g_N of a slave point at a convex kink of a C0 master (MasterPoint::kink), over
+/// the same dofs as contact_kinematics: g = s |d|, d = x_s - x_e, n = d / g, x_e = C(eta) the
+/// nearest point of the kink's edge curve C (a corner: a fixed point). With N0 du = dx_s - dx_m
+/// (the master point held at eta), T = C', t1 = T / |T|, t2 = n x t1, V_k = N0^T t_k and
+/// v = N0^T T + g M^T n (M du = sum R_b,eta dx_b):
+///   K = (V_1 V_1^T + V_2 V_2^T - v v^T / a) / g,   a = |T|^2 - g n . C'' ~ |T|^2
+/// (the term g n . C'' is dropped: it is of the order of g against |T|^2); at a corner
+/// K = (V_1 V_1^T + V_2 V_2^T) / g. The distance to an edge is not smooth where it vanishes, so
+/// 1/g is taken at |g| >= `smallest_gap` (the tangent is exact beyond).
+Eigen::MatrixXd kink_second_variation(const Eigen::VectorXd& slave_values, const MasterPoint& m,
+                                      double smallest_gap);
+
 } // namespace mortise

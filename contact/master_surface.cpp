@@ -4,6 +4,7 @@
 #include "geometry/error.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <limits>
 #include <map>
 
@@ -19,6 +20,61 @@ template <class Map> [[noreturn]] void unknown_boundary(const std::string& name,
 
 } // namespace
 
+namespace {
+
+/// The C1 pieces of a surface patch with, per piece, the surface control point of each of its
+/// control points: the patch cut at every interior knot of multiplicity >= p. A piece's knot
+/// vector is the patch's clipped to the piece, its ends repeated p + 1 times; its functions are
+/// the patch's functions restricted to it (a C0 knot needs no new control points).
+std::vector<std::pair<NurbsPatch, std::vector<int>>> c1_pieces(const NurbsPatch& surface) {
+  std::array<std::vector<std::pair<double, double>>, 2> ranges;
+  for (int d = 0; d < 2; ++d) {
+    const KnotVector& kv = surface.knot_vector(d);
+    const std::vector<double> unique = kv.unique_knots();
+    double start = unique.front();
+    for (std::size_t k = 1; k < unique.size(); ++k)
+      if (k + 1 == unique.size() || kv.multiplicity(unique[k]) >= kv.degree()) {
+        ranges[d].emplace_back(start, unique[k]);
+        start = unique[k];
+      }
+  }
+  auto clipped = [&](int d, double a, double b, std::vector<int>& indices) {
+    const KnotVector& kv = surface.knot_vector(d);
+    const int p = kv.degree();
+    const std::span<const double> U = kv.knots();
+    std::vector<double> knots(p + 1, a);
+    for (const double u : U)
+      if (u > a && u < b)
+        knots.push_back(u);
+    knots.insert(knots.end(), p + 1, b);
+    for (int i = 0; i < kv.n_basis(); ++i)
+      if (U[i] < b && U[i + p + 1] > a)
+        indices.push_back(i);
+    MORTISE_ASSERT(static_cast<int>(indices.size()) == static_cast<int>(knots.size()) - p - 1);
+    return KnotVector(p, knots);
+  };
+  std::vector<std::pair<NurbsPatch, std::vector<int>>> pieces;
+  for (const auto& [v0, v1] : ranges[1])
+    for (const auto& [u0, u1] : ranges[0]) {
+      std::vector<int> iu, iv;
+      std::vector<KnotVector> kvs{clipped(0, u0, u1, iu), clipped(1, v0, v1, iv)};
+      std::vector<int> indices;
+      for (const int j : iv)
+        for (const int i : iu)
+          indices.push_back(surface.index(i, j));
+      ControlNet points(indices.size(), 3);
+      Eigen::VectorXd weights(indices.size());
+      for (std::size_t a = 0; a < indices.size(); ++a) {
+        points.row(a) = surface.control_points().row(indices[a]);
+        weights[a] = surface.weights()[indices[a]];
+      }
+      pieces.emplace_back(NurbsPatch(std::move(kvs), points, weights), std::move(indices));
+    }
+  return pieces;
+}
+
+} // namespace
+
 std::vector<MasterPatch> master_patches(const MultiPatch& multipatch,
                                         const std::vector<std::vector<int>>& patch_nodes,
                                         const std::string& name) {
@@ -28,12 +84,49 @@ std::vector<MasterPatch> master_patches(const MultiPatch& multipatch,
   std::vector<MasterPatch> result;
   for (const PatchSide& s : found->second) {
     const NurbsPatch& patch = multipatch.patches[s.patch];
-    MasterPatch m;
-    m.reference = boundary(patch, s.side);
-    if (!patch_nodes.empty())
-      for (const int a : boundary_indices(patch, s.side))
-        m.nodes.push_back(patch_nodes[s.patch][a]);
-    result.push_back(std::move(m));
+    const NurbsPatch face = boundary(patch, s.side);
+    const std::vector<int> face_indices = boundary_indices(patch, s.side);
+    for (auto& [piece, indices] : c1_pieces(face)) {
+      MasterPatch m;
+      m.reference = std::move(piece);
+      if (!patch_nodes.empty())
+        for (const int a : indices)
+          m.nodes.push_back(patch_nodes[s.patch][face_indices[a]]);
+      result.push_back(std::move(m));
+    }
+  }
+  // Shared edges: the same two corner points (a piece's corners are control points).
+  Eigen::Vector3d lo = Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity());
+  Eigen::Vector3d hi = -lo;
+  for (const MasterPatch& m : result) {
+    lo = lo.cwiseMin(m.reference.control_points().colwise().minCoeff().transpose());
+    hi = hi.cwiseMax(m.reference.control_points().colwise().maxCoeff().transpose());
+  }
+  const double tolerance = 1e-9 * std::max(1e-300, (hi - lo).norm());
+  using Corner = std::array<long long, 3>;
+  auto corner = [&](const NurbsPatch& piece, int i, int j) {
+    const Eigen::Vector3d x = piece.control_points().row(piece.index(i, j)).transpose();
+    return Corner{std::llround((x[0] - lo[0]) / tolerance),
+                  std::llround((x[1] - lo[1]) / tolerance),
+                  std::llround((x[2] - lo[2]) / tolerance)};
+  };
+  auto edges = [&](const NurbsPatch& piece) {
+    const int nu = piece.n_basis(0) - 1, nv = piece.n_basis(1) - 1;
+    const std::array<Corner, 4> c{corner(piece, 0, 0), corner(piece, nu, 0), corner(piece, nu, nv),
+                                  corner(piece, 0, nv)};
+    std::array<std::pair<Corner, Corner>, 4> e;
+    for (int k = 0; k < 4; ++k)
+      e[k] = std::minmax(c[k], c[(k + 1) % 4]);
+    return e;
+  };
+  std::map<std::pair<Corner, Corner>, int> edge_count;
+  for (const MasterPatch& m : result)
+    for (const auto& e : edges(m.reference))
+      ++edge_count[e];
+  for (MasterPatch& m : result) {
+    const auto e = edges(m.reference);
+    for (int k = 0; k < 4; ++k)
+      m.interior[k] = edge_count[e[k]] >= 2;
   }
   return result;
 }
@@ -141,6 +234,91 @@ bool MasterConfiguration::meets(const AxisAlignedBox& box) const {
   return master_.plane.has_value() || bounds_.meets(box);
 }
 
+namespace {
+
+/// The nearest of the projections onto several pieces (or facets) of a master surface that is
+/// C0 across their shared edges.
+struct NearestProjection {
+  int best = -1;
+  double best_distance = std::numeric_limits<double>::infinity();
+  Projection projection;
+  int edge = -1; ///< the piece whose clamped point on a shared edge is nearest (-1: none, or on
+                 ///< the master's own boundary)
+  double edge_distance = std::numeric_limits<double>::infinity();
+  Projection edge_projection;
+  int edge_direction = -1; ///< the parametric direction along that edge (-1: a corner)
+  bool any_failed = false;
+
+  double nearest() const { return std::min(best_distance, edge_distance); }
+
+  /// `domain`: the piece's parameter box (u0, u1, v0, v1); `interior`: its shared edges.
+  void consider(int piece, const Projection& p, const Eigen::Vector3d& x_s,
+                const std::array<double, 4>& domain, const std::array<bool, 4>& interior) {
+    if (p.status == Projection::Status::failed) {
+      any_failed = true;
+      return;
+    }
+    const double distance = (x_s - p.frame.point).norm();
+    if (p.status == Projection::Status::converged) {
+      if (distance < best_distance) {
+        best_distance = distance;
+        best = piece;
+        projection = p;
+      }
+      return;
+    }
+    // outside this piece: the clamped point lies on an edge; is that edge shared?
+    const double u = p.xi[0], v = p.xi[1];
+    const std::array<bool, 4> on_edge{v <= domain[2], u >= domain[1], v >= domain[3],
+                                      u <= domain[0]};
+    bool shared = false;
+    for (int e = 0; e < 4; ++e)
+      shared = shared || (on_edge[e] && interior[e]);
+    if (distance < edge_distance) { // the nearest point off every piece's interior
+      edge_distance = distance;
+      edge = shared ? piece : -1;
+      edge_projection = p;
+      const bool on_v = on_edge[0] || on_edge[2], on_u = on_edge[1] || on_edge[3];
+      edge_direction = on_u && on_v ? -1 : (on_v ? 0 : 1);
+    }
+  }
+
+  /// The status, and in `result.projection` the projection, of the nearest point; `piece` is
+  /// the piece that carries it.
+  MasterPoint::Status decide(const Eigen::Vector3d& x_s, MasterPoint& result, int& piece) const {
+    const bool edge_nearest = edge_distance < best_distance - 1e-14 * (1 + edge_distance);
+    if (edge_nearest && edge < 0)
+      return MasterPoint::Status::outside;
+    piece = best;
+    result.projection = projection;
+    if (edge_nearest) {
+      // At a convex kink the gap is the distance to the edge point, along the line to it.
+      piece = edge;
+      result.kink = true;
+      result.kink_direction = edge_direction;
+      result.projection = edge_projection;
+      result.projection.status = Projection::Status::converged;
+      const Eigen::Vector3d d = x_s - edge_projection.frame.point;
+      if (d.norm() > 0) {
+        const double sign = d.dot(edge_projection.frame.normal) < 0 ? -1.0 : 1.0;
+        result.projection.gap = sign * d.norm();
+        result.projection.frame.normal = sign * d.normalized();
+        result.projection.frame.curvature.setZero();
+      }
+    }
+    if (piece < 0)
+      return any_failed ? MasterPoint::Status::failed : MasterPoint::Status::outside;
+    return MasterPoint::Status::projected;
+  }
+};
+
+std::array<double, 4> parameter_domain(const NurbsPatch& surface) {
+  return {surface.knot_vector(0).first(), surface.knot_vector(0).last(),
+          surface.knot_vector(1).first(), surface.knot_vector(1).last()};
+}
+
+} // namespace
+
 MasterPoint MasterConfiguration::project(const Eigen::Vector3d& x_s) const {
   MasterPoint result;
   if (master_.plane) {
@@ -150,13 +328,13 @@ MasterPoint MasterConfiguration::project(const Eigen::Vector3d& x_s) const {
   }
   if (!master_.facets.empty())
     return project_on_facets(x_s);
-  int best_patch = -1;
-  double best_distance = std::numeric_limits<double>::infinity();
-  bool any_outside = false, any_failed = false;
+  NearestProjection nearest;
+  bool any_candidate = false;
   for (std::size_t p = 0; p < current_.size(); ++p) {
     const std::vector<int> candidates = search_[p].candidates(x_s);
     if (candidates.empty())
       continue;
+    any_candidate = true;
     // Initial guess: the nearest of 3 x 3 samples on the facets whose (not enlarged) boxes are
     // nearest to x_s.
     std::vector<std::pair<double, int>> by_distance;
@@ -167,8 +345,12 @@ MasterPoint MasterConfiguration::project(const Eigen::Vector3d& x_s) const {
     }
     const std::size_t n_nearest = std::min<std::size_t>(4, by_distance.size());
     std::partial_sort(by_distance.begin(), by_distance.begin() + n_nearest, by_distance.end());
+    // A piece whose nearest box is farther than the nearest point found cannot hold a nearer
+    // one (the convex hull property).
+    if (std::sqrt(by_distance.front().first) > nearest.nearest())
+      continue;
     ParametricPoint guess{0, 0, 0};
-    double nearest = std::numeric_limits<double>::infinity();
+    double nearest_sample = std::numeric_limits<double>::infinity();
     for (std::size_t c = 0; c < n_nearest; ++c) {
       const int f = by_distance[c].second;
       const std::array<double, 4>& box = facets_[p].parameter_boxes[f];
@@ -177,8 +359,8 @@ MasterPoint MasterConfiguration::project(const Eigen::Vector3d& x_s) const {
           const ParametricPoint xi{box[0] + s * (box[1] - box[0]), box[2] + t * (box[3] - box[2]),
                                    0};
           const double d = (evaluate(current_[p], xi) - x_s).squaredNorm();
-          if (d < nearest) {
-            nearest = d;
+          if (d < nearest_sample) {
+            nearest_sample = d;
             guess = xi;
           }
         }
@@ -189,34 +371,22 @@ MasterPoint MasterConfiguration::project(const Eigen::Vector3d& x_s) const {
     } catch (const Error&) { // a degenerate frame: the projection fails
       projection.status = Projection::Status::failed;
     }
-    if (projection.status == Projection::Status::outside)
-      any_outside = true;
-    if (projection.status == Projection::Status::failed)
-      any_failed = true;
-    if (projection.status != Projection::Status::converged)
-      continue;
-    const double distance = (x_s - projection.frame.point).norm();
-    if (distance < best_distance) {
-      best_distance = distance;
-      best_patch = static_cast<int>(p);
-      result.projection = projection;
-    }
+    nearest.consider(static_cast<int>(p), projection, x_s, parameter_domain(current_[p]),
+                     master_.patches[p].interior);
   }
-  if (best_patch < 0) {
-    result.status = any_failed    ? MasterPoint::Status::failed
-                    : any_outside ? MasterPoint::Status::outside
-                                  : MasterPoint::Status::far;
+  if (!any_candidate)
+    return result; // far
+  int piece = -1;
+  result.status = nearest.decide(x_s, result, piece);
+  result.piece = piece;
+  if (result.status != MasterPoint::Status::projected || master_.rigid())
     return result;
-  }
-  result.status = MasterPoint::Status::projected;
-  if (!master_.rigid()) {
-    const NurbsBasisValues basis = nurbs_basis(current_[best_patch], result.projection.xi, 1);
-    const MasterPatch& patch = master_.patches[best_patch];
-    for (const int a : basis.indices)
-      result.nodes.push_back(patch.nodes[a]);
-    result.values = basis.values;
-    result.derivatives = basis.first;
-  }
+  const NurbsBasisValues basis = nurbs_basis(current_[piece], result.projection.xi, 1);
+  const MasterPatch& patch = master_.patches[piece];
+  for (const int a : basis.indices)
+    result.nodes.push_back(patch.nodes[a]);
+  result.values = basis.values;
+  result.derivatives = basis.first;
   return result;
 }
 
@@ -225,11 +395,6 @@ MasterPoint MasterConfiguration::project_on_facets(const Eigen::Vector3d& x_s) c
   const std::vector<int> candidates = facet_search_->candidates(x_s);
   if (candidates.empty())
     return result; // far
-  int best = -1, best_edge = -1;
-  double best_distance = std::numeric_limits<double>::infinity(),
-         best_edge_distance = best_distance;
-  Projection edge_projection;
-  bool any_failed = false;
   // Nearest boxes first; a facet whose (not enlarged) box is farther than the best point found
   // cannot hold a nearer one (the convex hull property of its Bezier points).
   std::vector<std::pair<double, int>> by_distance;
@@ -239,69 +404,26 @@ MasterPoint MasterConfiguration::project_on_facets(const Eigen::Vector3d& x_s) c
     by_distance.emplace_back((x_s - x_s.cwiseMax(lo).cwiseMin(hi)).norm(), f);
   }
   std::sort(by_distance.begin(), by_distance.end());
+  NearestProjection nearest;
   for (const auto& [bound, f] : by_distance) {
-    if (bound > std::min(best_distance, best_edge_distance))
+    if (bound > nearest.nearest())
       break;
-    const NurbsPatch& facet = bezier_[f];
     Projection projection;
     try {
-      projection = closest_point_projection(facet, x_s);
+      projection = closest_point_projection(bezier_[f], x_s);
     } catch (const Error&) {
       projection.status = Projection::Status::failed;
     }
-    if (projection.status == Projection::Status::failed) {
-      any_failed = true;
-      continue;
-    }
-    const double distance = (x_s - projection.frame.point).norm();
-    if (projection.status == Projection::Status::converged) {
-      if (distance < best_distance) {
-        best_distance = distance;
-        best = f;
-        result.projection = projection;
-      }
-      continue;
-    }
-    // outside this facet: the clamped point lies on an edge; is that edge shared?
-    const double u = projection.xi[0], v = projection.xi[1];
-    const std::array<bool, 4> on_edge{v <= 0.0, u >= 1.0, v >= 1.0, u <= 0.0};
-    bool interior = false;
-    for (int e = 0; e < 4; ++e)
-      interior = interior || (on_edge[e] && master_.facets[f].interior[e]);
-    if (distance < best_edge_distance) { // the nearest point off every facet's interior
-      best_edge_distance = distance;
-      best_edge = interior ? f : -1; // on the master's own boundary: the point is outside
-      edge_projection = projection;
-    }
+    nearest.consider(f, projection, x_s, {0.0, 1.0, 0.0, 1.0}, master_.facets[f].interior);
   }
-  const bool edge_nearest = best_edge_distance < best_distance - 1e-14 * (1 + best_edge_distance);
-  if (edge_nearest && best_edge < 0) {
-    result.status = MasterPoint::Status::outside;
+  int best = -1;
+  result.status = nearest.decide(x_s, result, best);
+  result.piece = best;
+  if (result.status != MasterPoint::Status::projected || master_.rigid())
     return result;
-  }
-  if (edge_nearest) {
-    // At a convex kink the gap is the distance to the edge point, along the line to it.
-    best = best_edge;
-    result.projection = edge_projection;
-    result.projection.status = Projection::Status::converged;
-    const Eigen::Vector3d d = x_s - edge_projection.frame.point;
-    if (d.norm() > 0) {
-      const double sign = d.dot(edge_projection.frame.normal) < 0 ? -1.0 : 1.0;
-      result.projection.gap = sign * d.norm();
-      result.projection.frame.normal = sign * d.normalized();
-      result.projection.frame.curvature.setZero();
-    }
-  }
-  if (best < 0) {
-    result.status = any_failed ? MasterPoint::Status::failed : MasterPoint::Status::outside;
-    return result;
-  }
-  result.status = MasterPoint::Status::projected;
-  if (!master_.rigid()) {
-    const MasterFacet& m = master_.facets[best];
-    evaluate_local_basis(m.basis, result.projection.xi, result.values, result.derivatives);
-    result.nodes = m.nodes;
-  }
+  const MasterFacet& m = master_.facets[best];
+  evaluate_local_basis(m.basis, result.projection.xi, result.values, result.derivatives);
+  result.nodes = m.nodes;
   return result;
 }
 

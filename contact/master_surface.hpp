@@ -16,9 +16,15 @@
 
 namespace mortise {
 
+/// A C1 piece of a NURBS master face: the face cut at its C0 lines (interior knots of
+/// multiplicity >= p, every knot line of a trilinear body). Its basis is the face's basis
+/// restricted to the piece, on the face's own control points.
 struct MasterPatch {
   NurbsPatch reference;   ///< the surface in the reference configuration (for ever, if rigid)
   std::vector<int> nodes; ///< body node of every surface control point (empty: rigid)
+  /// Edges v = v_min, u = u_max, v = v_max, u = u_min that the piece shares with another piece
+  /// (a C0 line of its face, or an interface with another patch): the master goes on there.
+  std::array<bool, 4> interior{};
 };
 
 /// One quadrilateral of a C0 Lagrange master (a face element of a Lagrange body).
@@ -44,8 +50,9 @@ struct MasterSurface {
 std::vector<MasterFacet> lagrange_master_facets(const BodyDiscretization& mesh,
                                                 const std::string& name);
 
-/// The faces of boundary `name` of a NURBS multipatch, outward, with their body nodes
-/// (`patch_nodes`: per patch, the body node of each control point). Throws naming the boundary.
+/// The faces of boundary `name` of a NURBS multipatch, outward, cut into their C1 pieces, with
+/// their body nodes (`patch_nodes`: per patch, the body node of each control point; empty for a
+/// rigid master) and shared edges. Throws naming the boundary.
 std::vector<MasterPatch> master_patches(const MultiPatch& multipatch,
                                         const std::vector<std::vector<int>>& patch_nodes,
                                         const std::string& name);
@@ -63,6 +70,9 @@ struct MasterPoint {
   std::vector<int> nodes;      ///< body nodes of the master functions not zero there (rigid: none)
   Eigen::VectorXd values;      ///< R^m_b
   Eigen::MatrixXd derivatives; ///< (n x 2) R^m_b,alpha
+  int piece = -1;              ///< the NURBS piece or Lagrange facet that carries the projection
+  bool kink = false;           ///< on an edge between two pieces (a convex kink of the master)
+  int kink_direction = -1;     ///< the parametric direction along the kink's edge (-1: a corner)
 };
 
 /// The master surface in a configuration: current control points and the search hierarchy of
@@ -72,13 +82,13 @@ public:
   /// x: the system's unknowns (displacements by `dofs`).
   MasterConfiguration(const MasterSurface& master, const Eigen::VectorXd& x, const DofMap& dofs,
                       double margin);
-  /// Closest point projection of x_s. NURBS: over the candidate facets' patches, each patch as
-  /// a whole (initial guess: the nearest of 3 x 3 samples of the candidate facets); the nearest
-  /// converged projection wins. Lagrange: facet by facet over the candidates, so that the
-  /// projection crosses facet edges: the nearest projection inside a facet wins, unless the
-  /// nearest point lies on an edge between two facets (outside both, at a convex kink of the C0
-  /// surface): then that edge point is the projection, the gap its signed distance and the
-  /// normal the direction to x_s (no curvature).
+  /// Closest point projection of x_s. NURBS: over the candidate facets' C1 pieces, each piece as
+  /// a whole (initial guess: the nearest of 3 x 3 samples of the candidate facets). Lagrange:
+  /// facet by facet over the candidates. Either way the projection crosses the C0 edges between
+  /// pieces or facets: the nearest projection inside a piece wins, unless the nearest point lies
+  /// on an edge between two pieces (outside both, at a convex kink of the C0 surface): then that
+  /// edge point is the projection, the gap its signed distance and the normal the direction to
+  /// x_s (no curvature).
   MasterPoint project(const Eigen::Vector3d& x_s) const;
 
   /// Whether a slave point in `box` could have a candidate facet at all (false: the boxes of

@@ -14,6 +14,10 @@ namespace mortise {
 /// size is not in contact, whatever its weighted gap (see the header).
 constexpr double open_support = 0.01;
 
+/// At a convex kink of a C0 master the tangent's 1/g is taken at |g| >= this fraction of the
+/// largest slave facet (contact_kinematics.hpp: the distance to an edge is not smooth at 0).
+constexpr double kink_smallest_gap = 1e-3;
+
 Eigen::MatrixXd slave_points(const SlaveSurface& slave, int facet, const Eigen::VectorXd& x,
                              const DofMap& dofs) {
   const SlaveFacet& f = slave.facets[facet];
@@ -150,6 +154,7 @@ void MortarContact::add(const Eigen::VectorXd& x, int first, const Evaluation& a
     const int n_g = slave.n_gauss * slave.n_gauss;
     const std::vector<std::vector<MasterPoint>> projected = project_slave_points(pair, x, dofs_);
     const WeightedGaps gaps = weighted_gaps(slave, projected, state);
+
     const Eigen::VectorXd& gap_integral = gaps.integral;
     const std::vector<char>& far = gaps.far;
     const Eigen::VectorXd& nearest = gaps.nearest;
@@ -227,9 +232,12 @@ void MortarContact::add(const Eigen::VectorXd& x, int first, const Evaluation& a
           if (state.active[facet.points[a]])
             for (std::size_t i = 0; i < v.dofs.size(); ++i)
               RN[facet.points[a]].emplace_back(v.dofs[i], facet.values(g, a) * w * v.N[i]);
-        if (K && curved && lambda_int != 0.0) {
+        if (K && (curved || m.kink) && pair.geometric_tangent && lambda_int != 0.0) {
           const Eigen::MatrixXd Kg =
-              lambda_int * w * gap_second_variation(v, m.projection.frame, m.projection.gap);
+              lambda_int * w *
+              (m.kink ? kink_second_variation(facet.values.row(g).transpose(), m,
+                                              kink_smallest_gap * slave.largest_facet)
+                      : gap_second_variation(v, m.projection.frame, m.projection.gap));
           for (std::size_t j = 0; j < v.dofs.size(); ++j)
             for (std::size_t i = 0; i < v.dofs.size(); ++i)
               K->emplace_back(v.dofs[i], v.dofs[j], Kg(i, j));

@@ -8,6 +8,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <iostream>
 #include <limits>
 #include <random>
 #include <set>
@@ -368,4 +369,74 @@ TEST(MortarContact, SlavePointsOutsideTheMasterAreLeftOutOfTheWeightedGaps) {
     EXPECT_NEAR(s.projected_area[a], area, 1e-15);
     EXPECT_NEAR(s.weighted_gap[a], gap / area, 1e-14);
   }
+}
+
+TEST(MortarContact, TangentEqualsFiniteDifferencesAtTheConvexKinksOfATrilinearMaster) {
+  // A trilinear slab (the N1 master: C0 at every knot line, cut into its C1 pieces) whose top has
+  // a valley along y at x = 0 (its middle control points lowered by 0.5); a block's bottom face
+  // 0.05 below the valley line: seen from inside the slab the valley is a convex kink, and the
+  // Gauss points near x = 0 project onto neither facet but onto the valley line, the others
+  // onto the facets. Every point penetrates, every control point is active.
+  MultiPatch block = box({-0.3, -0.3, -0.55}, {0.6, 0.6, 0.3});
+  for (int d = 0; d < 2; ++d)
+    block.patches[0] = refine_uniformly(block.patches[0], d, 3);
+  MultiPatch slab = box({-1, -0.5, -1}, {2, 1, 1});
+  slab.patches[0] = refine_uniformly(refine_uniformly(slab.patches[0], 0, 2), 1, 2);
+  {
+    const NurbsPatch& s = slab.patches[0];
+    ControlNet points = s.control_points();
+    for (int j = 0; j < s.n_basis(1); ++j)
+      points(s.index(1, j, 1), 2) -= 0.5;
+    slab.patches[0] = NurbsPatch(s.knot_vectors(), points, s.weights());
+  }
+  const Material material = LinearElastic{LameParameters::from_young_poisson(1.0, 0.3)};
+  std::vector<Body> bodies;
+  bodies.push_back({"block", discretize(block, QuadratureChoice::p_plus_1), material});
+  bodies.push_back({"slab", discretize(slab, QuadratureChoice::p_plus_1), material});
+  int n_global = 0;
+  const std::vector<std::vector<int>> slab_nodes = global_control_points(slab, n_global);
+  const DofMap dofs(bodies);
+  ContactPair pair;
+  pair.name = "block-slab";
+  pair.slave = slave_surface(bodies[0].mesh, 0, "zmin", 6);
+  pair.master.name = "zmax";
+  pair.master.body = 1;
+  pair.master.patches = master_patches(slab, slab_nodes, "zmax");
+  EXPECT_EQ(pair.master.patches.size(), 4u); // 2 x 2 C1 pieces
+  std::vector<ContactPair> pairs;
+  pairs.push_back(std::move(pair));
+  MortarContact contact(std::move(pairs), dofs);
+  const int n = dofs.n_dofs + contact.n_unknowns();
+  Eigen::VectorXd x = Eigen::VectorXd::Zero(n);
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> unit(-1.0, 1.0);
+  for (int d = 0; d < dofs.n_dofs; ++d)
+    x[d] = 0.002 * unit(rng);
+  const ContactPair& p = contact.pairs()[0];
+  Eigen::VectorXd R = Eigen::VectorXd::Zero(n);
+  contact.add(x, dofs.n_dofs, {1, 1.0}, R, nullptr);
+  for (int a = 0; a < p.slave.n_points(); ++a) // every control point active
+    x[dofs.n_dofs + a] = -p.eps_N * contact.states()[0].weighted_gap[a] - 0.05;
+  std::vector<int> columns;
+  for (int d = 0; d < n; ++d)
+    columns.push_back(d);
+  int kinks = 0;
+  const MasterConfiguration configuration(p.master, x, dofs, p.search_margin);
+  for (int f = 0; f < static_cast<int>(p.slave.facets.size()); ++f) {
+    const Eigen::MatrixXd xs = slave_points(p.slave, f, x, dofs);
+    for (int g = 0; g < xs.rows(); ++g) {
+      const MasterPoint m = configuration.project(xs.row(g).transpose());
+      EXPECT_EQ(m.status, MasterPoint::Status::projected);
+      if (m.kink) {
+        ++kinks;
+        EXPECT_EQ(m.kink_direction, 1); // along the valley (y)
+        EXPECT_LT(m.projection.gap, 0.0);
+        EXPECT_NEAR(m.projection.frame.point.x(), 0.0, 0.01);
+      }
+    }
+  }
+  EXPECT_GT(kinks, 6);
+  EXPECT_EQ(contact.states()[0].n_active, p.slave.n_points());
+  const double error = tangent_error(contact, x, dofs.n_dofs, columns);
+  EXPECT_LT(error, 1e-6);
 }
