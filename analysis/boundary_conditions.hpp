@@ -93,6 +93,8 @@ struct ReactionGroup {
   int body = 0;
   std::vector<int> dofs; ///< global dofs, each once
   std::optional<Eigen::Vector3d> moment_center;
+  /// Report the oscillation of the history from this time on (the sliding part of ironing).
+  std::optional<double> oscillation_from;
 };
 
 struct Reaction {

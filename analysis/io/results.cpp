@@ -1,5 +1,7 @@
 #include "analysis/io/results.hpp"
 
+#include "analysis/io/svg_plot.hpp"
+
 #include "analysis/postprocess.hpp"
 #include "geometry/error.hpp"
 #include "geometry/io/file_utilities.hpp"
@@ -8,6 +10,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include <cmath>
 #include <filesystem>
 #include <iomanip>
 #include <sstream>
@@ -102,6 +105,8 @@ void ResultWriter::write_step(const StepRecord& record, const StaticSolver& solv
     csv << "\n";
   }
   write_text_file_atomically(directory_ + "/reactions.csv", csv.str());
+  if (!scene_.reaction_groups.empty())
+    write_text_file_atomically(directory_ + "/reactions.svg", reaction_plots());
 
   if (vtu) {
     Written written{record.step, record.time, {}};
@@ -148,6 +153,39 @@ void ResultWriter::write_step(const StepRecord& record, const StaticSolver& solv
     }
   }
   write_summary(solver, nullptr, -1.0);
+}
+
+/// Per reaction group and component: (name, the history over the steps (time, value)).
+std::vector<std::pair<std::string, std::vector<std::pair<double, double>>>>
+ResultWriter::reaction_histories(std::size_t group) const {
+  std::vector<std::pair<std::string, std::vector<std::pair<double, double>>>> histories;
+  const Reaction& first = reactions_.front()[group];
+  for (int i = 0; i < 3; ++i)
+    if (first.constrained[i]) {
+      histories.emplace_back(
+          std::string("R") + "xyz" [i], std::vector<std::pair<double, double>> {});
+      for (std::size_t s = 0; s < steps_.size(); ++s)
+        histories.back().second.emplace_back(steps_[s].time, reactions_[s][group].force[i]);
+    }
+  if (first.moment)
+    for (int i = 0; i < 3; ++i) {
+      histories.emplace_back(
+          std::string("M") + "xyz" [i], std::vector<std::pair<double, double>> {});
+      for (std::size_t s = 0; s < steps_.size(); ++s)
+        histories.back().second.emplace_back(steps_[s].time, (*reactions_[s][group].moment)[i]);
+    }
+  return histories;
+}
+
+std::string ResultWriter::reaction_plots() const {
+  std::vector<Plot> plots;
+  for (std::size_t g = 0; g < scene_.reaction_groups.size(); ++g) {
+    Plot plot{"reaction on " + scene_.reaction_groups[g].name, "load factor t", "reaction", {}};
+    for (auto& [name, points] : reaction_histories(g))
+      plot.series.push_back({name, std::move(points), true});
+    plots.push_back(std::move(plot));
+  }
+  return svg_charts(plots);
 }
 
 void ResultWriter::set_summary_section(const std::string& key, const std::string& json) {
@@ -215,6 +253,24 @@ void ResultWriter::write_summary(const StaticSolver& solver, const StepRecord* f
                      {"seconds", r.seconds}});
   }
   summary["steps"] = steps;
+  Json oscillation = Json::object();
+  for (std::size_t g = 0; g < scene_.reaction_groups.size() && !steps_.empty(); ++g) {
+    const ReactionGroup& group = scene_.reaction_groups[g];
+    if (!group.oscillation_from)
+      continue;
+    Json entry = Json::object();
+    for (const auto& [name, points] : reaction_histories(g)) {
+      std::vector<double> y;
+      for (const auto& [t, value] : points)
+        if (t > *group.oscillation_from + 1e-12)
+          y.push_back(value);
+      const double measure = oscillation_measure(y);
+      entry[name] = std::isfinite(measure) ? Json(measure) : Json(nullptr);
+    }
+    oscillation[group.name] = entry;
+  }
+  if (!oscillation.empty())
+    summary["oscillation"] = oscillation;
   if (failed)
     summary["failure"] = {{"step", failed->step},
                           {"time", failed->time},

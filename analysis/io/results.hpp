@@ -47,6 +47,9 @@ private:
   std::vector<Written> written_;
   std::vector<StepRecord> steps_;
   std::vector<std::vector<Reaction>> reactions_; ///< per step, per reaction group
+  std::vector<std::pair<std::string, std::vector<std::pair<double, double>>>>
+  reaction_histories(std::size_t group) const;
+  std::string reaction_plots() const;
   std::vector<std::pair<std::string, std::string>> sections_;
 };
 

@@ -414,7 +414,7 @@ Scene parse_scene(const std::string& text, const std::string& source,
     for (std::size_t k = 0; k < list.size(); ++k) {
       const Json& r = list[k];
       const Context at = top["reactions"][k];
-      json::expect_keys(r, at, {"name", "body", "faces"}, {"moment_about"});
+      json::expect_keys(r, at, {"name", "body", "faces"}, {"moment_about", "oscillation_from"});
       ReactionGroup group;
       group.name = json::string_at(r["name"], at["name"]);
       for (const ReactionGroup& g : scene.reaction_groups)
@@ -441,6 +441,11 @@ Scene parse_scene(const std::string& text, const std::string& source,
       std::sort(group.dofs.begin(), group.dofs.end());
       if (r.contains("moment_about"))
         group.moment_center = json::vector3_at(r["moment_about"], at["moment_about"]);
+      if (r.contains("oscillation_from")) {
+        group.oscillation_from = json::number_at(r["oscillation_from"], at["oscillation_from"]);
+        if (!(*group.oscillation_from >= 0.0 && *group.oscillation_from < 1.0))
+          at["oscillation_from"].fail("expected a time in [0, 1)");
+      }
       scene.reaction_groups.push_back(std::move(group));
     }
   }

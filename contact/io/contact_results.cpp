@@ -1,5 +1,7 @@
 #include "contact/io/contact_results.hpp"
 
+#include "analysis/io/svg_plot.hpp"
+
 #include "geometry/error.hpp"
 #include "geometry/io/file_utilities.hpp"
 #include "geometry/io/vtk_bezier.hpp"
@@ -180,6 +182,7 @@ void ContactResultWriter::write_step(const StepRecord& record, const StaticSolve
     const RadialProfile& profile = *contact_.profiles[k];
     profiles_[k] =
         pressure_profile(scene_, pairs[k], contact.states()[k], profile, x, solver.dofs());
+    std::sort(profiles_[k]->samples.begin(), profiles_[k]->samples.end());
     std::ostringstream out;
     out << std::setprecision(10) << "r,p";
     if (profile.hertz_a)
@@ -196,6 +199,32 @@ void ContactResultWriter::write_step(const StepRecord& record, const StaticSolve
     }
     write_text_file_atomically(directory_ + "/" + file_name(pairs[k].name) + "_profile.csv",
                                out.str());
+    // The same as a picture: p/p0 against r/a beside the Hertz curve (or p against r).
+    const double a = profile.hertz_a ? *profile.hertz_a : 1.0;
+    const double p0 = profile.hertz_a ? *profile.hertz_p0 : 1.0;
+    Plot plot{"contact pressure of " + pairs[k].name,
+              profile.hertz_a ? "r / a" : "r",
+              profile.hertz_a ? "p / p0" : "p",
+              {}};
+    PlotSeries computed{"mortise", {}, false};
+    const double shown = 2 * std::max(profile.hertz_a ? a : 0.0, profiles_[k]->contact_radius);
+    double r_max = 0.0;
+    for (const auto& [r, p] : profiles_[k]->samples)
+      if (r <= shown || shown == 0.0) {
+        computed.points.emplace_back(r / a, p / p0);
+        r_max = std::max(r_max, r / a);
+      }
+    plot.series.push_back(std::move(computed));
+    if (profile.hertz_a) {
+      PlotSeries hertz{"Hertz", {}, true};
+      for (int i = 0; i <= 200; ++i) {
+        const double ra = r_max * i / 200.0;
+        hertz.points.emplace_back(ra, ra < 1 ? std::sqrt(1 - ra * ra) : 0.0);
+      }
+      plot.series.push_back(std::move(hertz));
+    }
+    write_text_file_atomically(directory_ + "/" + file_name(pairs[k].name) + "_profile.svg",
+                               svg_chart(plot));
   }
 
   if (vtu) {

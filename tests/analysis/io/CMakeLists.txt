@@ -1,3 +1,4 @@
 set(MORTISE_TEST_LIBS mortise_analysis_io)
 mortise_test(test_scene_file test_scene_file.cpp)
 mortise_test(test_scene_conditions test_scene_conditions.cpp)
+mortise_test(test_svg_plot test_svg_plot.cpp)
