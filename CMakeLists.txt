@@ -15,8 +15,10 @@ option(MORTISE_BUILD_TESTS "Build the tests" ON)
 option(MORTISE_BUILD_BENCH "Build the benchmarks in bench/" ON)
 
 add_library(mortise_warnings INTERFACE)
+# (-Wno-missing-field-initializers: the value types have default member initializers and are
+# meant to be brace-initialized in part, e.g. {body, nodes, component, value, f})
 target_compile_options(mortise_warnings INTERFACE -Wall -Wextra -Wpedantic
-                       $<$<BOOL:${MORTISE_WERROR}>:-Werror>)
+                       -Wno-missing-field-initializers $<$<BOOL:${MORTISE_WERROR}>:-Werror>)
 if(MORTISE_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer
                       -fno-sanitize-recover=undefined)

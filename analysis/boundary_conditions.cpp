@@ -116,7 +116,7 @@ std::vector<ReactionGroup> face_reaction_groups(const std::vector<Body>& bodies,
     for (ReactionGroup& g : groups)
       if (g.name == name)
         return g;
-    groups.push_back({name, body, {}, std::nullopt});
+    groups.push_back({name, body, {}, std::nullopt, std::nullopt});
     return groups.back();
   };
   auto claim = [&](ReactionGroup& g, int d) {

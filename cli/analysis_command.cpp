@@ -106,6 +106,7 @@ void add_analysis_command(CLI::App& app, std::function<int()>& run) {
                                     : "")
                             << "\n";
                 }
+              std::cout.flush(); // a step's lines as soon as it is done, also into a file
             }
           },
           verbosity == Verbosity::verbose ? Verbosity::verbose : Verbosity::quiet, log);

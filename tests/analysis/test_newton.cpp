@@ -89,8 +89,9 @@ TEST(Newton, ADivergingIterationIsNeverReportedAsConverged) {
     std::ostringstream log;
     const StepRecord step = solver.solve_to(1.0, Verbosity::verbose, log);
     EXPECT_FALSE(step.converged) << log.str();
-    if (line_search == 0) // (with the line search the update is damped below the bound)
+    if (line_search == 0) { // (with the line search the update is damped below the bound)
       EXPECT_NE(step.failure.find("diverges"), std::string::npos) << step.failure;
+    }
   }
 }
 

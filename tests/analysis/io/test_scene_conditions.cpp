@@ -192,8 +192,9 @@ TEST(SceneConditions, MaterialsPerPatchMakeALayeredBar) {
   EXPECT_NEAR(solver.face_reaction(0, "xmax").x(), stress, 1e-12);
   const BodyDiscretization& mesh = scene.bodies[0].mesh;
   for (int a = 0; a < mesh.n_nodes(); ++a)
-    if (mesh.reference_nodes(a, 0) == 1.0)
+    if (mesh.reference_nodes(a, 0) == 1.0) {
       EXPECT_NEAR(solver.displacement()[solver.dofs().dof(0, a, 0)], stress, 1e-12);
+    }
   // Errors name the region and what the body has (a box: one patch, "box").
   const std::string e =
       error_of(test::with(text, R"("geometry": "bar.json")",

@@ -1,0 +1,111 @@
+#!/usr/bin/env python3
+"""The elastic ring's Tables 1 and 2 (the paper's sect. 6.2; benchmarks.md sect. 2).
+
+Table 1: the largest first step (the magnitude of the prescribed Uz) that converges without a
+cutback, for the augmented Lagrangian and for penalty with eps_N = 1e1 ... 1e4, found by
+bisection between a step that converges and one that does not.
+Table 2: the residual norms of one representative step of size 0.0071 (the 10th) with AL.
+
+Usage: bench/ring_tables.py [--mortise build/cli/mortise] [--scene samples/ring/ring_n2.json]
+       [--out out/ring_tables] [--bisections 7]
+Writes OUT/tables.json and prints both tables. Each trial is one `mortise analyze` run.
+"""
+import argparse
+import json
+import os
+import subprocess
+import sys
+
+
+def run(mortise, scene, out, name):
+    path = os.path.join(out, name + ".json")
+    with open(path, "w") as f:
+        json.dump(scene, f, indent=1)
+    result = subprocess.run([mortise, "analyze", path, "-q", "-o", os.path.join(out, name)],
+                            capture_output=True, text=True)
+    summary_path = os.path.join(out, name, "summary.json")
+    if not os.path.exists(summary_path):
+        sys.exit(f"{name}: no summary.json; mortise said: {result.stderr.strip()}")
+    with open(summary_path) as f:
+        return json.load(f)
+
+
+def first_step(base, method, eps_N, size):
+    """The ring scene reduced to its first step, Uz = -size, no cutback, no VTK output."""
+    scene = json.loads(json.dumps(base))
+    for c in scene["boundary_conditions"]:
+        if "displacement" in c:
+            c["displacement"]["z"] = -size
+    scene["steps"] = 1
+    scene["solver"] = {"max_cutbacks": 0, "max_iterations": 20}
+    scene["output"] = {"vtu": False}
+    pair = scene["contact"][0]
+    pair["method"] = method
+    pair["eps_N"] = eps_N
+    return scene
+
+
+def main():
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--mortise", default="build/cli/mortise")
+    parser.add_argument("--scene", default="samples/ring/ring_n2.json")
+    parser.add_argument("--out", default="out/ring_tables")
+    parser.add_argument("--bisections", type=int, default=7)
+    args = parser.parse_args()
+    os.makedirs(args.out, exist_ok=True)
+    with open(args.scene) as f:
+        base = json.load(f)
+    scene_dir = os.path.dirname(os.path.abspath(args.scene))
+    for body in base["bodies"]:  # geometry paths relative to the scene, made absolute
+        if isinstance(body["geometry"], str):
+            body["geometry"] = os.path.join(scene_dir, body["geometry"])
+
+    table1 = []
+    for method, eps_N in [("al", 10.0), ("penalty", 1e1), ("penalty", 1e2), ("penalty", 1e3),
+                          ("penalty", 1e4)]:
+        good, bad = 0.0, None
+        size = 0.0025
+        while bad is None and size < 0.25:  # grow until a step fails
+            name = f"t1_{method}_{eps_N:g}_{size:.6f}"
+            ok = run(args.mortise, first_step(base, method, eps_N, size), args.out,
+                     name)["status"] == "converged"
+            if ok:
+                good, size = size, 2 * size
+            else:
+                bad = size
+        if bad is None:
+            bad = 0.25
+        for _ in range(args.bisections):
+            size = 0.5 * (good + bad)
+            name = f"t1_{method}_{eps_N:g}_{size:.6f}"
+            if run(args.mortise, first_step(base, method, eps_N, size), args.out,
+                   name)["status"] == "converged":
+                good = size
+            else:
+                bad = size
+        table1.append({"method": method, "eps_N": eps_N, "largest_first_step": good,
+                       "first_failing": bad})
+        print(f"Table 1: {method:8s} eps_N {eps_N:8g}: largest first step {good:.4f} "
+              f"(fails at {bad:.4f})", flush=True)
+
+    scene = json.loads(json.dumps(base))
+    n = 10
+    for c in scene["boundary_conditions"]:
+        if "displacement" in c:
+            c["displacement"]["z"] = -0.0071 * n
+    scene["steps"] = n
+    scene["output"] = {"vtu": False}
+    summary = run(args.mortise, scene, args.out, "t2_al")
+    if summary["status"] != "converged":
+        sys.exit("Table 2: the run of 10 steps of 0.0071 did not converge")
+    residuals = summary["steps"][n - 1]["residuals"]
+    table2 = [r / residuals[0] for r in residuals]
+    print("Table 2 (AL, step 10 of size 0.0071), |r| / |r_0|: " +
+          ", ".join(f"{r:.2e}" for r in table2))
+    with open(os.path.join(args.out, "tables.json"), "w") as f:
+        json.dump({"table1": table1, "table2": {"step": n, "step_size": 0.0071,
+                                                  "relative_residuals": table2}}, f, indent=1)
+
+
+if __name__ == "__main__":
+    main()
