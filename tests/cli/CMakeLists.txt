@@ -2,3 +2,9 @@ find_package(VTK REQUIRED COMPONENTS CommonCore CommonDataModel IOXML)
 set(MORTISE_TEST_LIBS mortise_geometry_io ${VTK_LIBRARIES})
 mortise_test(test_cli test_cli.cpp)
 add_dependencies(test_cli mortise)
+# The sample regressions run whole contact analyses: once, in the normal build (the sanitizer
+# build runs the unit tests of the same code).
+if(NOT MORTISE_SANITIZE)
+  mortise_test(test_samples test_samples.cpp)
+  add_dependencies(test_samples mortise)
+endif()

@@ -1,0 +1,139 @@
+// The paper's examples 2-5 as samples: shortened copies of their short defaults run through the
+// mortise executable (the same scenes with fewer steps of the same size) and their summary
+// numbers checked: convergence within 10 Newton iterations a step, the reactions, the contact.
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+
+namespace fs = std::filesystem;
+using Json = nlohmann::json;
+
+namespace {
+
+class Samples : public ::testing::Test {
+protected:
+  void SetUp() override {
+    dir = fs::temp_directory_path() /
+          ("mortise_samples_" + std::to_string(::getpid()) + "_" +
+           ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    fs::create_directories(dir);
+  }
+  void TearDown() override { fs::remove_all(dir); }
+
+  /// A sample scene, its geometry paths made absolute and its VTK output off.
+  static Json sample(const std::string& name) {
+    const fs::path file = fs::path(MORTISE_SAMPLES_DIR) / name;
+    std::ifstream in(file);
+    Json scene = Json::parse(in);
+    for (Json& body : scene["bodies"])
+      if (body["geometry"].is_string())
+        body["geometry"] = (file.parent_path() / body["geometry"].get<std::string>()).string();
+    scene["output"] = {{"vtu", false}};
+    return scene;
+  }
+
+  /// Runs a scene; returns its summary.json (and fails the test if the run failed).
+  Json analyze(const Json& scene, const std::string& name) {
+    const fs::path file = dir / (name + ".json");
+    std::ofstream(file) << scene.dump(1);
+    const std::string command = std::string(MORTISE_BINARY) + " analyze " + file.string() +
+                                " -q -o " + (dir / name).string() + " 2>&1";
+    FILE* pipe = ::popen(command.c_str(), "r");
+    std::string output;
+    char buffer[4096];
+    while (std::fgets(buffer, sizeof buffer, pipe))
+      output += buffer;
+    const int status = ::pclose(pipe);
+    EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << output;
+    std::ifstream in(dir / name / "summary.json");
+    Json summary = Json::parse(in);
+    EXPECT_EQ(summary["status"], "converged") << output;
+    for (const Json& step : summary["steps"])
+      EXPECT_LE(step["iterations"].get<int>(), 10) << "step " << step["step"];
+    return summary;
+  }
+
+  fs::path dir;
+};
+
+double last_force(const Json& summary, const std::string& group, int component) {
+  return summary["steps"].back()["reactions"][group]["force"][component].get<double>();
+}
+
+} // namespace
+
+TEST_F(Samples, RingTwoLayersPressedIntoTheSlab) {
+  // The first 3 of the 25 steps (Uz = -0.01 each), N2, two materials in one body.
+  Json scene = sample("ring/ring_n2.json");
+  for (Json& c : scene["boundary_conditions"])
+    if (c.contains("displacement"))
+      c["displacement"]["z"] = -0.03;
+  scene["steps"] = 3;
+  const Json summary = analyze(scene, "ring");
+  EXPECT_EQ(summary["bodies"][0]["region_materials"].size(), 2u);
+  // The supports push the ring's ends down (a reaction is the force on the body): Rz < 0, in
+  // balance with the contact force on the ring, 2.25e-3 after these 3 steps in the full run
+  // (regression bound: 5%).
+  const double Rz = last_force(summary, "ring_ends", 2);
+  const double contact = summary["contact"][0]["steps"].back()["force"][2].get<double>();
+  EXPECT_NEAR(Rz, -2.25e-3, 0.05 * 2.25e-3);
+  EXPECT_NEAR(Rz, -contact, 1e-8 * std::abs(Rz));
+}
+
+TEST_F(Samples, BlockIroningSlidesWithTheIndentationHeld) {
+  // Indentation Uz = -1 in 2 steps, then 2 sliding steps of 0.25 (the paper's step size).
+  Json scene = sample("ironing/ironing_n2_short.json");
+  scene["boundary_conditions"][1]["function"] = {{0, 0}, {0.5, 1}, {1, 1}};
+  scene["boundary_conditions"][2]["rigid_motion"]["translation"] = {0.5, 0, 0};
+  scene["boundary_conditions"][2]["translation_function"] = {{0, 0}, {0.5, 0}, {1, 1}};
+  scene["reactions"][0]["oscillation_from"] = 0.5;
+  scene["steps"] = 4;
+  const Json summary = analyze(scene, "ironing");
+  // The support pushes the block down into the slab (a reaction is the force on the body: Rz < 0).
+  const double Rz = last_force(summary, "block_top", 2);
+  EXPECT_LT(Rz, -5.0);
+  EXPECT_GT(Rz, -12.0);
+  EXPECT_LT(std::abs(last_force(summary, "block_top", 1)), 1e-8 * std::abs(Rz)); // symmetric in y
+  EXPECT_TRUE(summary.contains("oscillation"));
+}
+
+TEST_F(Samples, RotatingBlockIroningReportsItsTorque) {
+  Json scene = sample("rotating-ironing/rotating_ironing_n2_short.json");
+  scene["boundary_conditions"][1]["function"] = {{0, 0}, {0.5, 1}, {1, 1}};
+  scene["boundary_conditions"][2]["rigid_motion"]["translation"] = {0.5, 0, 0};
+  scene["boundary_conditions"][2]["rigid_motion"]["angle_degrees"] = 1.8;
+  scene["boundary_conditions"][2]["translation_function"] = {{0, 0}, {0.5, 0}, {1, 1}};
+  scene["boundary_conditions"][2]["rotation_function"] = {{0, 0}, {0.5, 0}, {1, 1}};
+  scene["reactions"][0]["oscillation_from"] = 0.5;
+  scene["steps"] = 4;
+  const Json summary = analyze(scene, "rotating");
+  const Json& top = summary["steps"].back()["reactions"]["block_top"];
+  ASSERT_TRUE(top.contains("moment"));
+  // The support turns the block counter-clockwise against the slab: its torque on the block is
+  // counter-clockwise too.
+  EXPECT_GT(top["moment"][2].get<double>(), 0.0);
+}
+
+TEST_F(Samples, CylinderIroningDragsTheDie) {
+  // Uz = -0.04 in 2 steps, then Ux = 0.03 in 2 steps (the paper's step sizes).
+  Json scene = sample("cylinder-ironing/cylinder_ironing_n2_short.json");
+  for (int k = 1; k <= 2; ++k) {
+    scene["boundary_conditions"][k]["displacement"]["z"] = -0.04;
+    scene["boundary_conditions"][k]["function"] = {{0, 0}, {0.5, 1}, {1, 1}};
+  }
+  for (int k = 3; k <= 4; ++k) {
+    scene["boundary_conditions"][k]["displacement"]["x"] = 0.03;
+    scene["boundary_conditions"][k]["function"] = {{0, 0}, {0.5, 0}, {1, 1}};
+  }
+  scene["reactions"][0]["oscillation_from"] = 0.5;
+  scene["steps"] = 4;
+  const Json summary = analyze(scene, "cylinder");
+  EXPECT_LT(last_force(summary, "die_top", 2), 0.0);
+}
