@@ -1,6 +1,7 @@
 // The mortise executable: good runs and every kind of bad input (message, exit status, no output).
 #include "geometry/io/json_geometry.hpp"
 #include "geometry/quadrature.hpp"
+#include "support/command.hpp"
 #include "support/tolerances.hpp"
 
 #include <gtest/gtest.h>
@@ -22,31 +23,15 @@ namespace fs = std::filesystem;
 
 namespace {
 
-struct Result {
-  int status;
-  std::string output; // stdout and stderr together
-};
+using Result = test::CommandResult;
 
 Result run(const std::string& arguments) {
-  const std::string command = std::string(MORTISE_BINARY) + " " + arguments + " 2>&1";
-  FILE* pipe = ::popen(command.c_str(), "r");
-  std::string output;
-  char buffer[4096];
-  while (std::fgets(buffer, sizeof buffer, pipe))
-    output += buffer;
-  const int status = ::pclose(pipe);
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, output};
+  return test::run_mortise(arguments);
 }
 
-class Cli : public ::testing::Test {
+class Cli : public test::InTemporaryDirectory {
 protected:
-  void SetUp() override {
-    dir = fs::temp_directory_path() /
-          ("mortise_cli_" + std::to_string(::getpid()) + "_" +
-           ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::create_directories(dir);
-  }
-  void TearDown() override { fs::remove_all(dir); }
+  Cli() : InTemporaryDirectory("mortise_cli") {}
   std::string path(const std::string& name) const { return (dir / name).string(); }
   std::string write(const std::string& name, const std::string& content) const {
     std::ofstream(path(name)) << content;
@@ -62,7 +47,6 @@ protected:
     EXPECT_EQ(std::count(r.output.begin(), r.output.end(), '\n'), 1) << r.output;
     EXPECT_FALSE(fs::exists(output_file)) << output_file;
   }
-  fs::path dir;
 };
 
 const std::string good_box = R"({

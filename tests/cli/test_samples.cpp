@@ -1,14 +1,12 @@
 // The paper's examples 2-5 as samples: shortened copies of their short defaults run through the
 // mortise executable (the same scenes with fewer steps of the same size) and their summary
 // numbers checked: convergence within 10 Newton iterations a step, the reactions, the contact.
+#include "support/command.hpp"
+
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
-#include <sys/wait.h>
-#include <unistd.h>
-
 #include <cmath>
-#include <cstdio>
 #include <filesystem>
 #include <fstream>
 
@@ -17,15 +15,9 @@ using Json = nlohmann::json;
 
 namespace {
 
-class Samples : public ::testing::Test {
+class Samples : public mortise::test::InTemporaryDirectory {
 protected:
-  void SetUp() override {
-    dir = fs::temp_directory_path() /
-          ("mortise_samples_" + std::to_string(::getpid()) + "_" +
-           ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::create_directories(dir);
-  }
-  void TearDown() override { fs::remove_all(dir); }
+  Samples() : InTemporaryDirectory("mortise_samples") {}
 
   /// A sample scene, its geometry paths made absolute and its VTK output off.
   static Json sample(const std::string& name) {
@@ -43,15 +35,9 @@ protected:
   Json analyze(const Json& scene, const std::string& name) {
     const fs::path file = dir / (name + ".json");
     std::ofstream(file) << scene.dump(1);
-    const std::string command = std::string(MORTISE_BINARY) + " analyze " + file.string() +
-                                " -q -o " + (dir / name).string() + " 2>&1";
-    FILE* pipe = ::popen(command.c_str(), "r");
-    std::string output;
-    char buffer[4096];
-    while (std::fgets(buffer, sizeof buffer, pipe))
-      output += buffer;
-    const int status = ::pclose(pipe);
-    EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << output;
+    const auto [status, output] =
+        mortise::test::run_mortise("analyze " + file.string() + " -q -o " + (dir / name).string());
+    EXPECT_EQ(status, 0) << output;
     std::ifstream in(dir / name / "summary.json");
     Json summary = Json::parse(in);
     EXPECT_EQ(summary["status"], "converged") << output;
@@ -59,8 +45,6 @@ protected:
       EXPECT_LE(step["iterations"].get<int>(), 10) << "step " << step["step"];
     return summary;
   }
-
-  fs::path dir;
 };
 
 double last_force(const Json& summary, const std::string& group, int component) {

@@ -1,6 +1,7 @@
 #include "analysis/io/scene_file.hpp"
 #include "geometry/error.hpp"
 
+#include "support/scene_errors.hpp"
 #include "support/text.hpp"
 
 #include <gtest/gtest.h>
@@ -21,12 +22,7 @@ const std::string good = R"({
 })";
 
 std::string error_of(const std::string& text) {
-  try {
-    parse_scene(text, "scene.json", MORTISE_SAMPLES_DIR);
-  } catch (const Error& e) {
-    return e.what();
-  }
-  return "(no error)";
+  return test::scene_error(text);
 }
 
 using test::with;
