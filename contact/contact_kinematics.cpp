@@ -79,7 +79,7 @@ Eigen::MatrixXd kink_second_variation(const Eigen::VectorXd& slave_values, const
     for (int a = 0; a < n_s; ++a)
       V.segment<3>(3 * a) = slave_values[a] * e;
     for (int b = 0; b < n_m; ++b)
-      V.segment<3>(3 * (n_s + b)) = (n_m ? -m.values[b] : 0.0) * e;
+      V.segment<3>(3 * (n_s + b)) = -m.values[b] * e;
     return V;
   };
   Eigen::Vector3d t1 = n.unitOrthogonal();

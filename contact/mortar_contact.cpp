@@ -154,7 +154,6 @@ void MortarContact::add(const Eigen::VectorXd& x, int first, const Evaluation& a
     const int n_g = slave.n_gauss * slave.n_gauss;
     const std::vector<std::vector<MasterPoint>> projected = project_slave_points(pair, x, dofs_);
     const WeightedGaps gaps = weighted_gaps(slave, projected, state);
-
     const Eigen::VectorXd& gap_integral = gaps.integral;
     const std::vector<char>& far = gaps.far;
     const Eigen::VectorXd& nearest = gaps.nearest;

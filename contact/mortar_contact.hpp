@@ -15,6 +15,11 @@
 // margin), is inactive, and its multiplier equation -lambda_A A_A / eps_N = 0 (48) uses the
 // full area A_A (the mean area where A_A <= 0: Lagrange corner functions at a collapsed pole).
 //
+// C0 masters (Lagrange, N1, repeated knots, several patches): a slave point whose nearest master
+// point lies on an edge between two pieces projects onto that edge point (master_surface.hpp);
+// its geometric tangent is the second variation of the distance to the edge
+// (kink_second_variation), with 1/g taken at |g| >= 1e-3 of the largest slave facet.
+//
 // Open supports: a control point is active only if some projected Gauss point of its support
 // has g_N <= 1% of the support's size. With NURBS (R_A >= 0) this follows from g_NA <= 0 and
 // changes nothing; the interpolatory Lagrange functions have negative lobes, so that next to a
