@@ -378,7 +378,6 @@ MasterPoint MasterConfiguration::project(const Eigen::Vector3d& x_s) const {
     return result; // far
   int piece = -1;
   result.status = nearest.decide(x_s, result, piece);
-  result.piece = piece;
   if (result.status != MasterPoint::Status::projected || master_.rigid())
     return result;
   const NurbsBasisValues basis = nurbs_basis(current_[piece], result.projection.xi, 1);
@@ -418,7 +417,6 @@ MasterPoint MasterConfiguration::project_on_facets(const Eigen::Vector3d& x_s) c
   }
   int best = -1;
   result.status = nearest.decide(x_s, result, best);
-  result.piece = best;
   if (result.status != MasterPoint::Status::projected || master_.rigid())
     return result;
   const MasterFacet& m = master_.facets[best];

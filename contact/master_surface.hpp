@@ -70,7 +70,6 @@ struct MasterPoint {
   std::vector<int> nodes;      ///< body nodes of the master functions not zero there (rigid: none)
   Eigen::VectorXd values;      ///< R^m_b
   Eigen::MatrixXd derivatives; ///< (n x 2) R^m_b,alpha
-  int piece = -1;              ///< the NURBS piece or Lagrange facet that carries the projection
   bool kink = false;           ///< on an edge between two pieces (a convex kink of the master)
   int kink_direction = -1;     ///< the parametric direction along the kink's edge (-1: a corner)
 };
