@@ -8,6 +8,7 @@
 #include <iomanip>
 #include <limits>
 #include <ostream>
+#include <set>
 #include <sstream>
 
 namespace mortise {
@@ -118,6 +119,7 @@ StepRecord StaticSolver::solve_to(double t, Verbosity verbosity, std::ostream& l
   Eigen::VectorXd u_start, du_free, du_fixed; // the last update: u = u_start + du_fixed + s du_free
   double norm_start = 0.0, step_length = 1.0, r0 = 0.0, e0 = 0.0;
   std::vector<char> state_start;
+  std::set<std::vector<char>> seen_states; // the active sets of the iterates so far
   int backtracks = 0;
   for (int iteration = 0; iteration <= settings_.max_iterations;) {
     // The residual (and tangent) at u.
@@ -151,12 +153,27 @@ StepRecord StaticSolver::solve_to(double t, Verbosity verbosity, std::ostream& l
     }
     const bool usable = assembled.valid && std::isfinite(norm);
 
-    // Line search: halve a free update that inverts an element, or raises |r| on the branch
-    // (active set) it started from.
+    // Line search: shorten a free update that inverts an element, or that does not decrease |r|
+    // enough (Armijo: |r_s|^2 <= (1 - 2 c s) |r_0|^2) on the branch (active set) it started from.
+    // The next trial minimises the quadratic through |r_0|^2, its slope -2 |r_0|^2 (a Newton
+    // direction) and |r_s|^2, kept within [0.1 s, 0.5 s] (Dennis and Schnabel, A6.3.1).
+    const bool sufficient =
+        usable && norm * norm <= (1 - 2 * settings_.sufficient_decrease * step_length) *
+                                     norm_start * norm_start;
+    // An update that changes the active set is let through, unless that active set was seen
+    // before in this solve (cycling): then it must decrease |r| like any other.
+    const bool new_branch = discrete_state != state_start &&
+                            norm <= settings_.branch_growth * norm_start &&
+                            (!settings_.end_cycling || seen_states.count(discrete_state) == 0);
     if (iteration > 0 && backtracks < settings_.max_line_search &&
-        (!usable || (norm > norm_start && discrete_state == state_start))) {
+        (!usable || (!sufficient && !new_branch))) {
       ++backtracks;
-      step_length /= 2;
+      double next = step_length / 2;
+      if (usable) {
+        const double n0 = norm_start * norm_start, ns = norm * norm, s = step_length;
+        next = std::clamp(n0 * s * s / (ns - n0 + 2 * n0 * s), 0.1 * s, 0.5 * s);
+      }
+      step_length = next;
       if (verbosity == Verbosity::verbose)
         log << "      line search: "
             << (usable ? "|r| = " + scientific(norm) : std::string("inverted or not a number"))
@@ -254,6 +271,7 @@ StepRecord StaticSolver::solve_to(double t, Verbosity verbosity, std::ostream& l
     record.iterations.push_back({first ? r0 : norm, energy, step_length});
     u_start = u;
     state_start = discrete_state;
+    seen_states.insert(discrete_state);
     norm_start = first ? r0 : norm;
     step_length = 1.0;
     backtracks = 0;
@@ -289,7 +307,7 @@ StepRecord StaticSolver::run(int n_steps, const std::function<void(const StepRec
           attempt.seconds = seconds;
           return attempt;
         }
-        dt /= 2;
+        dt = (t - time_) / 2; // (dt may have grown past the increment that failed)
         continue;
       }
       last = attempt;

@@ -35,19 +35,29 @@ struct NewtonSettings {
   /// any convergence test, as is a residual that is not finite.
   double divergence_factor = 1e8;
   /// Backtracking line search on |r|: a Newton update that inverts an element, gives a residual
-  /// that is not finite, or raises |r| while no contribution changes its discrete state (the
-  /// contact active set), is halved up to max_line_search times (0: off). The prescribed dofs are
-  /// not damped. An update that changes the active set is let through: the semi-smooth Newton of
-  /// the augmented Lagrangian then solves another branch of its equations, whose residual may be
-  /// larger at first, and damping it only slows it. Fallback: where no trial is good, the
-  /// smallest valid trial is taken and Newton goes on (the iteration limit and the cutback
-  /// still apply).
+  /// that is not finite, or lowers |r| by less than the sufficient decrease (Armijo:
+  /// |r_s|^2 <= (1 - 2 sufficient_decrease s) |r_0|^2) is shortened up to max_line_search
+  /// times (0: off), each trial the minimiser of a quadratic model of |r|^2 between 0.1 and 0.5
+  /// of the last. (On a C0 master slave points cross the master's edges on the way: the residual
+  /// is piecewise smooth, and a full step that barely lowers |r| is common.) The prescribed dofs
+  /// are not damped. An update that changes a contribution's discrete state (the contact active
+  /// set) is let through if |r| grows at most branch_growth times: the semi-smooth Newton of the
+  /// augmented Lagrangian then solves another branch of its equations, whose residual may be
+  /// larger at first, and damping it only slows it. The anti-cycling rule (end_cycling): only an
+  /// active set not yet seen in the step's iterations is let through so; a return to an earlier
+  /// one must pass the sufficient decrease like any other update. There are finitely many
+  /// active sets, so the free passes end and the descent of the line search takes over.
+  /// Fallback: where no trial is good, the smallest valid trial is taken and Newton goes on (the
+  /// iteration limit and the cutback still apply).
   int max_line_search = 4;
+  double sufficient_decrease = 0.1;
+  double branch_growth = 10.0;
+  bool end_cycling = true; ///< off: every new active set passes (for comparison)
   /// A displacement update larger than this many times the model's size is a singular tangent.
   double singular_factor = 1e6;
   int max_cutbacks = 8;
   /// A step that converges in at most this many iterations lets the next one grow (doubling, up
-  /// to the nominal step).
+  /// to the nominal step). A failed attempt is retried with half of its own increment.
   int easy_iterations = 5;
 };
 

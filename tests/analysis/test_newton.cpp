@@ -63,6 +63,25 @@ public:
   }
 };
 
+/// atan(x - 3) again, with a discrete state like a contact active set: whether x > 3. Every
+/// full Newton update from x = 0 overshoots to the other side, so the state flips each time.
+class SwitchingArcTangent final : public SystemContribution {
+public:
+  int n_unknowns() const override { return 1; }
+  void add(const Eigen::VectorXd& x, int first, const Evaluation&, Eigen::VectorXd& R,
+           std::vector<Eigen::Triplet<double>>* K) override {
+    const double y = x[first] - 3.0;
+    beyond_ = y > 0;
+    R[first] += std::atan(y);
+    if (K)
+      K->emplace_back(first, first, 1.0 / (1.0 + y * y));
+  }
+  std::vector<char> discrete_state() const override { return {beyond_}; }
+
+private:
+  char beyond_ = 0;
+};
+
 LoadCase clamped(const BodyDiscretization& mesh) {
   LoadCase loads;
   std::vector<int> all(mesh.n_nodes());
@@ -96,11 +115,13 @@ TEST(Newton, ADivergingIterationIsNeverReportedAsConverged) {
 }
 
 TEST(Newton, TheEnergyCriterionNeverAcceptsAResidualAboveTheFirst) {
-  // |r| stays at 61.5 after a damped first update; the huge later tangent makes every
-  // |du . r| tiny.
+  // |r| stays at 99 after the first update, damped once (to 0.1); the huge later tangent makes
+  // every |du . r| tiny.
   const LameParameters lame = LameParameters::from_young_poisson(1.0, 0.3);
   const std::vector<Body> bodies = cube(1, 1, LinearElastic{lame});
-  StaticSolver solver(bodies, clamped(bodies[0].mesh), NewtonSettings{});
+  NewtonSettings settings;
+  settings.max_line_search = 1;
+  StaticSolver solver(bodies, clamped(bodies[0].mesh), settings);
   LyingContribution lying(1e-3, 1e30);
   solver.add_contribution(lying);
   std::ostringstream log;
@@ -202,4 +223,29 @@ TEST(Newton, TheLineSearchTamesAnUpdateThatOvershoots) {
     }
   }
   EXPECT_FALSE(converged[0]) << "the case does not need a line search";
+}
+
+TEST(Newton, AReturnToAnEarlierActiveSetMustDecreaseTheResidual) {
+  // Updates that change the discrete state pass the line search; atan(x - 3) from x = 0 flips it
+  // every iteration (12.5, -133, ...), so without the anti-cycling rule every update passes and
+  // Newton diverges. With it the second flip returns to a state seen before and is damped.
+  const LameParameters lame = LameParameters::from_young_poisson(1.0, 0.3);
+  const std::vector<Body> bodies = cube(1, 1, LinearElastic{lame});
+  bool converged[2] = {false, false};
+  for (const bool end_cycling : {false, true}) {
+    NewtonSettings settings;
+    settings.end_cycling = end_cycling;
+    StaticSolver solver(bodies, clamped(bodies[0].mesh), settings);
+    SwitchingArcTangent residual;
+    solver.add_contribution(residual);
+    std::ostringstream log;
+    const StepRecord step = solver.solve_to(1.0, Verbosity::verbose, log);
+    converged[end_cycling ? 1 : 0] = step.converged;
+    if (end_cycling) {
+      ASSERT_TRUE(step.converged) << step.failure << "\n" << log.str();
+      EXPECT_NEAR(solver.displacement()[solver.contribution_offset(0)], 3.0, 1e-10);
+      EXPECT_LE(step.iterations.size(), 10u) << log.str();
+    }
+  }
+  EXPECT_FALSE(converged[0]) << "the case does not cycle without the rule";
 }
