@@ -163,7 +163,6 @@ StepRecord StaticSolver::solve_to(double t, Verbosity verbosity, std::ostream& l
     // An update that changes the active set is let through, unless that active set was seen
     // before in this solve (cycling): then it must decrease |r| like any other.
     const bool new_branch = discrete_state != state_start &&
-                            norm <= settings_.branch_growth * norm_start &&
                             (!settings_.end_cycling || seen_states.count(discrete_state) == 0);
     if (iteration > 0 && backtracks < settings_.max_line_search &&
         (!usable || (!sufficient && !new_branch))) {

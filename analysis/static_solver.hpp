@@ -41,9 +41,9 @@ struct NewtonSettings {
   /// of the last. (On a C0 master slave points cross the master's edges on the way: the residual
   /// is piecewise smooth, and a full step that barely lowers |r| is common.) The prescribed dofs
   /// are not damped. An update that changes a contribution's discrete state (the contact active
-  /// set) is let through if |r| grows at most branch_growth times: the semi-smooth Newton of the
-  /// augmented Lagrangian then solves another branch of its equations, whose residual may be
-  /// larger at first, and damping it only slows it. The anti-cycling rule (end_cycling): only an
+  /// set) is let through: the semi-smooth Newton of the augmented Lagrangian then solves another
+  /// branch of its equations, whose residual may be larger at first (60x on the coarse L2 Hertz
+  /// mesh), and damping it only slows it. The anti-cycling rule (end_cycling): only an
   /// active set not yet seen in the step's iterations is let through so; a return to an earlier
   /// one must pass the sufficient decrease like any other update. There are finitely many
   /// active sets, so the free passes end and the descent of the line search takes over.
@@ -51,7 +51,6 @@ struct NewtonSettings {
   /// iteration limit and the cutback still apply).
   int max_line_search = 4;
   double sufficient_decrease = 0.1;
-  double branch_growth = 10.0;
   bool end_cycling = true; ///< off: every new active set passes (for comparison)
   /// A displacement update larger than this many times the model's size is a singular tangent.
   double singular_factor = 1e6;
