@@ -50,23 +50,12 @@ private:
   double first_, later_;
 };
 
-/// One unknown x of its own with the residual atan(x - 3) and its true tangent.
+/// One unknown x of its own with the residual atan(x - 3) and its true tangent. With
+/// `with_side`, also a discrete state like a contact active set: whether x > 3 (every full Newton
+/// update from x = 0 overshoots to the other side, so it flips each time).
 class ArcTangent final : public SystemContribution {
 public:
-  int n_unknowns() const override { return 1; }
-  void add(const Eigen::VectorXd& x, int first, const Evaluation&, Eigen::VectorXd& R,
-           std::vector<Eigen::Triplet<double>>* K) override {
-    const double y = x[first] - 3.0;
-    R[first] += std::atan(y);
-    if (K)
-      K->emplace_back(first, first, 1.0 / (1.0 + y * y));
-  }
-};
-
-/// atan(x - 3) again, with a discrete state like a contact active set: whether x > 3. Every
-/// full Newton update from x = 0 overshoots to the other side, so the state flips each time.
-class SwitchingArcTangent final : public SystemContribution {
-public:
+  explicit ArcTangent(bool with_side = false) : with_side_(with_side) {}
   int n_unknowns() const override { return 1; }
   void add(const Eigen::VectorXd& x, int first, const Evaluation&, Eigen::VectorXd& R,
            std::vector<Eigen::Triplet<double>>* K) override {
@@ -76,9 +65,12 @@ public:
     if (K)
       K->emplace_back(first, first, 1.0 / (1.0 + y * y));
   }
-  std::vector<char> discrete_state() const override { return {beyond_}; }
+  std::vector<char> discrete_state() const override {
+    return with_side_ ? std::vector<char>{beyond_} : std::vector<char>{};
+  }
 
 private:
+  bool with_side_;
   char beyond_ = 0;
 };
 
@@ -202,7 +194,7 @@ TEST(Newton, ThePredictorCarriesTheFreeDofsAlongWithAPrescribedMotion) {
 
 TEST(Newton, TheLineSearchTamesAnUpdateThatOvershoots) {
   // An extra unknown with the residual atan(x - 3) from x = 0: full Newton updates overshoot
-  // further each time (12.5, -133, ...), halved ones reach the root's basin at once.
+  // further each time (12.5, -133, ...), shortened ones reach the root's basin at once.
   const LameParameters lame = LameParameters::from_young_poisson(1.0, 0.3);
   const std::vector<Body> bodies = cube(1, 1, LinearElastic{lame});
   bool converged[2] = {false, false};
@@ -236,7 +228,7 @@ TEST(Newton, AReturnToAnEarlierActiveSetMustDecreaseTheResidual) {
     NewtonSettings settings;
     settings.end_cycling = end_cycling;
     StaticSolver solver(bodies, clamped(bodies[0].mesh), settings);
-    SwitchingArcTangent residual;
+    ArcTangent residual(true);
     solver.add_contribution(residual);
     std::ostringstream log;
     const StepRecord step = solver.solve_to(1.0, Verbosity::verbose, log);
