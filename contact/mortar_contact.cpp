@@ -10,10 +10,6 @@
 
 namespace mortise {
 
-/// A control point whose support is open everywhere by more than this fraction of the support's
-/// size is not in contact, whatever its weighted gap (see the header).
-constexpr double open_support = 0.01;
-
 /// At a convex kink of a C0 master the tangent's 1/g is taken at |g| >= this fraction of the
 /// largest slave facet (contact_kinematics.hpp: the distance to an edge is not smooth at 0).
 constexpr double kink_smallest_gap = 1e-3;
@@ -29,7 +25,7 @@ Eigen::MatrixXd slave_points(const SlaveSurface& slave, int facet, const Eigen::
 }
 
 MortarContact::MortarContact(std::vector<ContactPair> pairs, const DofMap& dofs)
-    : pairs_(std::move(pairs)), dofs_(dofs), states_(pairs_.size()) {
+    : pairs_(std::move(pairs)), dofs_(dofs), states_(pairs_.size()), touched_(pairs_.size()) {
   for (ContactPair& pair : pairs_) {
     MORTISE_CHECK(pair.eps_N > 0, "contact pair \"" << pair.name << "\": eps_N must be positive");
     if (pair.search_margin <= 0)
@@ -158,7 +154,12 @@ void MortarContact::add(const Eigen::VectorXd& x, int first, const Evaluation& a
     const std::vector<char>& far = gaps.far;
     const Eigen::VectorXd& nearest = gaps.nearest;
 
-    // Active set (41): lambda_hat_A = lambda_A + eps_N g_NA <= 0.
+    // Active set (41): lambda_hat_A = lambda_A + eps_N g_NA <= 0, on touched supports.
+    std::vector<char>& touched = touched_[k];
+    if (at.iteration == 0 || static_cast<int>(touched.size()) != n)
+      touched.assign(n, 0);
+    for (int a = 0; a < n; ++a)
+      touched[a] = touched[a] || nearest[a] <= 0;
     const int offset = al ? first + multiplier_offset_[k] : -1;
     Eigen::VectorXd lambda_hat = Eigen::VectorXd::Zero(n);
     for (int a = 0; a < n; ++a) {
@@ -168,8 +169,7 @@ void MortarContact::add(const Eigen::VectorXd& x, int first, const Evaluation& a
         continue;
       state.weighted_gap[a] = gap_integral[a] / state.projected_area[a];
       lambda_hat[a] = state.multiplier[a] + pair.eps_N * state.weighted_gap[a];
-      state.active[a] = (al ? lambda_hat[a] <= 0 : lambda_hat[a] < 0) &&
-                        nearest[a] <= open_support * slave.support_size[a];
+      state.active[a] = (al ? lambda_hat[a] <= 0 : lambda_hat[a] < 0) && touched[a];
     }
     if (at.iteration == 0 && pair.initial_gap >= 0 &&
         std::none_of(state.active.begin(), state.active.end(), [](char c) { return c; }))

@@ -20,13 +20,17 @@
 // its geometric tangent is the second variation of the distance to the edge
 // (kink_second_variation), with 1/g taken at |g| >= 1e-3 of the largest slave facet.
 //
-// Open supports: a control point is active only if some projected Gauss point of its support
-// has g_N <= 1% of the support's size. With NURBS (R_A >= 0) this follows from g_NA <= 0 and
-// changes nothing; the interpolatory Lagrange functions have negative lobes, so that next to a
-// large element g_NA can be negative where the surface is clearly open everywhere (a phantom
-// contact ring on the graded Hertz mesh with L2, its gaps 3% of the support): those points stay
-// inactive. (With the bound at 0 instead of 1%, points at the edge of a contact zone, whose gaps
-// hover about 0 during the iterations, switch on and off for ever.)
+// Open supports: a control point is active only if its support has been touched in the step:
+// some projected Gauss point of its support had g_N <= 0 at the step's start or at an
+// evaluation since. With NURBS (R_A >= 0) this follows from g_NA <= 0 and changes nothing; the
+// interpolatory Lagrange functions have negative lobes, so that next to a large element g_NA
+// can be negative where the surface is open everywhere (a phantom contact ring on the graded
+// Hertz mesh with L2): those points stay inactive. A support once touched stays so until the
+// step ends: the rule switches the contact force of a point with lambda_hat_A != 0 on or off,
+// a jump in the residual, and a rule on the current gaps alone lets the points at the edge of a
+// contact zone, whose gaps hover about 0, jump on and off for ever (an L2 die on an L2 slab);
+// (with a bound of 1% of the support instead, the coarse Hertz L2 start cycled into a singular
+// tangent).
 
 #include "analysis/system_contribution.hpp"
 #include "contact/master_surface.hpp"
@@ -95,6 +99,9 @@ private:
   std::vector<int> multiplier_offset_;
   int n_unknowns_ = 0;
   std::vector<ContactState> states_;
+  /// Per pair and slave control point: some Gauss point of its support has been closed
+  /// (g_N <= 0) at an evaluation of this step (the open-support rule, above).
+  std::vector<std::vector<char>> touched_;
 };
 
 /// Current position of the slave Gauss points of facet f: (n_g^2 x 3).

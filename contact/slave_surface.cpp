@@ -21,7 +21,6 @@ SlaveSurface slave_surface(const BodyDiscretization& mesh, int body, const std::
   for (int a = 0; a < slave.n_points(); ++a)
     point_of[slave.nodes[a]] = a;
   slave.areas.setZero(slave.n_points());
-  slave.support_size.setZero(slave.n_points());
   const QuadratureRule rule = gauss_legendre(n_gauss);
   for (const FaceGeometry& f : mesh.faces.at(face)) {
     SlaveFacet facet;
@@ -49,8 +48,6 @@ SlaveSurface slave_surface(const BodyDiscretization& mesh, int body, const std::
       }
     const Eigen::Vector3d diagonal = X.colwise().maxCoeff() - X.colwise().minCoeff();
     slave.largest_facet = std::max(slave.largest_facet, diagonal.norm());
-    for (const int a : facet.points)
-      slave.support_size[a] = std::max(slave.support_size[a], diagonal.norm());
     slave.facets.push_back(std::move(facet));
   }
   return slave;

@@ -25,8 +25,7 @@ struct SlaveSurface {
   int n_gauss = 6;
   std::vector<int> nodes; ///< body node of every slave control point A
   std::vector<SlaveFacet> facets;
-  Eigen::VectorXd areas;        ///< A_A = int R_A dGamma_0 (40), computed once
-  Eigen::VectorXd support_size; ///< per control point: the largest diagonal of its facets' boxes
+  Eigen::VectorXd areas; ///< A_A = int R_A dGamma_0 (40), computed once
   int n_points() const { return static_cast<int>(nodes.size()); }
   /// The largest diagonal of a facet's reference bounding box.
   double largest_facet = 0.0;
