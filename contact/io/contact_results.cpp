@@ -81,8 +81,7 @@ std::string file_name(const std::string& name) {
 } // namespace
 
 ProfileSummary pressure_profile(const Scene& scene, const ContactPair& pair,
-                                const ContactState& state, const RadialProfile& profile,
-                                const Eigen::VectorXd& x, const DofMap& dofs) {
+                                const ContactState& state, const RadialProfile& profile) {
   const SlaveSurface& slave = pair.slave;
   const BodyDiscretization& mesh = scene.bodies[slave.body].mesh;
   std::map<int, int> point_of;
@@ -93,18 +92,20 @@ ProfileSummary pressure_profile(const Scene& scene, const ContactPair& pair,
     return (d - d.dot(profile.axis) * profile.axis).norm();
   };
   ProfileSummary summary;
-  // Samples on a 5 x 5 grid per facet, its corners included (the peak sits at a corner).
+  // Samples on an 11 x 11 grid per facet, its corners included (the peak sits at a corner), at
+  // their reference radius: the Hertz solution is a small-strain theory, its r the reference
+  // radius (measured at the deformed radius, the L2 error grew under refinement).
+  constexpr int n_samples = 10;
   Eigen::VectorXd R;
   Eigen::MatrixXd dR;
   for (const FaceGeometry& f : mesh.faces.at(slave.face))
-    for (int j = 0; j <= 4; ++j)
-      for (int i = 0; i <= 4; ++i) {
-        evaluate_local_basis(f.basis, {0.25 * i, 0.25 * j, 0.0}, R, dR);
+    for (int j = 0; j <= n_samples; ++j)
+      for (int i = 0; i <= n_samples; ++i) {
+        evaluate_local_basis(f.basis, {double(i) / n_samples, double(j) / n_samples, 0.0}, R, dR);
         Eigen::Vector3d X = Eigen::Vector3d::Zero();
         double p = 0.0;
         for (std::size_t a = 0; a < f.nodes.size(); ++a) {
-          X += R[a] * (mesh.reference_nodes.row(f.nodes[a]).transpose() +
-                       node_displacement(x, dofs, slave.body, f.nodes[a]));
+          X += R[a] * mesh.reference_nodes.row(f.nodes[a]).transpose();
           p -= R[a] * state.lambda_eff[point_of.at(f.nodes[a])];
         }
         summary.samples.emplace_back(radius(X), p);
@@ -133,16 +134,15 @@ ProfileSummary pressure_profile(const Scene& scene, const ContactPair& pair,
   auto exact = [&](double r) { return r < a ? p0 * std::sqrt(1.0 - (r / a) * (r / a)) : 0.0; };
   summary.peak_error = summary.peak_pressure / p0 - 1.0;
   summary.radius_error = summary.contact_radius / a - 1.0;
-  // L2 over the slave surface with its Gauss points (reference areas)
+  // L2 over the slave surface with its Gauss points (reference areas and radii)
   double error = 0.0, norm = 0.0;
   for (int f = 0; f < static_cast<int>(slave.facets.size()); ++f) {
     const SlaveFacet& facet = slave.facets[f];
-    const Eigen::MatrixXd xs = slave_points(slave, f, x, dofs);
     for (int g = 0; g < facet.values.rows(); ++g) {
       double p = 0.0;
       for (std::size_t k = 0; k < facet.points.size(); ++k)
         p -= facet.values(g, k) * state.lambda_eff[facet.points[k]];
-      const double e = exact(radius(xs.row(g).transpose()));
+      const double e = exact(radius(facet.points_x.row(g).transpose()));
       error += facet.weights[g] * (p - e) * (p - e);
       norm += facet.weights[g] * e * e;
     }
@@ -180,8 +180,7 @@ void ContactResultWriter::write_step(const StepRecord& record, const StaticSolve
     if (!contact_.profiles[k])
       continue;
     const RadialProfile& profile = *contact_.profiles[k];
-    profiles_[k] =
-        pressure_profile(scene_, pairs[k], contact.states()[k], profile, x, solver.dofs());
+    profiles_[k] = pressure_profile(scene_, pairs[k], contact.states()[k], profile);
     std::sort(profiles_[k]->samples.begin(), profiles_[k]->samples.end());
     std::ostringstream out;
     out << std::setprecision(10) << "r,p";

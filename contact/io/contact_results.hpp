@@ -30,10 +30,10 @@ struct ProfileSummary {
   std::vector<std::pair<double, double>> samples; ///< (r, p), sorted by r
 };
 
-/// x: the system's unknowns (displacements first).
+/// The pressure of the state against the reference radius about the profile's axis (the Hertz
+/// solution is a small-strain theory), sampled 11 x 11 per slave facet.
 ProfileSummary pressure_profile(const Scene& scene, const ContactPair& pair,
-                                const ContactState& state, const RadialProfile& profile,
-                                const Eigen::VectorXd& x, const DofMap& dofs);
+                                const ContactState& state, const RadialProfile& profile);
 
 class ContactResultWriter {
 public:

@@ -34,8 +34,7 @@ HertzRun run(const std::string& file) {
   r.converged = last.converged;
   r.log = log.str();
   r.state = contact.states()[0];
-  r.profile = pressure_profile(scene, contact.pairs()[0], r.state, *contact_scene.profiles[0],
-                               solver.displacement(), solver.dofs());
+  r.profile = pressure_profile(scene, contact.pairs()[0], r.state, *contact_scene.profiles[0]);
   return r;
 }
 
