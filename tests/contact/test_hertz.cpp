@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include <fstream>
 #include <iostream>
 #include <numbers>
 #include <sstream>
@@ -19,10 +20,10 @@ struct HertzRun {
   ContactState state;
   ProfileSummary profile;
   double size = 1.0; ///< the body's size (the sphere's radius)
+  int cutbacks = 0, iterations = 0;
 };
 
-HertzRun run(const std::string& file) {
-  Scene scene = read_scene(std::string(MORTISE_SAMPLES_DIR) + "/hertz/" + file);
+HertzRun solve(Scene& scene) {
   ContactScene contact_scene = read_contact(scene);
   StaticSolver solver(scene.bodies, scene.loads, scene.newton, scene.linear_solver);
   MortarContact contact(std::move(contact_scene.pairs), solver.dofs());
@@ -35,7 +36,14 @@ HertzRun run(const std::string& file) {
   r.log = log.str();
   r.state = contact.states()[0];
   r.profile = pressure_profile(scene, contact.pairs()[0], r.state, *contact_scene.profiles[0]);
+  r.cutbacks = last.cutbacks;
+  r.iterations = static_cast<int>(last.iterations.size()) - 1;
   return r;
+}
+
+HertzRun run(const std::string& file) {
+  Scene scene = read_scene(std::string(MORTISE_SAMPLES_DIR) + "/hertz/" + file);
+  return solve(scene);
 }
 
 } // namespace
@@ -72,4 +80,28 @@ TEST(Hertz, NurbsN2OnTheGradedMeshMatchesTheExactSolution) {
   // mortar_contact.hpp): the contact radius is right
   EXPECT_LT(std::abs(l2.profile.radius_error), 0.05);
   EXPECT_LT(l2.profile.min_pressure, n2.profile.min_pressure);
+}
+
+TEST(Hertz, CoarseLagrangeStartsConvergeWithoutCutbacks) {
+  // The coarse graded mesh (u 20, w 6, v 3) converted to L2: its first iterate brings points
+  // with small positive gaps into the active set; an open-support bound of 1% of the support
+  // (952b1ad) let them cycle into a singular tangent (BENCHMARKS.md, 2026-12-16).
+  std::ifstream in(std::string(MORTISE_SAMPLES_DIR) + "/hertz/hertz.json");
+  std::stringstream text;
+  text << in.rdbuf();
+  std::string scene_text = text.str();
+  const std::size_t begin = scene_text.find("\"refine\": {");
+  ASSERT_NE(begin, std::string::npos);
+  const std::size_t end = scene_text.find('}', begin);
+  scene_text.replace(
+      begin, end + 1 - begin,
+      R"("refine": {"grade": ["u=max:20:0.75:0.1", "w=max:6:0.75:0.1"], "h": ["v=3"]},
+                        "discretization": {"type": "lagrange", "order": 2, "matched": "outer"})");
+  Scene scene =
+      parse_scene(scene_text, "hertz_coarse_l2.json", std::string(MORTISE_SAMPLES_DIR) + "/hertz");
+  const HertzRun l2 = solve(scene);
+  ASSERT_TRUE(l2.converged) << l2.log;
+  EXPECT_EQ(l2.cutbacks, 0) << l2.log;
+  EXPECT_LE(l2.iterations, 5) << l2.log;
+  EXPECT_NEAR(l2.state.force.z(), std::numbers::pi * 1e-4 / 4, 1e-2 * std::numbers::pi * 1e-4 / 4);
 }
