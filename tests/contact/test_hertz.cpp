@@ -2,6 +2,7 @@
 // runs them: N2 on the graded mesh against the exact solution, and the same with L2.
 #include "analysis/io/scene_file.hpp"
 #include "contact/io/contact_results.hpp"
+#include "support/text.hpp"
 
 #include <gtest/gtest.h>
 
@@ -89,16 +90,13 @@ TEST(Hertz, CoarseLagrangeStartsConvergeWithoutCutbacks) {
   std::ifstream in(std::string(MORTISE_SAMPLES_DIR) + "/hertz/hertz.json");
   std::stringstream text;
   text << in.rdbuf();
-  std::string scene_text = text.str();
-  const std::size_t begin = scene_text.find("\"refine\": {");
-  ASSERT_NE(begin, std::string::npos);
-  const std::size_t end = scene_text.find('}', begin);
-  scene_text.replace(
-      begin, end + 1 - begin,
-      R"("refine": {"grade": ["u=max:20:0.75:0.1", "w=max:6:0.75:0.1"], "h": ["v=3"]},
-                        "discretization": {"type": "lagrange", "order": 2, "matched": "outer"})");
+  const std::string coarse =
+      test::with(text.str(),
+                 R"("refine": {"grade": ["u=max:40:0.75:0.1", "w=max:12:0.75:0.1"], "h": ["v=6"]})",
+                 R"("refine": {"grade": ["u=max:20:0.75:0.1", "w=max:6:0.75:0.1"], "h": ["v=3"]},
+         "discretization": {"type": "lagrange", "order": 2, "matched": "outer"})");
   Scene scene =
-      parse_scene(scene_text, "hertz_coarse_l2.json", std::string(MORTISE_SAMPLES_DIR) + "/hertz");
+      parse_scene(coarse, "hertz_coarse_l2.json", std::string(MORTISE_SAMPLES_DIR) + "/hertz");
   const HertzRun l2 = solve(scene);
   ASSERT_TRUE(l2.converged) << l2.log;
   EXPECT_EQ(l2.cutbacks, 0) << l2.log;
