@@ -28,9 +28,9 @@
 // Hertz mesh with L2): those points stay inactive. A support once touched stays so until the
 // step ends: the rule switches the contact force of a point with lambda_hat_A != 0 on or off,
 // a jump in the residual, and a rule on the current gaps alone lets the points at the edge of a
-// contact zone, whose gaps hover about 0, jump on and off for ever (an L2 die on an L2 slab);
-// (with a bound of 1% of the support instead, the coarse Hertz L2 start cycled into a singular
-// tangent).
+// contact zone, whose gaps hover about 0, jump on and off for ever (an L2 die on an L2 slab).
+// A bound of 1% of the support instead made the coarse Hertz L2 start cycle into a singular
+// tangent.
 
 #include "analysis/system_contribution.hpp"
 #include "contact/master_surface.hpp"
