@@ -161,9 +161,11 @@ StepRecord StaticSolver::solve_to(double t, Verbosity verbosity, std::ostream& l
         usable && norm * norm <= (1 - 2 * settings_.sufficient_decrease * step_length) *
                                      norm_start * norm_start;
     // An update that changes the active set is let through, unless that active set was seen
-    // before in this solve (cycling): then it must decrease |r| like any other.
+    // before in this solve (cycling) or |r| grows past branch_growth times the larger of |r| at
+    // the update's start and |r_0|: then it must decrease |r| like any other.
     const bool new_branch = discrete_state != state_start &&
-                            (!settings_.end_cycling || seen_states.count(discrete_state) == 0);
+                            (!settings_.end_cycling || seen_states.count(discrete_state) == 0) &&
+                            usable && norm <= settings_.branch_growth * std::max(norm_start, r0);
     if (iteration > 0 && backtracks < settings_.max_line_search &&
         (!usable || (!sufficient && !new_branch))) {
       ++backtracks;

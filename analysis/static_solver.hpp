@@ -42,16 +42,20 @@ struct NewtonSettings {
   /// is piecewise smooth, and a full step that barely lowers |r| is common.) The prescribed dofs
   /// are not damped. An update that changes a contribution's discrete state (the contact active
   /// set) is let through: the semi-smooth Newton of the augmented Lagrangian then solves another
-  /// branch of its equations, whose residual may be larger at first (60x on the coarse L2 Hertz
-  /// mesh), and damping it only slows it. The anti-cycling rule (end_cycling): only an
-  /// active set not yet seen in the step's iterations is let through so; a return to an earlier
-  /// one must pass the sufficient decrease like any other update. There are finitely many
-  /// active sets, so the free passes end and the descent of the line search takes over.
+  /// branch of its equations, whose residual may be larger than the last iterate's, and damping
+  /// it only slows it. Two rules bound these free passes. The anti-cycling rule (end_cycling):
+  /// only an active set not yet seen in the step's iterations is let through so; a return to an
+  /// earlier one must pass the sufficient decrease like any other update. There are finitely
+  /// many active sets, so the free passes end and the descent of the line search takes over. The
+  /// growth rule: a new active set whose |r| exceeds branch_growth times the larger of |r| at the
+  /// update's start and |r_0| is damped too (block ironing with N1: a chain of new active sets,
+  /// each with a larger residual, 0.1 -> 0.7 -> 5 -> 14, led into inverted elements).
   /// Fallback: where no trial is good, the smallest valid trial is taken and Newton goes on (the
   /// iteration limit and the cutback still apply).
   int max_line_search = 4;
   double sufficient_decrease = 0.1;
-  bool end_cycling = true; ///< off: every new active set passes (for comparison)
+  bool end_cycling = true;    ///< off: every new active set passes (for comparison)
+  double branch_growth = 1.0; ///< infinity: a new active set passes whatever its residual
   /// A displacement update larger than this many times the model's size is a singular tangent.
   double singular_factor = 1e6;
   int max_cutbacks = 8;

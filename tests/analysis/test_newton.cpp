@@ -8,6 +8,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 #include <sstream>
 
 using namespace mortise;
@@ -50,28 +51,39 @@ private:
   double first_, later_;
 };
 
-/// One unknown x of its own with the residual atan(x - 3) and its true tangent. With
-/// `with_side`, also a discrete state like a contact active set: whether x > 3 (every full Newton
-/// update from x = 0 overshoots to the other side, so it flips each time).
+/// One unknown x of its own with the residual atan(x - 3) and its true tangent, and a discrete
+/// state like a contact active set: none, whether x > 3 (`side`: every full Newton update from
+/// x = 0 overshoots to the other side, so it flips each time), or one never seen before (`fresh`:
+/// the number of evaluations so far, a model of an active set that changes at every iterate).
 class ArcTangent final : public SystemContribution {
 public:
-  explicit ArcTangent(bool with_side = false) : with_side_(with_side) {}
+  enum class State { none, side, fresh };
+  explicit ArcTangent(State state = State::none) : state_(state) {}
   int n_unknowns() const override { return 1; }
   void add(const Eigen::VectorXd& x, int first, const Evaluation&, Eigen::VectorXd& R,
            std::vector<Eigen::Triplet<double>>* K) override {
     const double y = x[first] - 3.0;
     beyond_ = y > 0;
+    ++evaluations_;
     R[first] += std::atan(y);
     if (K)
       K->emplace_back(first, first, 1.0 / (1.0 + y * y));
   }
   std::vector<char> discrete_state() const override {
-    return with_side_ ? std::vector<char>{beyond_} : std::vector<char>{};
+    switch (state_) {
+    case State::side:
+      return {beyond_};
+    case State::fresh:
+      return {static_cast<char>(evaluations_ % 128), static_cast<char>(evaluations_ / 128)};
+    default:
+      return {};
+    }
   }
 
 private:
-  bool with_side_;
+  State state_;
   char beyond_ = 0;
+  int evaluations_ = 0;
 };
 
 LoadCase clamped(const BodyDiscretization& mesh) {
@@ -227,8 +239,9 @@ TEST(Newton, AReturnToAnEarlierActiveSetMustDecreaseTheResidual) {
   for (const bool end_cycling : {false, true}) {
     NewtonSettings settings;
     settings.end_cycling = end_cycling;
+    settings.branch_growth = std::numeric_limits<double>::infinity(); // this rule alone
     StaticSolver solver(bodies, clamped(bodies[0].mesh), settings);
-    ArcTangent residual(true);
+    ArcTangent residual(ArcTangent::State::side);
     solver.add_contribution(residual);
     std::ostringstream log;
     const StepRecord step = solver.solve_to(1.0, Verbosity::verbose, log);
@@ -240,4 +253,29 @@ TEST(Newton, AReturnToAnEarlierActiveSetMustDecreaseTheResidual) {
     }
   }
   EXPECT_FALSE(converged[0]) << "the case does not cycle without the rule";
+}
+
+TEST(Newton, ANewActiveSetWhoseResidualGrowsIsDamped) {
+  // atan(x - 3) from x = 0 with an active set that is new at every iterate: the anti-cycling
+  // rule never applies, every update passes as a new branch and Newton diverges (12.5, -133,
+  // ...); the growth rule damps the updates that raise |r| above its start.
+  const LameParameters lame = LameParameters::from_young_poisson(1.0, 0.3);
+  const std::vector<Body> bodies = cube(1, 1, LinearElastic{lame});
+  bool converged[2] = {false, false};
+  for (const double growth : {std::numeric_limits<double>::infinity(), 1.0}) {
+    NewtonSettings settings;
+    settings.branch_growth = growth;
+    StaticSolver solver(bodies, clamped(bodies[0].mesh), settings);
+    ArcTangent residual(ArcTangent::State::fresh);
+    solver.add_contribution(residual);
+    std::ostringstream log;
+    const StepRecord step = solver.solve_to(1.0, Verbosity::verbose, log);
+    converged[growth == 1.0 ? 1 : 0] = step.converged;
+    if (growth == 1.0) {
+      ASSERT_TRUE(step.converged) << step.failure << "\n" << log.str();
+      EXPECT_NEAR(solver.displacement()[solver.contribution_offset(0)], 3.0, 1e-10);
+      EXPECT_LE(step.iterations.size(), 10u) << log.str();
+    }
+  }
+  EXPECT_FALSE(converged[0]) << "the case does not diverge without the rule";
 }
