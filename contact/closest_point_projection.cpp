@@ -63,8 +63,10 @@ Projection closest_point_projection(const NurbsPatch& master, const Eigen::Vecto
   MORTISE_CHECK(master.parametric_dimension() == 2,
                 "a master surface has 2 parametric directions, this patch has "
                     << master.parametric_dimension());
-  const std::array<double, 2> lo{master.knot_vector(0).first(), master.knot_vector(1).first()};
-  const std::array<double, 2> hi{master.knot_vector(0).last(), master.knot_vector(1).last()};
+  const std::array<double, 2> lo{master.knot_vector(0).first() - settings.extension[0],
+                                 master.knot_vector(1).first() - settings.extension[2]};
+  const std::array<double, 2> hi{master.knot_vector(0).last() + settings.extension[1],
+                                 master.knot_vector(1).last() + settings.extension[3]};
   auto clamp = [&](Eigen::Vector2d xi) {
     for (int a = 0; a < 2; ++a)
       xi[a] = std::clamp(xi[a], lo[a], hi[a]);

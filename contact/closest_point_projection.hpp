@@ -7,6 +7,8 @@
 
 #include <Eigen/Dense>
 
+#include <array>
+
 namespace mortise {
 
 /// The master surface's frame at a parametric point: tau_alpha = x_m,alpha, the metric
@@ -29,11 +31,15 @@ struct ProjectionSettings {
   int max_iterations = 30;
   /// converged when |f_alpha| <= tolerance |tau_alpha| (size of the master + |x_s|)
   double tolerance = 1e-14;
+  /// How far xi may go beyond u_min, u_max, v_min, v_max (parametric units): the surface
+  /// continued by its end spans' polynomials (a master piece across an edge it shares with
+  /// another piece). A projection there is `converged`.
+  std::array<double, 4> extension{0.0, 0.0, 0.0, 0.0};
 };
 
 struct Projection {
   enum class Status {
-    converged, ///< f_alpha = 0 inside the parameter domain
+    converged, ///< f_alpha = 0 inside the parameter domain (with its extension)
     outside,   ///< the closest point lies on the domain boundary with f pointing out: the slave
                ///< point does not project onto this master (the rule of formulation.md sect. 5)
     failed     ///< no convergence (counted, never silently accepted)

@@ -319,12 +319,77 @@ std::array<double, 4> parameter_domain(const NurbsPatch& surface) {
 
 } // namespace
 
-MasterPoint MasterConfiguration::project(const Eigen::Vector3d& x_s) const {
+void MasterConfiguration::add_basis(int index, MasterPoint& result) const {
+  // An edge point of a convex kink starts no hysteresis: it is the nearest point of both pieces.
+  result.piece = {result.kink ? -1 : index, result.projection.xi};
+  if (master_.rigid())
+    return;
+  if (!master_.facets.empty()) {
+    const MasterFacet& m = master_.facets[index];
+    evaluate_local_basis(m.basis, result.projection.xi, result.values, result.derivatives);
+    result.nodes = m.nodes;
+    return;
+  }
+  const NurbsBasisValues basis = nurbs_basis(current_[index], result.projection.xi, 1);
+  const MasterPatch& patch = master_.patches[index];
+  for (const int a : basis.indices)
+    result.nodes.push_back(patch.nodes[a]);
+  result.values = basis.values;
+  result.derivatives = basis.first;
+}
+
+MasterPoint MasterConfiguration::project_on_previous(const Eigen::Vector3d& x_s,
+                                                     const MasterPiece& previous,
+                                                     double reach) const {
+  MasterPoint result; // far: not kept
+  const bool lagrange = !master_.facets.empty();
+  const int count = static_cast<int>(lagrange ? master_.facets.size() : current_.size());
+  if (master_.plane || reach <= 0 || previous.index < 0 || previous.index >= count)
+    return result;
+  const int i = previous.index;
+  const NurbsPatch& piece = lagrange ? bezier_[i] : current_[i];
+  const std::array<bool, 4>& interior =
+      lagrange ? master_.facets[i].interior : master_.patches[i].interior;
+  // Continued across shared edges (v_min, u_max, v_max, u_min) by half its end element.
+  auto end_element = [&](int d, bool last) {
+    const std::vector<double> k = piece.knot_vector(d).unique_knots();
+    return 0.5 * (last ? k[k.size() - 1] - k[k.size() - 2] : k[1] - k[0]);
+  };
+  ProjectionSettings settings;
+  settings.extension = {
+      interior[3] ? end_element(0, false) : 0.0, interior[1] ? end_element(0, true) : 0.0,
+      interior[0] ? end_element(1, false) : 0.0, interior[2] ? end_element(1, true) : 0.0};
+  Projection projection;
+  try {
+    projection = closest_point_projection(piece, x_s, previous.xi, settings);
+  } catch (const Error&) {
+    return result;
+  }
+  if (projection.status != Projection::Status::converged)
+    return result;
+  const std::array<double, 4> domain = parameter_domain(piece);
+  const ParametricPoint inside{std::clamp(projection.xi[0], domain[0], domain[1]),
+                               std::clamp(projection.xi[1], domain[2], domain[3]), 0};
+  if (inside != projection.xi && (evaluate(piece, inside) - projection.frame.point).norm() > reach)
+    return result;
+  result.status = MasterPoint::Status::projected;
+  result.projection = projection;
+  add_basis(i, result);
+  return result;
+}
+
+MasterPoint MasterConfiguration::project(const Eigen::Vector3d& x_s, const MasterPiece& previous,
+                                         double reach) const {
   MasterPoint result;
   if (master_.plane) {
     result.status = MasterPoint::Status::projected;
     result.projection = closest_point_projection(*master_.plane, x_s);
     return result;
+  }
+  if (previous.index >= 0) {
+    MasterPoint kept = project_on_previous(x_s, previous, reach);
+    if (kept.status == MasterPoint::Status::projected)
+      return kept;
   }
   if (!master_.facets.empty())
     return project_on_facets(x_s);
@@ -378,14 +443,8 @@ MasterPoint MasterConfiguration::project(const Eigen::Vector3d& x_s) const {
     return result; // far
   int piece = -1;
   result.status = nearest.decide(x_s, result, piece);
-  if (result.status != MasterPoint::Status::projected || master_.rigid())
-    return result;
-  const NurbsBasisValues basis = nurbs_basis(current_[piece], result.projection.xi, 1);
-  const MasterPatch& patch = master_.patches[piece];
-  for (const int a : basis.indices)
-    result.nodes.push_back(patch.nodes[a]);
-  result.values = basis.values;
-  result.derivatives = basis.first;
+  if (result.status == MasterPoint::Status::projected)
+    add_basis(piece, result);
   return result;
 }
 
@@ -417,11 +476,8 @@ MasterPoint MasterConfiguration::project_on_facets(const Eigen::Vector3d& x_s) c
   }
   int best = -1;
   result.status = nearest.decide(x_s, result, best);
-  if (result.status != MasterPoint::Status::projected || master_.rigid())
-    return result;
-  const MasterFacet& m = master_.facets[best];
-  evaluate_local_basis(m.basis, result.projection.xi, result.values, result.derivatives);
-  result.nodes = m.nodes;
+  if (result.status == MasterPoint::Status::projected)
+    add_basis(best, result);
   return result;
 }
 

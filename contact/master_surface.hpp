@@ -57,6 +57,12 @@ std::vector<MasterPatch> master_patches(const MultiPatch& multipatch,
                                         const std::vector<std::vector<int>>& patch_nodes,
                                         const std::string& name);
 
+/// The piece (NURBS) or facet (Lagrange) of a master that carried a slave point, and where.
+struct MasterPiece {
+  int index = -1; ///< -1: none
+  ParametricPoint xi{0, 0, 0};
+};
+
 /// The projection of one slave point and the master basis that carries it.
 struct MasterPoint {
   enum class Status {
@@ -72,6 +78,7 @@ struct MasterPoint {
   Eigen::MatrixXd derivatives; ///< (n x 2) R^m_b,alpha
   bool kink = false;           ///< on an edge between two pieces (a convex kink of the master)
   int kink_direction = -1;     ///< the parametric direction along the kink's edge (-1: a corner)
+  MasterPiece piece;           ///< the piece or facet that carries the projection
 };
 
 /// The master surface in a configuration: current control points and the search hierarchy of
@@ -88,7 +95,15 @@ public:
   /// on an edge between two pieces (outside both, at a convex kink of the C0 surface): then that
   /// edge point is the projection, the gap its signed distance and the normal the direction to
   /// x_s (no curvature).
-  MasterPoint project(const Eigen::Vector3d& x_s) const;
+  ///
+  /// Hysteresis across C0 edges: with `previous` (the piece that carried this slave point at the
+  /// last evaluation), the point stays on that piece, continued across the edges it shares with
+  /// other pieces (its end spans' polynomials), as long as its projection there lies within
+  /// `reach` (a distance) of the piece's own domain; only beyond that does the nearest piece take
+  /// over. A point near a kink then sees one smooth surface while Newton converges, instead of a
+  /// normal and a basis that jump whenever it crosses the bisector of the kink.
+  MasterPoint project(const Eigen::Vector3d& x_s, const MasterPiece& previous = {},
+                      double reach = 0.0) const;
 
   /// Whether a slave point in `box` could have a candidate facet at all (false: the boxes of
   /// every master facet, enlarged by the margin, miss it). A rigid plane meets everything.
@@ -96,6 +111,12 @@ public:
 
 private:
   MasterPoint project_on_facets(const Eigen::Vector3d& x_s) const;
+  /// The projection onto `previous` continued across its shared edges, if it lies within `reach`
+  /// of the piece's domain (else status `far`).
+  MasterPoint project_on_previous(const Eigen::Vector3d& x_s, const MasterPiece& previous,
+                                  double reach) const;
+  /// The master basis at the projection onto piece (or facet) `index`.
+  void add_basis(int index, MasterPoint& result) const;
 
   const MasterSurface& master_;
   double margin_ = 0.0;

@@ -25,11 +25,14 @@ Eigen::MatrixXd slave_points(const SlaveSurface& slave, int facet, const Eigen::
 }
 
 MortarContact::MortarContact(std::vector<ContactPair> pairs, const DofMap& dofs)
-    : pairs_(std::move(pairs)), dofs_(dofs), states_(pairs_.size()), touched_(pairs_.size()) {
+    : pairs_(std::move(pairs)), dofs_(dofs), states_(pairs_.size()), touched_(pairs_.size()),
+      pieces_(pairs_.size()) {
   for (ContactPair& pair : pairs_) {
     MORTISE_CHECK(pair.eps_N > 0, "contact pair \"" << pair.name << "\": eps_N must be positive");
     if (pair.search_margin <= 0)
       pair.search_margin = 2 * pair.slave.largest_facet;
+    if (pair.kink_hysteresis < 0)
+      pair.kink_hysteresis = 0.1 * pair.slave.largest_facet;
     const bool al = pair.method == ContactMethod::augmented_lagrangian;
     multiplier_offset_.push_back(al ? n_unknowns_ : -1);
     if (al)
@@ -53,13 +56,16 @@ void merge(std::vector<std::pair<int, double>>& v) {
 }
 
 /// Search and projection of every slave Gauss point in the current configuration (3): per
-/// facet, per Gauss point.
+/// facet, per Gauss point. `previous`: the pieces that carried them at the last evaluation
+/// (updated).
 std::vector<std::vector<MasterPoint>>
-project_slave_points(const ContactPair& pair, const Eigen::VectorXd& x, const DofMap& dofs) {
+project_slave_points(const ContactPair& pair, const Eigen::VectorXd& x, const DofMap& dofs,
+                     std::vector<std::vector<MasterPiece>>& previous) {
   const SlaveSurface& slave = pair.slave;
   const MasterConfiguration master(pair.master, x, dofs, pair.search_margin);
   const int n_facets = static_cast<int>(slave.facets.size());
   std::vector<std::vector<MasterPoint>> projected(n_facets);
+  previous.resize(n_facets);
   // A slave surface whose box meets no enlarged master facet box is far everywhere: no projection.
   AxisAlignedBox slave_box;
   for (int f = 0; f < n_facets; ++f) {
@@ -76,8 +82,11 @@ project_slave_points(const ContactPair& pair, const Eigen::VectorXd& x, const Do
   for (int f = 0; f < n_facets; ++f) {
     const Eigen::MatrixXd xs = slave_points(slave, f, x, dofs);
     projected[f].resize(xs.rows());
-    for (int g = 0; g < xs.rows(); ++g)
-      projected[f][g] = master.project(xs.row(g).transpose());
+    previous[f].resize(xs.rows());
+    for (int g = 0; g < xs.rows(); ++g) {
+      projected[f][g] = master.project(xs.row(g).transpose(), previous[f][g], pair.kink_hysteresis);
+      previous[f][g] = projected[f][g].piece;
+    }
   }
   return projected;
 }
@@ -148,7 +157,8 @@ void MortarContact::add(const Eigen::VectorXd& x, int first, const Evaluation& a
     const int n = slave.n_points();
     const int n_facets = static_cast<int>(slave.facets.size());
     const int n_g = slave.n_gauss * slave.n_gauss;
-    const std::vector<std::vector<MasterPoint>> projected = project_slave_points(pair, x, dofs_);
+    const std::vector<std::vector<MasterPoint>> projected =
+        project_slave_points(pair, x, dofs_, pieces_[k]);
     const WeightedGaps gaps = weighted_gaps(slave, projected, state);
     const Eigen::VectorXd& gap_integral = gaps.integral;
     const std::vector<char>& far = gaps.far;

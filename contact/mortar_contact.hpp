@@ -18,7 +18,11 @@
 // C0 masters (Lagrange, N1, repeated knots, several patches): a slave point whose nearest master
 // point lies on an edge between two pieces projects onto that edge point (master_surface.hpp);
 // its geometric tangent is the second variation of the distance to the edge
-// (kink_second_variation), with 1/g taken at |g| >= 1e-3 of the largest slave facet.
+// (kink_second_variation), with 1/g taken at |g| >= 1e-3 of the largest slave facet. Each slave
+// Gauss point remembers the piece that carried it at the last evaluation (of any step or
+// attempt) and stays on it, continued across its shared edges, within `kink_hysteresis`
+// (MasterConfiguration::project): the residual is then smooth along Newton's iterates near a
+// kink, and a point changes pieces only after moving that far, so it cannot cycle between them.
 //
 // Open supports: a control point is active only if its support has been touched in the step:
 // some projected Gauss point of its support had g_N <= 0 at the step's start or at an
@@ -60,6 +64,11 @@ struct ContactPair {
   /// Off: the tangent has the main part only (for comparisons; the run then loses quadratic
   /// convergence on curved masters).
   bool geometric_tangent = true;
+  /// Hysteresis at the C0 edges of a master (MasterConfiguration::project): a slave Gauss point
+  /// stays on the piece that carried it at the last evaluation, continued across its shared
+  /// edges, while its projection lies within this distance of that piece. Negative: a tenth of
+  /// the largest slave facet; 0: off (every evaluation takes the nearest piece).
+  double kink_hysteresis = -1.0;
 };
 
 /// The state of a pair at the last evaluation, per slave control point and in total.
@@ -102,6 +111,8 @@ private:
   /// Per pair and slave control point: some Gauss point of its support has been closed
   /// (g_N <= 0) at an evaluation of this step (the open-support rule, above).
   std::vector<std::vector<char>> touched_;
+  /// Per pair, facet and Gauss point: the master piece that carried it at the last evaluation.
+  std::vector<std::vector<std::vector<MasterPiece>>> pieces_;
 };
 
 /// Current position of the slave Gauss points of facet f: (n_g^2 x 3).

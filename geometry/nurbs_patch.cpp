@@ -101,7 +101,9 @@ void nurbs_basis(const NurbsPatch& patch, const ParametricPoint& xi, int n_deriv
       continue;
     }
     const KnotVector& kv = patch.knot_vector(d);
-    const double u = std::clamp(xi[d], kv.first(), kv.last());
+    // Outside the domain: the end span's polynomial, extrapolated (A2.2 and A2.3 hold for any
+    // u; contact masters are continued beyond the edges they share with another piece).
+    const double u = xi[d];
     const int span = kv.find_span(u);
     const int p = kv.degree();
     Eigen::Map<Eigen::MatrixXd, 0, Eigen::OuterStride<3>> ders(

@@ -102,7 +102,7 @@ struct NurbsBasisValues {
 };
 
 /// Evaluates the non-zero rational basis functions and derivatives of order <= n_derivatives
-/// (0, 1 or 2) at xi. Points outside the domain are clamped to it.
+/// (0, 1 or 2) at xi. Outside the domain: the end spans' polynomials, extrapolated.
 NurbsBasisValues nurbs_basis(const NurbsPatch& patch, const ParametricPoint& xi, int n_derivatives);
 /// As above, into a caller-owned result (no allocation once it is sized).
 void nurbs_basis(const NurbsPatch& patch, const ParametricPoint& xi, int n_derivatives,

@@ -86,9 +86,9 @@ ContactScene read_contact(const Scene& scene) {
   for (std::size_t k = 0; k < list.size(); ++k) {
     const Json& j = list[k];
     const Context at = top[k];
-    json::expect_keys(
-        j, at, {"slave", "master"},
-        {"name", "method", "eps_N", "gauss_points", "search_margin", "initial_gap", "profile"});
+    json::expect_keys(j, at, {"slave", "master"},
+                      {"name", "method", "eps_N", "gauss_points", "search_margin", "initial_gap",
+                       "kink_hysteresis", "profile"});
     ContactPair pair;
     const Json& s = j["slave"];
     json::expect_keys(s, at["slave"], {"body", "face"}, {});
@@ -126,6 +126,11 @@ ContactScene read_contact(const Scene& scene) {
       pair.initial_gap = json::number_at(j["initial_gap"], at["initial_gap"]);
       if (pair.initial_gap < 0)
         at["initial_gap"].fail("expected a gap >= 0 (leave the key out to switch it off)");
+    }
+    if (j.contains("kink_hysteresis")) {
+      pair.kink_hysteresis = json::number_at(j["kink_hysteresis"], at["kink_hysteresis"]);
+      if (!(pair.kink_hysteresis >= 0))
+        at["kink_hysteresis"].fail("expected a distance >= 0 (0: off)");
     }
     std::optional<RadialProfile> profile;
     if (j.contains("profile")) {

@@ -440,3 +440,51 @@ TEST(MortarContact, TangentEqualsFiniteDifferencesAtTheConvexKinksOfATrilinearMa
   const double error = tangent_error(contact, x, dofs.n_dofs, columns);
   EXPECT_LT(error, 1e-6);
 }
+
+TEST(MasterConfiguration, ASlavePointKeepsItsPieceAcrossAConcaveKinkWithinTheHysteresis) {
+  // The trilinear slab of the test above, its top a valley along y at x = 0 (z = -0.5 + 0.5|x|),
+  // seen from above: a concave kink. The point (0.15, 0.1, -0.3) is nearest to the right piece
+  // (gap 0.125 / sqrt(1.25)); its projection onto the left piece, continued across the valley,
+  // lies 0.04 beyond it in x (0.04 sqrt(1.25) in the plane), gap 0.275 / sqrt(1.25).
+  MultiPatch slab = box({-1, -0.5, -1}, {2, 1, 1});
+  slab.patches[0] = refine_uniformly(refine_uniformly(slab.patches[0], 0, 2), 1, 2);
+  {
+    const NurbsPatch& s = slab.patches[0];
+    ControlNet points = s.control_points();
+    for (int j = 0; j < s.n_basis(1); ++j)
+      points(s.index(1, j, 1), 2) -= 0.5;
+    slab.patches[0] = NurbsPatch(s.knot_vectors(), points, s.weights());
+  }
+  std::vector<Body> bodies;
+  bodies.push_back({"slab", discretize(slab, QuadratureChoice::p_plus_1),
+                    LinearElastic{LameParameters::from_young_poisson(1.0, 0.3)}});
+  int n_global = 0;
+  MasterSurface master;
+  master.body = 0;
+  master.patches = master_patches(slab, global_control_points(slab, n_global), "zmax");
+  const DofMap dofs(bodies);
+  const MasterConfiguration configuration(master, Eigen::VectorXd::Zero(dofs.n_dofs), dofs, 1.0);
+  const double root = std::sqrt(1.25);
+  const MasterPoint left = configuration.project({-0.5, 0.1, -0.2});
+  ASSERT_EQ(left.status, MasterPoint::Status::projected);
+  ASSERT_GT(left.projection.frame.normal.x(), 0.0); // the left piece, rising to x = -1
+  const Eigen::Vector3d x_s(0.15, 0.1, -0.3);
+  const MasterPoint nearest = configuration.project(x_s);
+  EXPECT_LT(nearest.projection.frame.normal.x(), 0.0);
+  EXPECT_NEAR(nearest.projection.gap, 0.125 / root, 1e-12);
+  EXPECT_NE(nearest.piece.index, left.piece.index);
+  for (const double reach : {0.1, 0.01}) {
+    const MasterPoint kept = configuration.project(x_s, left.piece, reach);
+    ASSERT_EQ(kept.status, MasterPoint::Status::projected);
+    if (reach > 0.04 * root) { // within the hysteresis: still the left piece, continued
+      EXPECT_EQ(kept.piece.index, left.piece.index);
+      EXPECT_NEAR(kept.projection.gap, 0.275 / root, 1e-12);
+      EXPECT_NEAR(kept.projection.frame.point.x(), 0.04, 1e-12);
+      EXPECT_NEAR(kept.values.sum(), 1.0, 1e-12); // the continued basis, with its nodes
+      EXPECT_EQ(kept.nodes.size(), 4u);
+    } else { // beyond it: the nearest piece takes over
+      EXPECT_EQ(kept.piece.index, nearest.piece.index);
+      EXPECT_NEAR(kept.projection.gap, 0.125 / root, 1e-12);
+    }
+  }
+}
