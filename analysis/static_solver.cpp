@@ -87,10 +87,32 @@ StepRecord StaticSolver::solve_to(double t, Verbosity verbosity, std::ostream& l
   f_ext.head(n) = external_forces(bodies_, assembler_.dofs(), loads_, t);
   // The prescribed increment: a load for the free dofs through the tangent in the first solve
   // (the predictor), so that the free dofs next to a moved face follow it.
+  // With the extrapolating predictor, from u_n + (t - t_n) / (t_n - t_n-1) (u_n - u_n-1).
+  Eigen::VectorXd u = u_;
+  bool extrapolated = false;
+  if (settings_.extrapolate && time_before_ >= 0 && time_ > time_before_ &&
+      u_before_.size() == u_.size()) {
+    // Only while the prescribed motion goes on as before: its extrapolation within 10% of its
+    // increment (not where an indentation turns into sliding).
+    const Eigen::VectorXd trial = u_ + (t - time_) / (time_ - time_before_) * (u_ - u_before_);
+    double miss = 0.0, step = 0.0;
+    for (int d = 0; d < n; ++d)
+      if (constrained[d]) {
+        miss += std::pow(prescribed[d] - trial[d], 2);
+        step += std::pow(prescribed[d] - u_[d], 2);
+      }
+    if (miss <= 0.01 * step) {
+      u = trial;
+      extrapolated = true;
+    }
+  }
   Eigen::VectorXd increment = Eigen::VectorXd::Zero(n_total);
-  for (int d = 0; d < n; ++d)
-    if (constrained[d])
-      increment[d] = prescribed[d] - u_[d];
+  auto prescribed_increment = [&] {
+    for (int d = 0; d < n; ++d)
+      if (constrained[d])
+        increment[d] = prescribed[d] - u[d];
+  };
+  prescribed_increment();
   const bool follower = has_follower_loads(loads_);
   Eigen::VectorXd R_bulk, R(n_total), r(n_total), out_of_balance;
   std::vector<Eigen::Triplet<double>> entries;
@@ -105,6 +127,8 @@ StepRecord StaticSolver::solve_to(double t, Verbosity verbosity, std::ostream& l
   auto accept = [&](const Eigen::VectorXd& u, double norm) {
     record.iterations.push_back(
         {norm, 0.0, record.iterations.empty() ? 1.0 : record.iterations.back().step_length});
+    u_before_ = u_;
+    time_before_ = time_;
     u_ = u;
     reactions_ = out_of_balance;
     constrained_ = constrained;
@@ -115,7 +139,6 @@ StepRecord StaticSolver::solve_to(double t, Verbosity verbosity, std::ostream& l
     return record;
   };
 
-  Eigen::VectorXd u = u_;
   Eigen::VectorXd u_start, du_free, du_fixed; // the last update: u = u_start + du_fixed + s du_free
   double norm_start = 0.0, step_length = 1.0, r0 = 0.0, e0 = 0.0;
   std::vector<char> state_start;
@@ -152,6 +175,12 @@ StepRecord StaticSolver::solve_to(double t, Verbosity verbosity, std::ostream& l
       scale = std::max(f.head(n).stableNorm(), R_bulk.stableNorm());
     }
     const bool usable = assembled.valid && std::isfinite(norm);
+    if (iteration == 0 && extrapolated && !usable) { // start again from u_n
+      u = u_;
+      extrapolated = false;
+      prescribed_increment();
+      continue;
+    }
 
     // Line search: shorten a free update that inverts an element, or that does not decrease |r|
     // enough (Armijo: |r_s|^2 <= (1 - 2 c s) |r_0|^2) on the branch (active set) it started from.

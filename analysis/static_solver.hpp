@@ -58,6 +58,13 @@ struct NewtonSettings {
   double branch_growth = 1.0; ///< infinity: a new active set passes whatever its residual
   /// A displacement update larger than this many times the model's size is a singular tangent.
   double singular_factor = 1e6;
+  /// Predictor: from the second step on, Newton starts from the last two converged states
+  /// extrapolated linearly to the step's time (u_n + (t - t_n) / (t_n - t_n-1) (u_n - u_n-1), the
+  /// contributions' unknowns too), and the tangent predictor applies what is left of the
+  /// prescribed increment from there. A steady motion (ironing: the block slides at a constant
+  /// rate) then starts each step near its answer. Where the extrapolated state inverts an
+  /// element, the step starts from u_n. Off: always from u_n.
+  bool extrapolate = true;
   int max_cutbacks = 8;
   /// A step that converges in at most this many iterations lets the next one grow (doubling, up
   /// to the nominal step). A failed attempt is retried with half of its own increment.
@@ -132,6 +139,8 @@ private:
   std::vector<int> offsets_;
   Eigen::SparseMatrix<double, Eigen::ColMajor, int> full_tangent_; ///< with the contributions
   Eigen::VectorXd u_;
+  Eigen::VectorXd u_before_;  ///< the converged state before u_ (the extrapolating predictor)
+  double time_before_ = -1.0; ///< its time (< 0: none yet)
   Eigen::VectorXd reactions_;
   std::vector<char> constrained_; ///< the prescribed dofs of the last converged state
   double time_ = 0.0;
