@@ -38,6 +38,8 @@ struct Scene {
   /// The scene's "contact" entry as JSON text (empty if none): the analysis does not read it, the
   /// contact stage does (contact/io/contact_scene.hpp).
   std::string contact_section;
+  /// What reading the geometry repaired (read_geometry): one line each, for the run's printout.
+  std::vector<std::string> notes;
 };
 
 } // namespace mortise

@@ -58,6 +58,8 @@ void add_analysis_command(CLI::App& app, std::function<int()>& run) {
       const Verbosity verbosity =
           o->quiet ? Verbosity::quiet : (o->verbose ? Verbosity::verbose : Verbosity::normal);
       if (!o->quiet) {
+        for (const std::string& note : scene.notes)
+          std::cout << "note: " << note << "\n";
         std::cout << o->scene << ": " << scene.bodies.size() << " bod"
                   << (scene.bodies.size() == 1 ? "y" : "ies") << ", " << solver.dofs().n_dofs
                   << " dofs, " << scene.steps << " step" << (scene.steps == 1 ? "" : "s") << ", "

@@ -116,7 +116,10 @@ void add_exchange_commands(CLI::App& app, std::function<int()>& run) {
           write_lagrange(read_msh(o->input), o->output, name, version);
           return 0;
         }
-        const MultiPatch model = read_geometry(o->input);
+        std::vector<std::string> notes;
+        const MultiPatch model = read_geometry(o->input, &notes);
+        for (const std::string& note : notes)
+          std::cerr << "mortise: note: " << note << "\n";
         if (o->to == "nurbs") {
           MORTISE_CHECK(!o->matched, "--matched applies with --to lagrange");
           write_nurbs(model, o->output);

@@ -58,6 +58,9 @@ void print_info(const MultiPatch& model, const std::string& file, std::ostream& 
     out << ": " << (patch.is_rational() ? "NURBS" : "B-spline") << ", "
         << count(patch.n_control_points(), "control point") << ", "
         << count(patch.n_elements(), "element") << "\n";
+    if (orientation(patch) == 0)
+      out << "  warning: det dX/dxi changes sign or vanishes inside this patch (folded or "
+             "degenerate): it cannot be analysed\n";
     for (int d = 0; d < dim; ++d) {
       const KnotVector& kv = patch.knot_vector(d);
       out << "  "
@@ -138,7 +141,11 @@ void add_geometry_commands(CLI::App& app, std::function<int()>& run) {
     info->add_option("file", *file, "Geometry file (.json or G+Smo .xml)")->required();
     info->callback([&run, file] {
       run = [file] {
-        print_info(read_geometry(*file), *file, std::cout);
+        std::vector<std::string> notes;
+        const MultiPatch model = read_geometry(*file, &notes);
+        for (const std::string& note : notes)
+          std::cout << "note: " << note << "\n";
+        print_info(model, *file, std::cout);
         return 0;
       };
     });
@@ -190,7 +197,10 @@ void add_geometry_commands(CLI::App& app, std::function<int()>& run) {
         check_output(o->output);
         const RefinementOptions options =
             parse_refinement_options(o->elevate, o->split, o->insert, o->grade, o->order);
-        const MultiPatch refined = apply_refinement(read_geometry(o->file), options);
+        std::vector<std::string> notes;
+        const MultiPatch refined = apply_refinement(read_geometry(o->file, &notes), options);
+        for (const std::string& note : notes)
+          std::cerr << "mortise: note: " << note << "\n";
         write_geometry(refined, o->output);
         std::cout << o->output << ": "
                   << (refined.patches.size() == 1

@@ -247,4 +247,61 @@ std::vector<PatchSide> free_sides(const MultiPatch& multipatch) {
   return result;
 }
 
+int orientation(const NurbsPatch& patch) {
+  if (patch.parametric_dimension() != 3)
+    return 1;
+  std::array<std::vector<double>, 3> samples;
+  for (int d = 0; d < 3; ++d) {
+    const std::vector<double> breaks = patch.knot_vector(d).unique_knots();
+    for (std::size_t e = 0; e + 1 < breaks.size(); ++e)
+      for (const double t : {0.1, 0.5, 0.9})
+        samples[d].push_back(breaks[e] + t * (breaks[e + 1] - breaks[e]));
+  }
+  int positive = 0, negative = 0, total = 0;
+  for (const double w : samples[2])
+    for (const double v : samples[1])
+      for (const double u : samples[0]) {
+        const Eigen::Matrix3d J = jacobian(patch, {u, v, w});
+        const double det = J.determinant();
+        positive += det > 0;
+        negative += det < 0;
+        ++total;
+      }
+  return positive == total ? 1 : (negative == total ? -1 : 0);
+}
+
+std::vector<int> reorient_left_handed(MultiPatch& multipatch) {
+  std::vector<int> reversed;
+  for (std::size_t p = 0; p < multipatch.patches.size(); ++p)
+    if (orientation(multipatch.patches[p]) < 0) {
+      multipatch.patches[p] = reverse_direction(multipatch.patches[p], 2);
+      reversed.push_back(static_cast<int>(p));
+    }
+  auto swap_w = [](Side side) {
+    return side == Side::w_min ? Side::w_max : (side == Side::w_max ? Side::w_min : side);
+  };
+  auto is_reversed = [&](int patch) {
+    return std::find(reversed.begin(), reversed.end(), patch) != reversed.end();
+  };
+  for (auto& [name, sides] : multipatch.boundaries)
+    for (PatchSide& s : sides)
+      if (is_reversed(s.patch))
+        s.side = swap_w(s.side);
+  for (Interface& f : multipatch.interfaces) {
+    // orientation[d]: whether direction d of the first and direction_map[d] of the second run
+    // the same way; reversing w of either patch flips the entry that involves its w.
+    if (is_reversed(f.first.patch)) {
+      f.first.side = swap_w(f.first.side);
+      f.orientation[2] = !f.orientation[2];
+    }
+    if (is_reversed(f.second.patch)) {
+      f.second.side = swap_w(f.second.side);
+      for (int d = 0; d < 3; ++d)
+        if (f.direction_map[d] == 2)
+          f.orientation[d] = !f.orientation[d];
+    }
+  }
+  return reversed;
+}
+
 } // namespace mortise

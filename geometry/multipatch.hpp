@@ -63,6 +63,17 @@ double model_size(const MultiPatch& multipatch);
 /// run 0..n_global-1 in order of first appearance (patch by patch, first direction fastest).
 std::vector<std::vector<int>> global_control_points(const MultiPatch& multipatch, int& n_global);
 
+/// The sign of det(dX/dxi) of a volume patch at 3 x 3 x 3 points inside every element: +1 if
+/// positive at all (right-handed), -1 if negative at all (left-handed), 0 if it changes sign or
+/// vanishes there (a folded or degenerate patch; collapsed sides such as a pole are not sampled).
+/// Surfaces and curves: +1.
+int orientation(const NurbsPatch& patch);
+
+/// Makes every left-handed volume patch right-handed by reversing its direction w (an exact
+/// reparametrization): its w_min and w_max swap in the boundaries and the interfaces, and an
+/// interface's orientation along that direction flips. Returns the patches reversed.
+std::vector<int> reorient_left_handed(MultiPatch& multipatch);
+
 /// Sides that are in no interface.
 std::vector<PatchSide> free_sides(const MultiPatch& multipatch);
 

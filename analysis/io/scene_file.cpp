@@ -166,6 +166,7 @@ void region_materials_at(const Json& j, const Context& at, const std::vector<std
 struct ParsedBody {
   Body body;
   SceneBody model;
+  std::vector<std::string> notes; ///< from read_geometry
 };
 
 ParsedBody body_at(const Json& j, const Context& at, const std::string& directory) {
@@ -202,7 +203,7 @@ ParsedBody body_at(const Json& j, const Context& at, const std::string& director
       }
     } else {
       try {
-        nurbs = read_geometry(file);
+        nurbs = read_geometry(file, &parsed.notes);
       } catch (const Error& e) {
         at["geometry"].fail(e.what());
       }
@@ -315,6 +316,7 @@ Scene parse_scene(const std::string& text, const std::string& source,
     body_index[parsed.body.name] = static_cast<int>(b);
     scene.bodies.push_back(std::move(parsed.body));
     scene.models.push_back(std::move(parsed.model));
+    scene.notes.insert(scene.notes.end(), parsed.notes.begin(), parsed.notes.end());
   }
   auto body_of = [&](const Json& j, const Context& at) {
     const std::string name = json::string_at(j["body"], at["body"]);

@@ -5,10 +5,15 @@
 #include "geometry/multipatch.hpp"
 
 #include <string>
+#include <vector>
 
 namespace mortise {
 
-MultiPatch read_geometry(const std::string& path);
+/// Reads a geometry file and repairs what would make a wrong model: a left-handed volume patch
+/// is reversed in w (reorient_left_handed), and sides that coincide but are in no interface (the
+/// seam of a patch closed on itself, or two patches that meet) are tied (detect_interfaces).
+/// Each repair is said in `notes`, one line each, naming the file.
+MultiPatch read_geometry(const std::string& path, std::vector<std::string>* notes = nullptr);
 void write_geometry(const MultiPatch& multipatch, const std::string& path);
 
 } // namespace mortise

@@ -1,5 +1,6 @@
 #include "geometry/constructors.hpp"
 #include "geometry/error.hpp"
+#include "geometry/io/geometry_file.hpp"
 #include "geometry/io/gismo_xml.hpp"
 #include "geometry/io/json_geometry.hpp"
 #include "geometry/lagrange_mesh.hpp"
@@ -10,7 +11,10 @@
 
 #include <gtest/gtest.h>
 
+#include <filesystem>
 #include <numbers>
+
+#include <unistd.h>
 
 using namespace mortise;
 
@@ -209,4 +213,54 @@ TEST(GismoXml, FicheraCornerConvertsWithSharedNodes) {
     EXPECT_EQ(mesh.n_nodes(), (2 * n + 1) * (2 * n + 1) * (2 * n + 1) - n * n * n) << "p = " << p;
     EXPECT_EQ(mesh.n_elements(), 7 * 8);
   }
+}
+
+TEST(GeometryFile, ReadingTiesTheSeamOfAClosedPatchAndReversesALeftHandedOne) {
+  // A full ring (u closes on itself at u = 0 = 1) written with its w direction reversed, so
+  // det dX/dxi < 0 everywhere, and with no interface: read back it is the right-handed ring
+  // with its seam tied, and both repairs are said.
+  const MultiPatch ring =
+      cylindrical_shell_sector({0, 0, 0}, 1.0, {0.25}, 2 * std::numbers::pi, 1.0);
+  ASSERT_TRUE(ring.interfaces.empty());
+  ASSERT_EQ(orientation(ring.patches[0]), 1);
+  MultiPatch left = ring;
+  left.patches[0] = reverse_direction(ring.patches[0], 2);
+  for (auto& [name, sides] : left.boundaries)
+    for (PatchSide& s : sides)
+      s.side = s.side == Side::w_min ? Side::w_max : (s.side == Side::w_max ? Side::w_min : s.side);
+  EXPECT_EQ(orientation(left.patches[0]), -1);
+  const std::filesystem::path file = std::filesystem::temp_directory_path() /
+                                     ("mortise_left_ring_" + std::to_string(getpid()) + ".json");
+  write_geometry(left, file.string());
+  std::vector<std::string> notes;
+  const MultiPatch back = read_geometry(file.string(), &notes);
+  std::filesystem::remove(file);
+  EXPECT_TRUE(back.patches[0] == ring.patches[0]);
+  EXPECT_EQ(back.boundaries, ring.boundaries); // front is w_min again, at y min
+  ASSERT_EQ(back.interfaces.size(), 1u);
+  const Interface& seam = back.interfaces[0];
+  EXPECT_EQ(seam.first, (PatchSide{0, Side::u_min}));
+  EXPECT_EQ(seam.second, (PatchSide{0, Side::u_max}));
+  ASSERT_EQ(notes.size(), 2u);
+  EXPECT_NE(notes[0].find("patch 0 is left-handed"), std::string::npos) << notes[0];
+  EXPECT_NE(notes[1].find("coincide: tied"), std::string::npos) << notes[1];
+  int n_global = 0;
+  global_control_points(back, n_global);
+  EXPECT_EQ(n_global, ring.patches[0].n_control_points() - 2 * 2); // the seam: 2 x 2 shared
+}
+
+TEST(GeometryFile, ReversingALeftHandedPatchKeepsItsInterfacesConforming) {
+  // Two boxes side by side tied at x = 1; the second one's w reversed: the repair flips the
+  // interface's orientation along w, and the interface still conforms.
+  MultiPatch model = box({0, 0, 0}, {1, 1, 1});
+  const MultiPatch second = box({1, 0, 0}, {1, 1, 1});
+  model.patches.push_back(reverse_direction(second.patches[0], 2));
+  model.boundaries["top"] = {{0, Side::w_max}, {1, Side::w_min}};
+  model.interfaces = detect_interfaces(model, 1e-12);
+  ASSERT_EQ(model.interfaces.size(), 1u);
+  const std::vector<int> reversed = reorient_left_handed(model);
+  ASSERT_EQ(reversed, std::vector<int>{1});
+  EXPECT_EQ(orientation(model.patches[1]), 1);
+  EXPECT_TRUE(is_conforming(model, model.interfaces[0], 1e-12));
+  EXPECT_EQ(model.boundaries["top"][1], (PatchSide{1, Side::w_max}));
 }
