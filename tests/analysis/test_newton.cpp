@@ -7,6 +7,7 @@
 
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
 #include <limits>
 #include <sstream>
@@ -278,4 +279,39 @@ TEST(Newton, ANewActiveSetWhoseResidualGrowsIsDamped) {
     }
   }
   EXPECT_FALSE(converged[0]) << "the case does not diverge without the rule";
+}
+
+TEST(Newton, TheExtrapolatingPredictorStartsASteadyMotionNearItsAnswer) {
+  // A neo-Hookean cube stretched to 1.6 in 6 equal steps: from the second step on, the last two
+  // states extrapolated to the step's time are much nearer the answer than the tangent predictor
+  // from the last state alone: the first iterate's residual is far smaller. (The iteration
+  // counts stay: convergence is relative to the predictor's right-hand side.)
+  const LameParameters lame = LameParameters::from_young_poisson(1.0, 0.3);
+  const std::vector<Body> bodies = cube(2, 2, NeoHookean{lame});
+  LoadCase loads = symmetry_planes(bodies[0].mesh);
+  loads.displacements.push_back({0, bodies[0].mesh.boundary_nodes("xmax"), 0, 0.6, {}});
+  std::array<std::vector<double>, 2> first_residual;
+  std::array<Eigen::VectorXd, 2> answers;
+  for (const bool extrapolate : {false, true}) {
+    NewtonSettings settings;
+    settings.extrapolate = extrapolate;
+    settings.max_cutbacks = 0;
+    StaticSolver solver(bodies, loads, settings);
+    std::ostringstream log;
+    const StepRecord last = solver.run(
+        6,
+        [&](const StepRecord& s) {
+          ASSERT_GE(s.iterations.size(), 2u);
+          first_residual[extrapolate].push_back(s.iterations[1].residual);
+        },
+        Verbosity::verbose, log);
+    ASSERT_TRUE(last.converged) << last.failure << "\n" << log.str();
+    answers[extrapolate] = solver.displacement();
+  }
+  ASSERT_EQ(first_residual[0].size(), 6u);
+  EXPECT_DOUBLE_EQ(first_residual[1][0], first_residual[0][0]); // one state only: the same start
+  for (std::size_t s = 1; s < 6; ++s)
+    EXPECT_LT(first_residual[1][s], 0.1 * first_residual[0][s])
+        << "step " << s + 1 << ": " << first_residual[1][s] << " against " << first_residual[0][s];
+  EXPECT_LT((answers[1] - answers[0]).norm(), 1e-9 * answers[0].norm());
 }
