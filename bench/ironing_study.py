@@ -1,0 +1,100 @@
+#!/usr/bin/env python3
+"""The ironing examples with the paper's four discretizations (benchmarks.md sect. 3-5).
+
+From one N2 scene (degree 2 in the surface directions through "elevate": ["u=1", "v=1"]) it
+derives, body by body:
+  N1  no elevation (the same knot spans: trilinear, C0 at every knot line)
+  N2  the scene as it is
+  N3  "elevate": ["u=2", "v=2"]
+  L2  no elevation, half the "h" spans in u and v, Lagrange elements of order 2 (the same nodes
+      per direction as N2's control points, plus one)
+runs `mortise analyze` on each and prints one table row per variant: steps converged, the
+Newton iterations per step (median / max), cutbacks, seconds and the oscillation measure of the
+reactions that `mortise` writes to summary.json.
+
+Usage: bench/ironing_study.py SCENE [--mortise build/cli/mortise] [--out out/ironing_study]
+       [--variants N1,L2,N2,N3]
+Writes OUT/VARIANT.json (the scene), OUT/VARIANT/ (the run) and OUT/study.json.
+"""
+import argparse
+import json
+import os
+import statistics
+import subprocess
+import sys
+
+
+def variant(scene, name, scene_dir):
+    result = json.loads(json.dumps(scene))
+    for body in result["bodies"]:
+        geometry = body["geometry"]
+        if not os.path.isabs(geometry):
+            body["geometry"] = os.path.normpath(os.path.join(scene_dir, geometry))
+        refine = body.setdefault("refine", {})
+        if name == "N2":
+            continue
+        refine.pop("elevate", None)
+        if name == "N3":
+            refine["elevate"] = ["u=2", "v=2"]
+        elif name == "L2":
+            spans = []
+            for entry in refine.get("h", []):
+                direction, count = entry.split("=")
+                if direction in ("u", "v"):
+                    count = str(max(1, int(count) // 2))
+                spans.append(direction + "=" + count)
+            refine["h"] = spans
+            body["discretization"] = {"type": "lagrange", "order": 2}
+        if not refine:
+            body.pop("refine")
+    result["description"] = name + " variant of: " + scene.get("description", "")
+    return result
+
+
+def main():
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("scene")
+    parser.add_argument("--mortise", default="build/cli/mortise")
+    parser.add_argument("--out", default="out/ironing_study")
+    parser.add_argument("--variants", default="N1,L2,N2,N3")
+    args = parser.parse_args()
+    with open(args.scene) as f:
+        scene = json.load(f)
+    os.makedirs(args.out, exist_ok=True)
+    rows = {}
+    print("| variant | dofs | steps converged | iterations per step (median / max) | cutbacks "
+          "| seconds | oscillation Rz / Rx |")
+    print("| --- | --- | --- | --- | --- | --- | --- |")
+    for name in args.variants.split(","):
+        path = os.path.join(args.out, name + ".json")
+        with open(path, "w") as f:
+            json.dump(variant(scene, name, os.path.dirname(os.path.abspath(args.scene))), f,
+                      indent=1)
+        run = subprocess.run([args.mortise, "analyze", path, "-q", "-o",
+                              os.path.join(args.out, name)], capture_output=True, text=True)
+        summary_path = os.path.join(args.out, name, "summary.json")
+        if not os.path.exists(summary_path):
+            sys.exit(f"{name}: no summary.json; mortise said: {run.stderr.strip()}")
+        with open(summary_path) as f:
+            summary = json.load(f)
+        steps = summary.get("steps", [])
+        iterations = [s["iterations"] for s in steps]
+        oscillation = next(iter(summary.get("oscillation", {}).values()), {})
+        rows[name] = {"status": summary["status"], "dofs": summary["dofs"],
+                      "steps_converged": len(steps), "iterations": iterations,
+                      "cutbacks": sum(s["cutbacks"] for s in steps),
+                      "seconds": summary.get("seconds"), "oscillation": oscillation,
+                      "error": run.stderr.strip() if run.returncode else ""}
+        it = (f"{statistics.median(iterations):g} / {max(iterations)}" if iterations else "-")
+        osc = (f"{oscillation.get('Rz', float('nan')):.2%} / "
+               f"{oscillation.get('Rx', float('nan')):.2%}" if oscillation else "-")
+        print(f"| {name} | {summary['dofs']} | {len(steps)} | {it} | {rows[name]['cutbacks']} "
+              f"| {summary.get('seconds', 0):.0f} | {osc} |", flush=True)
+        if run.returncode:
+            print(f"  {name}: {run.stderr.strip()}", flush=True)
+    with open(os.path.join(args.out, "study.json"), "w") as f:
+        json.dump(rows, f, indent=1)
+
+
+if __name__ == "__main__":
+    main()
