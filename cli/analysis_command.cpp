@@ -32,13 +32,13 @@ void add_analysis_command(CLI::App& app, std::function<int()>& run) {
   analyze->add_option("scene", o->scene, "Scene file (.json)")->required();
   analyze->add_option("-o,--output", o->output,
                       "Output directory (default: out/ and the scene file's stem)");
-  analyze->add_option("--threads", o->threads, "OpenMP threads for the assembly (default: all)");
+  analyze->add_option("--threads", o->threads, "OpenMP threads for the assembly (default: all)")
+      ->check(CLI::Range(1, 4096));
   analyze->add_flag("-q,--quiet", o->quiet, "Print only the summary");
   analyze->add_flag("-v,--verbose", o->verbose, "Print every Newton iteration");
   analyze->callback([&run, o] {
     run = [o] {
       const auto start = std::chrono::steady_clock::now();
-      MORTISE_CHECK(o->threads >= 0, "--threads " << o->threads << ": expected a positive count");
       if (o->threads > 0)
         omp_set_num_threads(o->threads);
       const Scene scene = read_scene(o->scene);

@@ -1,7 +1,9 @@
 // mortise: isogeometric contact mechanics, from CAD-like NURBS geometry to contact analysis.
 //
 // This file wires the command line together; the work happens in the libraries. Every
-// mortise::Error is printed as one line "mortise: error: ..." and the exit status is 1.
+// mortise::Error and every command-line error is printed as one line "mortise: error: ..." (or
+// CLI11's message) and the exit status is 1; anything else that escapes is an internal error,
+// status 2.
 
 #include "cli/analysis_command.hpp"
 #include "cli/exchange_commands.hpp"
@@ -14,6 +16,7 @@
 
 int main(int argc, char** argv) {
   CLI::App app{"mortise: exact NURBS geometry, refinement and isogeometric contact analysis"};
+  app.set_version_flag("--version", "mortise " MORTISE_VERSION);
   app.require_subcommand(1);
   std::function<int()> run;
   mortise::add_geometry_commands(app, run);
@@ -22,7 +25,7 @@ int main(int argc, char** argv) {
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    return app.exit(e);
+    return app.exit(e) == 0 ? 0 : 1; // --help and --version: 0
   }
   try {
     return run ? run() : 0;
@@ -31,6 +34,9 @@ int main(int argc, char** argv) {
     return 1;
   } catch (const std::exception& e) {
     std::cerr << "mortise: internal error: " << e.what() << "\n";
+    return 2;
+  } catch (...) { // not a std::exception (e.g. from a third-party library)
+    std::cerr << "mortise: internal error: an exception of unknown type\n";
     return 2;
   }
 }

@@ -10,6 +10,8 @@ Json parse(const std::string& text, const std::string& source) {
   } catch (const Json::parse_error& e) {
     throw Error(source + ": malformed JSON at " +
                 line_and_column(text, e.byte == 0 ? 0 : e.byte - 1) + ": " + e.what());
+  } catch (const Json::exception& e) { // e.g. a number beyond the range of a double: 1e309
+    throw Error(source + ": " + e.what());
   }
 }
 

@@ -139,11 +139,29 @@ TEST_F(Cli, BadInput) {
                  path("out.stl"));
   expect_failure("info " + write("geometry.iges", "x"), "unknown geometry file type \".iges\"",
                  out);
-  // CLI11's own errors: non-zero, with a message
+  expect_failure("refine " + write("huge.json", "{\"mortise_geometry\": 1e309}") + " -o " + out,
+                 "huge.json: [json.exception.out_of_range.406] number overflow parsing '1e309'",
+                 out);
+  // CLI11's own errors: status 1, with a message
   const Result r = run("refine " + good);
-  EXPECT_NE(r.status, 0);
+  EXPECT_EQ(r.status, 1);
   EXPECT_NE(r.output.find("--output is required"), std::string::npos) << r.output;
   EXPECT_FALSE(fs::exists(out));
+  for (const std::string threads : {"0", "-3"}) {
+    const Result t = run("analyze --threads " + threads + " " + good);
+    EXPECT_EQ(t.status, 1) << t.output;
+    EXPECT_NE(t.output.find("--threads: Value " + threads + " not in range 1 to 4096"),
+              std::string::npos)
+        << t.output;
+  }
+  EXPECT_EQ(run("analyze --no-such-option " + good).status, 1);
+}
+
+TEST_F(Cli, VersionAndHelpExitWithZero) {
+  const Result version = run("--version");
+  EXPECT_EQ(version.status, 0);
+  EXPECT_EQ(version.output, "mortise " MORTISE_VERSION "\n");
+  EXPECT_EQ(run("--help").status, 0);
 }
 
 TEST_F(Cli, ConvertAndImport) {
