@@ -86,9 +86,24 @@ void check_conditions(const std::vector<Body>& bodies, const LoadCase& loads) {
 Reaction reaction(const ReactionGroup& group, const std::vector<Body>& bodies, const DofMap& dofs,
                   const Eigen::VectorXd& out_of_balance, const Eigen::VectorXd& u) {
   Reaction result;
-  if (group.moment_center)
-    result.moment = Eigen::Vector3d::Zero();
   const Body& body = bodies[group.body];
+  Eigen::Vector3d center = group.moment_center.value_or(Eigen::Vector3d::Zero());
+  if (group.moment_center) {
+    result.moment = Eigen::Vector3d::Zero();
+    if (group.moment_center_follows) {
+      std::vector<int> nodes;
+      for (const int d : group.dofs)
+        nodes.push_back((d - dofs.offset[group.body]) / 3);
+      std::sort(nodes.begin(), nodes.end());
+      nodes.erase(std::unique(nodes.begin(), nodes.end()), nodes.end());
+      Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+      for (const int node : nodes)
+        for (int j = 0; j < 3; ++j)
+          mean[j] += u[dofs.dof(group.body, node, j)];
+      if (!nodes.empty())
+        center += mean / static_cast<double>(nodes.size());
+    }
+  }
   for (const int d : group.dofs) {
     const int local = d - dofs.offset[group.body];
     const int node = local / 3, i = local % 3;
@@ -100,7 +115,7 @@ Reaction reaction(const ReactionGroup& group, const std::vector<Body>& bodies, c
         x[j] += u[dofs.dof(group.body, node, j)];
       Eigen::Vector3d R = Eigen::Vector3d::Zero();
       R[i] = out_of_balance[d];
-      *result.moment += (x - *group.moment_center).cross(R);
+      *result.moment += (x - center).cross(R);
     }
   }
   return result;
@@ -116,7 +131,7 @@ std::vector<ReactionGroup> face_reaction_groups(const std::vector<Body>& bodies,
     for (ReactionGroup& g : groups)
       if (g.name == name)
         return g;
-    groups.push_back({name, body, {}, std::nullopt, std::nullopt});
+    groups.push_back({name, body, {}, std::nullopt, false, std::nullopt});
     return groups.back();
   };
   auto claim = [&](ReactionGroup& g, int d) {

@@ -93,6 +93,9 @@ struct ReactionGroup {
   int body = 0;
   std::vector<int> dofs; ///< global dofs, each once
   std::optional<Eigen::Vector3d> moment_center;
+  /// The moment centre moves with the mean displacement of the group's nodes (a torque about
+  /// the axis of a block that slides and turns), instead of staying fixed in space.
+  bool moment_center_follows = false;
   /// Report the oscillation of the history from this time on (the sliding part of ironing).
   std::optional<double> oscillation_from;
 };

@@ -416,7 +416,8 @@ Scene parse_scene(const std::string& text, const std::string& source,
     for (std::size_t k = 0; k < list.size(); ++k) {
       const Json& r = list[k];
       const Context at = top["reactions"][k];
-      json::expect_keys(r, at, {"name", "body", "faces"}, {"moment_about", "oscillation_from"});
+      json::expect_keys(r, at, {"name", "body", "faces"},
+                        {"moment_about", "moment_follows", "oscillation_from"});
       ReactionGroup group;
       group.name = json::string_at(r["name"], at["name"]);
       for (const ReactionGroup& g : scene.reaction_groups)
@@ -443,6 +444,13 @@ Scene parse_scene(const std::string& text, const std::string& source,
       std::sort(group.dofs.begin(), group.dofs.end());
       if (r.contains("moment_about"))
         group.moment_center = json::vector3_at(r["moment_about"], at["moment_about"]);
+      if (r.contains("moment_follows")) {
+        if (!r["moment_follows"].is_boolean())
+          at["moment_follows"].fail("expected true or false");
+        if (!r.contains("moment_about"))
+          at["moment_follows"].fail("needs \"moment_about\", the centre's starting point");
+        group.moment_center_follows = r["moment_follows"].get<bool>();
+      }
       if (r.contains("oscillation_from")) {
         group.oscillation_from = json::number_at(r["oscillation_from"], at["oscillation_from"]);
         if (!(*group.oscillation_from >= 0.0 && *group.oscillation_from < 1.0))

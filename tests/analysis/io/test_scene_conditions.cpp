@@ -47,7 +47,9 @@ const std::string moved_top = R"({
    "translation_function": [[0, 0], [0.5, 0], [1, 1]], "rotation_function": [[0, 0], [0.5, 0], [1, 1]]}
  ],
  "reactions": [{"name": "top", "body": "cube", "faces": ["zmax"], "moment_about": [0.5, 0.5, 1]},
-               {"name": "bottom", "body": "cube", "faces": ["zmin"], "moment_about": [0.5, 0.5, 1]}],
+               {"name": "bottom", "body": "cube", "faces": ["zmin"], "moment_about": [0.5, 0.5, 1]},
+               {"name": "top_moving", "body": "cube", "faces": ["zmax"], "moment_about": [0.5, 0.5, 1],
+                "moment_follows": true}],
  "steps": 4
 })";
 
@@ -93,6 +95,18 @@ TEST(SceneConditions, MomentsOfTheReactionsBalance) {
   EXPECT_GT(std::abs(rt.moment->z()), 1e-3); // a real torque
   EXPECT_LT((*rt.moment + *rb.moment).norm(), 1e-9 * rt.moment->norm());
   EXPECT_LT((rt.force + rb.force).norm(), 1e-9 * rt.force.norm());
+  // About the top's centre as it moves (by the mean displacement of the top's nodes, here the
+  // translation (0.3, 0, -0.2): the turn about the centre does not move their mean): the moment
+  // about the fixed point less t x F.
+  const ReactionGroup* moving = nullptr;
+  for (const ReactionGroup& g : scene.reaction_groups)
+    if (g.name == "top_moving")
+      moving = &g;
+  ASSERT_TRUE(moving);
+  const Reaction rm = solver.reaction(*moving);
+  ASSERT_TRUE(rm.moment);
+  const Eigen::Vector3d t(0.3, 0, -0.2);
+  EXPECT_LT((*rm.moment - (*rt.moment - t.cross(rt.force))).norm(), 1e-9 * rt.moment->norm());
 }
 
 TEST(SceneConditions, EachConstrainedDofIsCountedOnce) {
