@@ -366,4 +366,18 @@ Eigen::Vector3d StaticSolver::face_reaction(int body, const std::string& face) c
   return total;
 }
 
+StaticSolver::Balance StaticSolver::balance() const {
+  const int n = assembler_.dofs().n_dofs;
+  Eigen::VectorXd f = external_forces(bodies_, assembler_.dofs(), loads_, time_);
+  if (has_follower_loads(loads_))
+    add_follower_loads(bodies_, assembler_.dofs(), loads_, time_, u_.head(n), f, nullptr);
+  Balance b;
+  for (int d = 0; d < n; ++d) {
+    b.loads[d % 3] += f[d];
+    if (d < static_cast<int>(constrained_.size()) && constrained_[d])
+      b.supports[d % 3] += reactions_[d];
+  }
+  return b;
+}
+
 } // namespace mortise

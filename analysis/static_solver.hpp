@@ -125,6 +125,15 @@ public:
   Reaction reaction(const ReactionGroup& group) const {
     return mortise::reaction(group, bodies_, dofs(), reactions_, u_);
   }
+  /// The global force balance of the last converged state: the sum of the support reactions
+  /// (the out-of-balance force at the prescribed dofs) and of the external loads at its time
+  /// (follower pressures on the deformed faces included). With contact on rigid masters, their
+  /// forces on the bodies complete the balance (the caller adds them).
+  struct Balance {
+    Eigen::Vector3d supports = Eigen::Vector3d::Zero();
+    Eigen::Vector3d loads = Eigen::Vector3d::Zero();
+  };
+  Balance balance() const;
   const DofMap& dofs() const { return assembler_.dofs(); }
   int n_solves() const { return n_solves_; }
   std::string linear_solver_name() const { return solver_->name(); }

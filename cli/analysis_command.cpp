@@ -163,6 +163,20 @@ void add_analysis_command(CLI::App& app, std::function<int()>& run) {
                     << ", " << r.moment->z() << "]";
         std::cout << "\n";
       }
+      // The global balance: supports + loads + the contact forces of rigid masters = 0.
+      const StaticSolver::Balance balance = solver.balance();
+      Eigen::Vector3d rigid = Eigen::Vector3d::Zero();
+      if (contact)
+        for (std::size_t k = 0; k < contact->pairs().size(); ++k)
+          if (contact->pairs()[k].master.rigid())
+            rigid += contact->states()[k].force;
+      const Eigen::Vector3d sum = balance.supports + balance.loads + rigid;
+      const double scale = std::max({balance.supports.norm(), balance.loads.norm(), rigid.norm()});
+      if (scale > 0)
+        std::cout << "  equilibrium: supports + loads"
+                  << (contact ? " + rigid masters' contact" : "") << " = [" << std::setprecision(3)
+                  << sum.x() << ", " << sum.y() << ", " << sum.z() << "], " << sum.norm() / scale
+                  << " of the largest\n";
       return 0;
     };
   });

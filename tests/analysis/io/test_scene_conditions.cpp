@@ -136,6 +136,12 @@ TEST(SceneConditions, EachConstrainedDofIsCountedOnce) {
   EXPECT_NEAR(total.x(), -1e-3, 1e-14);
   EXPECT_NEAR(total.y(), -2e-4, 1e-14);
   EXPECT_NEAR(total.z(), 0.0, 1e-14);
+  // The printed balance: the supports carry the load, the load is the traction times the area.
+  const StaticSolver::Balance balance = solver.balance();
+  EXPECT_NEAR(balance.loads.x(), 1e-3, 1e-15);
+  EXPECT_NEAR(balance.loads.y(), 2e-4, 1e-15);
+  EXPECT_LT((balance.supports - total).norm(), 1e-15);
+  EXPECT_LT((balance.supports + balance.loads).norm(), 1e-10 * balance.loads.norm());
 }
 
 TEST(SceneConditions, AHoldAndAMotionOnTheSameDofsAreAnError) {
