@@ -10,6 +10,7 @@
 #include <filesystem>
 #include <map>
 #include <numbers>
+#include <set>
 
 namespace mortise {
 namespace {
@@ -169,7 +170,39 @@ struct ParsedBody {
   std::vector<std::string> notes; ///< from read_geometry
 };
 
-ParsedBody body_at(const Json& j, const Context& at, const std::string& directory) {
+/// Face names of the form "P:SIDE" (patch P, SIDE one of u_min ... w_max: "0:w_min") under a
+/// "face" or "faces" key anywhere in the scene: the faces of a file that names none.
+void patch_side_names(const Json& j, std::set<std::string>& names) {
+  auto consider = [&](const Json& name) {
+    if (!name.is_string())
+      return;
+    const std::string text = name.get<std::string>();
+    const std::size_t colon = text.find(':');
+    if (colon == std::string::npos || colon == 0 || text.find_first_not_of("0123456789") != colon ||
+        colon > 6)
+      return;
+    try {
+      side_from_name(text.substr(colon + 1));
+      names.insert(text);
+    } catch (const Error&) {
+    }
+  };
+  if (j.is_object())
+    for (const auto& [key, value] : j.items()) {
+      if (key == "face")
+        consider(value);
+      else if (key == "faces" && value.is_array())
+        for (const Json& name : value)
+          consider(name);
+      patch_side_names(value, names);
+    }
+  else if (j.is_array())
+    for (const Json& value : j)
+      patch_side_names(value, names);
+}
+
+ParsedBody body_at(const Json& j, const Context& at, const std::string& directory,
+                   const std::set<std::string>& patch_sides) {
   json::expect_keys(j, at, {"name", "geometry"},
                     {"material", "region_materials", "refine", "discretization", "quadrature"});
   if (!j.contains("material") && !j.contains("region_materials"))
@@ -214,6 +247,12 @@ ParsedBody body_at(const Json& j, const Context& at, const std::string& director
     at["geometry"].fail(std::string("expected a file name or a constructor object, got ") +
                         g.type_name());
   }
+  if (nurbs) // faces by patch and side, where the scene asks for them and the file names none
+    for (const std::string& name : patch_sides) {
+      const int patch = std::stoi(name.substr(0, name.find(':')));
+      if (patch < static_cast<int>(nurbs->patches.size()) && !nurbs->boundaries.count(name))
+        nurbs->boundaries[name] = {{patch, side_from_name(name.substr(name.find(':') + 1))}};
+    }
   if (nurbs && j.contains("refine")) {
     const Json& r = j["refine"];
     const Context rc = at["refine"];
@@ -303,6 +342,8 @@ Scene parse_scene(const std::string& text, const std::string& source,
   Scene scene;
   scene.source = source;
   scene.directory = directory;
+  std::set<std::string> patch_sides;
+  patch_side_names(root, patch_sides);
   if (root.contains("contact"))
     scene.contact_section = root["contact"].dump();
   std::map<std::string, int> body_index;
@@ -310,7 +351,7 @@ Scene parse_scene(const std::string& text, const std::string& source,
   if (bodies.empty())
     top["bodies"].fail("expected at least one body");
   for (std::size_t b = 0; b < bodies.size(); ++b) {
-    ParsedBody parsed = body_at(bodies[b], top["bodies"][b], directory);
+    ParsedBody parsed = body_at(bodies[b], top["bodies"][b], directory, patch_sides);
     if (body_index.count(parsed.body.name))
       top["bodies"][b]["name"].fail("a second body named \"" + parsed.body.name + "\"");
     body_index[parsed.body.name] = static_cast<int>(b);

@@ -8,6 +8,8 @@
 
 #include <gtest/gtest.h>
 
+#include <array>
+
 #include <Eigen/Geometry>
 
 #include <filesystem>
@@ -218,4 +220,32 @@ TEST(SceneConditions, MaterialsPerPatchMakeALayeredBar) {
   EXPECT_NE(e.find("bodies[0].region_materials.1: no patch or region \"1\"; the body has box"),
             std::string::npos)
       << e;
+}
+
+TEST(SceneConditions, FacesCanBeNamedByPatchAndSide) {
+  // "0:w_min" and "0:w_max" are the box's zmin and zmax (a file without boundary names has
+  // only these): the same stretch, the same reaction.
+  auto stretch = [](const std::string& bottom, const std::string& top) {
+    return R"({"mortise_scene": 1,
+ "bodies": [{"name": "cube", "geometry": {"box": {"origin": [0, 0, 0], "size": [1, 1, 1]}},
+             "material": {"model": "linear_elastic", "E": 1.0, "nu": 0.3}}],
+ "boundary_conditions": [{"body": "cube", "face": ")" +
+           bottom + R"(", "fix": ["x", "y", "z"]},
+                         {"body": "cube", "face": ")" +
+           top + R"(", "displacement": {"z": 0.01}}]})";
+  };
+  std::array<Eigen::Vector3d, 2> reactions;
+  for (const bool by_side : {false, true}) {
+    const Scene scene =
+        parse_scene(by_side ? stretch("0:w_min", "0:w_max") : stretch("zmin", "zmax"), "scene.json",
+                    MORTISE_SAMPLES_DIR);
+    StaticSolver solver(scene.bodies, scene.loads, scene.newton, scene.linear_solver);
+    run(scene, solver);
+    reactions[by_side] = solver.reaction(scene.reaction_groups[1]).force;
+    EXPECT_EQ(scene.reaction_groups[1].name, by_side ? "cube/0:w_max" : "cube/zmax");
+  }
+  EXPECT_GT(reactions[0].z(), 1e-3);
+  EXPECT_LT((reactions[1] - reactions[0]).norm(), 1e-14);
+  EXPECT_THROW(parse_scene(stretch("0:w_min", "3:w_max"), "scene.json", MORTISE_SAMPLES_DIR),
+               Error);
 }
