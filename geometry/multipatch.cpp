@@ -3,6 +3,8 @@
 #include "geometry/error.hpp"
 
 #include <algorithm>
+#include <cmath>
+#include <map>
 
 namespace mortise {
 
@@ -218,6 +220,30 @@ std::vector<std::vector<int>> global_control_points(const MultiPatch& multipatch
           const int rb = root(offset[f.second.patch] + b.index(ib[0], ib[1], ib[2]));
           parent[std::max(ra, rb)] = std::min(ra, rb);
         }
+  }
+  // Welding: control points on a side of their patch that coincide with another such point (a
+  // collapsed pole or edge, a seam, patches that meet) are one point.
+  const double tolerance = 1e-10 * model_size(multipatch);
+  std::map<std::array<long long, 3>, int> first_at;
+  for (int p = 0; p < n_patches; ++p) {
+    const NurbsPatch& patch = multipatch.patches[p];
+    for (int a = 0; a < patch.n_control_points(); ++a) {
+      const int n0 = patch.n_basis(0), n1 = dim > 1 ? patch.n_basis(1) : 1;
+      const std::array<int, 3> ijk{a % n0, (a / n0) % n1, a / (n0 * n1)};
+      bool on_side = false;
+      for (int d = 0; d < dim; ++d)
+        on_side = on_side || ijk[d] == 0 || ijk[d] == patch.n_basis(d) - 1;
+      if (!on_side)
+        continue;
+      std::array<long long, 3> cell;
+      for (int i = 0; i < 3; ++i)
+        cell[i] = std::llround(patch.control_points()(a, i) / tolerance);
+      const auto [it, inserted] = first_at.emplace(cell, offset[p] + a);
+      if (!inserted) {
+        const int ra = root(it->second), rb = root(offset[p] + a);
+        parent[std::max(ra, rb)] = std::min(ra, rb);
+      }
+    }
   }
   std::vector<int> number(offset.back(), -1);
   n_global = 0;

@@ -59,7 +59,8 @@ std::vector<Interface> detect_interfaces(const MultiPatch& multipatch, double to
 double model_size(const MultiPatch& multipatch);
 
 /// One number per distinct control point of the model: control points joined by an interface get
-/// the same number. Returns, per patch, the global number of each local control point; numbers
+/// the same number, and so are control points on sides of their patches that coincide (to 1e-10
+/// of the model's size: welded): a collapsed pole or edge is one point. Returns, per patch, the global number of each local control point; numbers
 /// run 0..n_global-1 in order of first appearance (patch by patch, first direction fastest).
 std::vector<std::vector<int>> global_control_points(const MultiPatch& multipatch, int& n_global);
 

@@ -192,3 +192,22 @@ TEST(NurbsPatch, BoundaryExtractionAndIndices) {
     EXPECT_TRUE(found) << side_name(side);
   }
 }
+
+TEST(MultiPatch, TheCollapsedPoleOfASphericalShellIsOneControlPointPerLayer) {
+  // The octant's side u = 1 is the pole: along v its control points coincide (one per w layer).
+  // Welded, they get one number each, so the pole cannot split; every other point keeps its own.
+  MultiPatch shell = spherical_shell_octant({0, 0, 0}, 0.8, 1.0);
+  shell.patches[0] = refine_uniformly(refine_uniformly(shell.patches[0], 0, 2), 1, 2);
+  const NurbsPatch& patch = shell.patches[0];
+  const int nu = patch.n_basis(0), nv = patch.n_basis(1), nw = patch.n_basis(2);
+  ASSERT_EQ(nv, 4);
+  int n_global = 0;
+  const std::vector<std::vector<int>> number = global_control_points(shell, n_global);
+  EXPECT_EQ(n_global, patch.n_control_points() - nw * (nv - 1));
+  for (int k = 0; k < nw; ++k)
+    for (int j = 1; j < nv; ++j) {
+      EXPECT_EQ(number[0][patch.index(nu - 1, j, k)], number[0][patch.index(nu - 1, 0, k)]);
+      EXPECT_NE(number[0][patch.index(nu - 2, j, k)], number[0][patch.index(nu - 2, 0, k)]);
+    }
+  EXPECT_NE(number[0][patch.index(nu - 1, 0, 0)], number[0][patch.index(nu - 1, 0, 1)]);
+}
