@@ -91,12 +91,11 @@ project_slave_points(const ContactPair& pair, const Eigen::VectorXd& x, const Do
   return projected;
 }
 
-/// Per slave control point: int R_A g_N over the projected Gauss points (the numerator of (42)),
-/// whether a Gauss point of its support is far from the master, and the smallest g_N in its
-/// support. Also fills the state's projected areas A'_A and projection counts.
+/// Per slave control point: int R_A g_N over the projected Gauss points (the numerator of (42))
+/// and the smallest g_N in its support. Also fills the state's projected areas A'_A and
+/// projection counts.
 struct WeightedGaps {
   Eigen::VectorXd integral;
-  std::vector<char> far;
   Eigen::VectorXd nearest;
 };
 
@@ -110,7 +109,7 @@ WeightedGaps weighted_gaps(const SlaveSurface& slave,
   state.multiplier.setZero(n);
   state.lambda_eff.setZero(n);
   state.active.assign(n, 0);
-  WeightedGaps gaps{Eigen::VectorXd::Zero(n), std::vector<char>(n, 0),
+  WeightedGaps gaps{Eigen::VectorXd::Zero(n),
                     Eigen::VectorXd::Constant(n, std::numeric_limits<double>::infinity())};
   for (std::size_t f = 0; f < slave.facets.size(); ++f) {
     const SlaveFacet& facet = slave.facets[f];
@@ -128,8 +127,6 @@ WeightedGaps weighted_gaps(const SlaveSurface& slave,
         continue;
       case MasterPoint::Status::far:
         ++state.n_far;
-        for (const int a : facet.points)
-          gaps.far[a] = 1;
         continue;
       }
       for (std::size_t a = 0; a < facet.points.size(); ++a) {
@@ -161,10 +158,10 @@ void MortarContact::add(const Eigen::VectorXd& x, int first, const Evaluation& a
         project_slave_points(pair, x, dofs_, pieces_[k]);
     const WeightedGaps gaps = weighted_gaps(slave, projected, state);
     const Eigen::VectorXd& gap_integral = gaps.integral;
-    const std::vector<char>& far = gaps.far;
     const Eigen::VectorXd& nearest = gaps.nearest;
 
-    // Active set (41): lambda_hat_A = lambda_A + eps_N g_NA <= 0, on touched supports.
+    // Active set (41): lambda_hat_A = lambda_A + eps_N g_NA <= 0 (with open_support: on
+    // touched supports).
     std::vector<char>& touched = touched_[k];
     if (at.iteration == 0 || static_cast<int>(touched.size()) != n)
       touched.assign(n, 0);
@@ -175,16 +172,17 @@ void MortarContact::add(const Eigen::VectorXd& x, int first, const Evaluation& a
     for (int a = 0; a < n; ++a) {
       if (al)
         state.multiplier[a] = x[offset + a];
-      if (far[a] || state.projected_area[a] <= 0)
+      if (state.projected_area[a] <= 0)
         continue;
       state.weighted_gap[a] = gap_integral[a] / state.projected_area[a];
       lambda_hat[a] = state.multiplier[a] + pair.eps_N * state.weighted_gap[a];
-      state.active[a] = (al ? lambda_hat[a] <= 0 : lambda_hat[a] < 0) && touched[a];
+      state.active[a] =
+          (al ? lambda_hat[a] <= 0 : lambda_hat[a] < 0) && (!pair.open_support || touched[a]);
     }
     if (at.iteration == 0 && pair.initial_gap >= 0 &&
         std::none_of(state.active.begin(), state.active.end(), [](char c) { return c; }))
       for (int a = 0; a < n; ++a)
-        if (!far[a] && state.projected_area[a] > 0 && state.weighted_gap[a] <= pair.initial_gap &&
+        if (state.projected_area[a] > 0 && state.weighted_gap[a] <= pair.initial_gap &&
             nearest[a] <= pair.initial_gap)
           state.active[a] = 1;
     for (int a = 0; a < n; ++a)

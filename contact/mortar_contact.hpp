@@ -8,12 +8,13 @@
 // kinematics with lambda_A = 0 and no multiplier unknowns.
 //
 // Slave points that do not project (formulation.md sect. 5), the rule used here: a slave Gauss
-// point whose projection is `outside` every master surface or `failed` is left out of both
-// integrals of (42) for its control points, so A_A is replaced by the projected area
-// A'_A = int_projected R_A dGamma in every active term; a control point with no projected Gauss
-// point (A'_A = 0), or with a Gauss point `far` from the master (no facet within the search
-// margin), is inactive, and its multiplier equation -lambda_A A_A / eps_N = 0 (48) uses the
-// full area A_A (the mean area where A_A <= 0: Lagrange corner functions at a collapsed pole).
+// point whose projection is `outside` every master surface, `failed`, or `far` from the master
+// (no facet within the search margin) is left out of both integrals of (42) for its control
+// points, so A_A is replaced by the projected area A'_A = int_projected R_A dGamma in every
+// active term; a control point with no projected Gauss point (A'_A = 0) is inactive, and its
+// multiplier equation -lambda_A A_A / eps_N = 0 (48) uses the full area A_A (the mean area where
+// A_A <= 0: Lagrange corner functions at a collapsed pole). (A far point once made its whole
+// control point inactive, even where the rest of its support penetrated.)
 //
 // C0 masters (Lagrange, N1, repeated knots, several patches): a slave point whose nearest master
 // point lies on an edge between two pieces projects onto that edge point (master_surface.hpp);
@@ -24,9 +25,11 @@
 // (MasterConfiguration::project): the residual is then smooth along Newton's iterates near a
 // kink, and a point changes pieces only after moving that far, so it cannot cycle between them.
 //
-// Open supports: a control point is active only if its support has been touched in the step:
+// Open supports (`ContactPair::open_support`, on for Lagrange slaves, off for NURBS: the scene's
+// default): a control point is active only if its support has been touched in the step:
 // some projected Gauss point of its support had g_N <= 0 at the step's start or at an
-// evaluation since. With NURBS (R_A >= 0) this follows from g_NA <= 0 and changes nothing; the
+// evaluation since. With NURBS (R_A >= 0) this follows from g_NA <= 0, but not from (41) during
+// the iterations (lambda_A < 0 with g_NA > 0), where it would drop points (41) keeps; the
 // interpolatory Lagrange functions have negative lobes, so that next to a large element g_NA
 // can be negative where the surface is open everywhere (a phantom contact ring on the graded
 // Hertz mesh with L2): those points stay inactive. A support once touched stays so until the
@@ -69,6 +72,9 @@ struct ContactPair {
   /// edges, while its projection lies within this distance of that piece. Negative: a tenth of
   /// the largest slave facet; 0: off (every evaluation takes the nearest piece).
   double kink_hysteresis = -1.0;
+  /// The open-support rule (above): a control point is active only if its support was touched
+  /// in the step. For slaves whose functions have negative lobes (Lagrange).
+  bool open_support = false;
 };
 
 /// The state of a pair at the last evaluation, per slave control point and in total.

@@ -103,6 +103,14 @@ ContactScene read_contact(const Scene& scene) {
     pair.slave = located(at["slave"]["face"], [&] {
       return slave_surface(scene.bodies[slave_body].mesh, slave_body, slave_face, n_gauss);
     });
+    const BodyDiscretization& slave_mesh = scene.bodies[slave_body].mesh;
+    pair.open_support = !slave_mesh.faces.at(slave_face).empty() &&
+                        !slave_mesh.faces.at(slave_face).front().basis.is_nurbs();
+    if (j.contains("open_support")) {
+      if (!j["open_support"].is_boolean())
+        at["open_support"].fail("expected true or false");
+      pair.open_support = j["open_support"].get<bool>();
+    }
     pair.master = master_at(scene, j["master"], at["master"], slave_body);
     pair.name = j.contains("name")
                     ? json::string_at(j["name"], at["name"])

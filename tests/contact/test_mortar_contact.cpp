@@ -8,6 +8,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <array>
 #include <iostream>
 #include <limits>
 #include <random>
@@ -315,6 +316,35 @@ TEST(MortarContact, AFarSlaveSurfaceIsNotProjectedAndCarriesNothing) {
   EXPECT_EQ(K.size(), static_cast<std::size_t>(pair.slave.n_points()));
 }
 
+TEST(MortarContact, FarSlavePointsAreLeftOutLikeOutsideOnes) {
+  // The narrow cylinder of the next test with a search margin of 0.02: the Gauss points with
+  // |y| > 0.075 + 0.02 are far instead of outside. Far or outside, they are left out of the
+  // weighted gaps alone: the state is the same (a far point once made its whole control point
+  // inactive, though the rest of its support penetrates).
+  CylinderScene scene(MasterKind::nurbs, 0.15);
+  const DofMap dofs(scene.bodies);
+  std::array<ContactState, 2> states;
+  for (const double margin : {0.0, 0.02}) {
+    std::vector<ContactPair> pairs;
+    pairs.push_back(scene.pair(ContactMethod::augmented_lagrangian));
+    pairs[0].search_margin = margin; // 0: the default
+    MortarContact contact(std::move(pairs), dofs);
+    Eigen::VectorXd x = Eigen::VectorXd::Zero(dofs.n_dofs + contact.n_unknowns());
+    x.tail(contact.n_unknowns()).setConstant(-0.01);
+    Eigen::VectorXd R = Eigen::VectorXd::Zero(x.size());
+    contact.add(x, dofs.n_dofs, {1, 1.0}, R, nullptr);
+    states[margin > 0] = contact.states()[0];
+  }
+  EXPECT_EQ(states[0].n_far, 0);
+  EXPECT_GT(states[1].n_far, 0);
+  EXPECT_EQ(states[1].n_far + states[1].n_outside, states[0].n_outside);
+  EXPECT_GT(states[0].n_active, 0);
+  EXPECT_EQ(states[1].n_active, states[0].n_active);
+  EXPECT_EQ(states[1].active, states[0].active);
+  EXPECT_LT((states[1].weighted_gap - states[0].weighted_gap).norm(), 1e-15);
+  EXPECT_LT((states[1].projected_area - states[0].projected_area).norm(), 1e-15);
+}
+
 TEST(MortarContact, SlavePointsOutsideTheMasterAreLeftOutOfTheWeightedGaps) {
   // The cylinder is 0.15 wide (|y| <= 0.075), the block's face 0.6 (|y| <= 0.3): Gauss points
   // with |y| > 0.075 project outside the master and are left out of both integrals of (42).
@@ -487,4 +517,33 @@ TEST(MasterConfiguration, ASlavePointKeepsItsPieceAcrossAConcaveKinkWithinTheHys
       EXPECT_NEAR(kept.projection.gap, 0.125 / root, 1e-12);
     }
   }
+}
+
+TEST(MortarContact, TheOpenSupportRuleIsASettingThatKeepsNurbsPointsOf41) {
+  // The block lowered 0.05 off the cylinder, every gap open, with compressive multipliers
+  // lambda_A = -1: lambda_hat_A = -1 + 10 g_NA <= 0 makes them active by (41). The open-support
+  // rule (for Lagrange slaves) would drop them all: no support has been touched.
+  CylinderScene scene;
+  const DofMap dofs(scene.bodies);
+  std::array<int, 2> active{-1, -1};
+  int n_points = 0;
+  for (const bool open_support : {false, true}) {
+    std::vector<ContactPair> pairs;
+    pairs.push_back(scene.pair(ContactMethod::augmented_lagrangian));
+    pairs[0].open_support = open_support;
+    MortarContact contact(std::move(pairs), dofs);
+    Eigen::VectorXd x = Eigen::VectorXd::Zero(dofs.n_dofs + contact.n_unknowns());
+    for (const int node : contact.pairs()[0].slave.nodes)
+      x[dofs.dof(0, node, 2)] = -0.05;
+    x.tail(contact.n_unknowns()).setConstant(-1.0);
+    n_points = contact.pairs()[0].slave.n_points();
+    Eigen::VectorXd R = Eigen::VectorXd::Zero(x.size());
+    contact.add(x, dofs.n_dofs, {0, 1.0}, R, nullptr);
+    const ContactState& s = contact.states()[0];
+    EXPECT_GT(s.weighted_gap.minCoeff(), 0.0);
+    EXPECT_LT(s.weighted_gap.maxCoeff(), 0.1);
+    active[open_support] = s.n_active;
+  }
+  EXPECT_EQ(active[0], n_points);
+  EXPECT_EQ(active[1], 0);
 }
