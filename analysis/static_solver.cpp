@@ -85,9 +85,8 @@ StepRecord StaticSolver::solve_to(double t, Verbosity verbosity, std::ostream& l
   constrained.resize(n_total, 0);
   Eigen::VectorXd f_ext = Eigen::VectorXd::Zero(n_total);
   f_ext.head(n) = external_forces(bodies_, assembler_.dofs(), loads_, t);
-  // The prescribed increment: a load for the free dofs through the tangent in the first solve
-  // (the predictor), so that the free dofs next to a moved face follow it.
-  // With the extrapolating predictor, from u_n + (t - t_n) / (t_n - t_n-1) (u_n - u_n-1).
+  // The start: u_n, or with the extrapolating predictor u_n + (t - t_n) / (t_n - t_n-1)
+  // (u_n - u_n-1).
   Eigen::VectorXd u = u_;
   bool extrapolated = false;
   if (settings_.extrapolate && time_before_ >= 0 && time_ > time_before_ &&
@@ -106,6 +105,8 @@ StepRecord StaticSolver::solve_to(double t, Verbosity verbosity, std::ostream& l
       extrapolated = true;
     }
   }
+  // The prescribed increment from the start: a load for the free dofs through the tangent in the
+  // first solve (the predictor), so that the free dofs next to a moved face follow it.
   Eigen::VectorXd increment = Eigen::VectorXd::Zero(n_total);
   auto prescribed_increment = [&] {
     for (int d = 0; d < n; ++d)

@@ -223,7 +223,7 @@ std::vector<std::vector<int>> global_control_points(const MultiPatch& multipatch
   }
   // Welding: control points on a side of their patch that coincide with another such point (a
   // collapsed pole or edge, a seam, patches that meet) are one point.
-  const double tolerance = 1e-10 * model_size(multipatch);
+  const double tolerance = std::max(1e-300, 1e-10 * model_size(multipatch));
   std::map<std::array<long long, 3>, int> first_at;
   for (int p = 0; p < n_patches; ++p) {
     const NurbsPatch& patch = multipatch.patches[p];
