@@ -95,9 +95,52 @@ void print_info(const MultiPatch& model, const std::string& file, std::ostream& 
       out << " patch " << s.patch << " " << side_name(s.side) << ";";
     out << "\n";
   }
-  for (const Interface& f : model.interfaces)
+  for (const Interface& f : model.interfaces) {
     out << "interface: patch " << f.first.patch << " " << side_name(f.first.side) << " = patch "
-        << f.second.patch << " " << side_name(f.second.side) << "\n";
+        << f.second.patch << " " << side_name(f.second.side);
+    if (f.first.patch == f.second.patch &&
+        side_direction(f.first.side) == side_direction(f.second.side))
+      out << " (closed in "
+          << "uvw"[side_direction(f.first.side)] << ")";
+    out << "\n";
+  }
+  // Degenerate sides: along a tangential direction of a side every line of its control points
+  // is one point (a pole, or an edge collapsed to a line).
+  const double tolerance = 1e-10 * model_size(model);
+  for (std::size_t p = 0; p < model.patches.size(); ++p) {
+    const NurbsPatch& patch = model.patches[p];
+    const ControlNet& P = patch.control_points();
+    for (int s = 1; s <= 2 * dim; ++s) {
+      const Side side = static_cast<Side>(s);
+      const int normal = side_direction(side);
+      for (int t = 0; t < dim; ++t) {
+        if (t == normal || patch.n_basis(t) < 2)
+          continue;
+        bool collapsed = true;
+        std::array<int, 3> n{1, 1, 1};
+        for (int d = 0; d < dim; ++d)
+          n[d] = patch.n_basis(d);
+        n[normal] = 1;
+        for (int k = 0; k < n[2] && collapsed; ++k)
+          for (int j = 0; j < n[1] && collapsed; ++j)
+            for (int i = 0; i < n[0] && collapsed; ++i) {
+              std::array<int, 3> at{i, j, k};
+              if (at[t] == 0)
+                continue;
+              if (side_is_max(side))
+                at[normal] = patch.n_basis(normal) - 1;
+              std::array<int, 3> before = at;
+              --before[t];
+              collapsed = (P.row(patch.index(at[0], at[1], at[2])) -
+                           P.row(patch.index(before[0], before[1], before[2])))
+                              .norm() <= tolerance;
+            }
+        if (collapsed)
+          out << "degenerate side: patch " << p << " " << side_name(side) << " collapses along "
+              << "uvw"[t] << " (a pole or a collapsed edge: its control points are welded)\n";
+      }
+    }
+  }
   out << std::setprecision(10) << "bounding box (sampled): [" << lo.transpose() << "] to ["
       << hi.transpose() << "]\n";
   int p_max = 0;

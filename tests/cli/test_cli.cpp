@@ -89,6 +89,28 @@ TEST_F(Cli, CreateRefineAndInfo) {
   EXPECT_TRUE(fs::exists(path("refined.net.vtu")));
 }
 
+TEST_F(Cli, InfoReportsPolesSeamsAndTheRepairs) {
+  const std::string shell = path("shell.json"), ring = path("ring.json");
+  ASSERT_EQ(run("create sphere-shell -o " + shell).status, 0);
+  ASSERT_EQ(
+      run("create cylinder-shell --inner-radius 1 --layers 0.25 --angle 360 --width 1 -o " + ring)
+          .status,
+      0);
+  const Result s = run("info " + shell);
+  EXPECT_EQ(s.status, 0) << s.output;
+  EXPECT_NE(s.output.find("degenerate side: patch 0 u_max collapses along v"), std::string::npos)
+      << s.output;
+  const Result r = run("info " + ring);
+  EXPECT_EQ(r.status, 0) << r.output;
+  EXPECT_NE(r.output.find("note: " + ring + ": patch 0 u_min and patch 0 u_max coincide: tied"),
+            std::string::npos)
+      << r.output;
+  EXPECT_NE(r.output.find("interface: patch 0 u_min = patch 0 u_max (closed in u)"),
+            std::string::npos)
+      << r.output;
+  EXPECT_EQ(r.output.find("degenerate"), std::string::npos) << r.output;
+}
+
 TEST_F(Cli, HelpExplainsEveryOption) {
   const Result r = run("refine --help");
   EXPECT_EQ(r.status, 0);
