@@ -95,6 +95,19 @@ double tangent_error(MortarContact& contact, const Eigen::VectorXd& x, int first
   return std::sqrt(error / norm);
 }
 
+/// A trilinear slab [-1, 1] x [-0.5, 0.5] x [-1, 0], 2 x 2 elements on top, whose top has a
+/// valley along y at x = 0: z = -0.5 + 0.5 |x| (its middle control points lowered by 0.5).
+MultiPatch valley_slab() {
+  MultiPatch slab = box({-1, -0.5, -1}, {2, 1, 1});
+  slab.patches[0] = refine_uniformly(refine_uniformly(slab.patches[0], 0, 2), 1, 2);
+  const NurbsPatch& s = slab.patches[0];
+  ControlNet points = s.control_points();
+  for (int j = 0; j < s.n_basis(1); ++j)
+    points(s.index(1, j, 1), 2) -= 0.5;
+  slab.patches[0] = NurbsPatch(s.knot_vectors(), points, s.weights());
+  return slab;
+}
+
 struct TangentCase {
   CylinderScene scene;
   DofMap dofs{scene.bodies};
@@ -410,15 +423,7 @@ TEST(MortarContact, TangentEqualsFiniteDifferencesAtTheConvexKinksOfATrilinearMa
   MultiPatch block = box({-0.3, -0.3, -0.55}, {0.6, 0.6, 0.3});
   for (int d = 0; d < 2; ++d)
     block.patches[0] = refine_uniformly(block.patches[0], d, 3);
-  MultiPatch slab = box({-1, -0.5, -1}, {2, 1, 1});
-  slab.patches[0] = refine_uniformly(refine_uniformly(slab.patches[0], 0, 2), 1, 2);
-  {
-    const NurbsPatch& s = slab.patches[0];
-    ControlNet points = s.control_points();
-    for (int j = 0; j < s.n_basis(1); ++j)
-      points(s.index(1, j, 1), 2) -= 0.5;
-    slab.patches[0] = NurbsPatch(s.knot_vectors(), points, s.weights());
-  }
+  const MultiPatch slab = valley_slab();
   const Material material = LinearElastic{LameParameters::from_young_poisson(1.0, 0.3)};
   std::vector<Body> bodies;
   bodies.push_back({"block", discretize(block, QuadratureChoice::p_plus_1), material});
@@ -476,15 +481,7 @@ TEST(MasterConfiguration, ASlavePointKeepsItsPieceAcrossAConcaveKinkWithinTheHys
   // seen from above: a concave kink. The point (0.15, 0.1, -0.3) is nearest to the right piece
   // (gap 0.125 / sqrt(1.25)); its projection onto the left piece, continued across the valley,
   // lies 0.04 beyond it in x (0.04 sqrt(1.25) in the plane), gap 0.275 / sqrt(1.25).
-  MultiPatch slab = box({-1, -0.5, -1}, {2, 1, 1});
-  slab.patches[0] = refine_uniformly(refine_uniformly(slab.patches[0], 0, 2), 1, 2);
-  {
-    const NurbsPatch& s = slab.patches[0];
-    ControlNet points = s.control_points();
-    for (int j = 0; j < s.n_basis(1); ++j)
-      points(s.index(1, j, 1), 2) -= 0.5;
-    slab.patches[0] = NurbsPatch(s.knot_vectors(), points, s.weights());
-  }
+  const MultiPatch slab = valley_slab();
   std::vector<Body> bodies;
   bodies.push_back({"slab", discretize(slab, QuadratureChoice::p_plus_1),
                     LinearElastic{LameParameters::from_young_poisson(1.0, 0.3)}});
