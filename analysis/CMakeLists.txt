@@ -9,6 +9,7 @@ add_library(mortise_analysis
   boundary_conditions.cpp
   static_solver.cpp
   postprocess.cpp
+  phase_times.cpp
 )
 target_link_libraries(mortise_analysis PUBLIC mortise_geometry OpenMP::OpenMP_CXX PRIVATE mortise_warnings)
 

@@ -1,6 +1,7 @@
 #include "analysis/assembly.hpp"
 
 #include "analysis/element_kernel.hpp"
+#include "analysis/phase_times.hpp"
 #include "geometry/error.hpp"
 
 #include <algorithm>
@@ -28,6 +29,7 @@ std::vector<int> element_dofs(const DofMap& dofs, int body, const ElementGeometr
 } // namespace
 
 SystemAssembler::SystemAssembler(const std::vector<Body>& bodies) : bodies_(bodies), dofs_(bodies) {
+  const PhaseTimer timer(Phase::pattern);
   // Pattern: every pair of dofs of one element, column by column.
   std::vector<std::vector<int>> columns(dofs_.n_dofs);
   for (int b = 0; b < static_cast<int>(bodies.size()); ++b)
@@ -53,6 +55,7 @@ SystemAssembler::SystemAssembler(const std::vector<Body>& bodies) : bodies_(bodi
 
 SystemAssembler::Result SystemAssembler::assemble(const Eigen::VectorXd& u, Eigen::VectorXd& R,
                                                   bool with_tangent) {
+  const PhaseTimer timer(Phase::bulk_assembly);
   R.setZero(dofs_.n_dofs);
   if (with_tangent)
     std::fill(tangent_.valuePtr(), tangent_.valuePtr() + tangent_.nonZeros(), 0.0);
@@ -61,7 +64,6 @@ SystemAssembler::Result SystemAssembler::assemble(const Eigen::VectorXd& u, Eige
   struct Local {
     Eigen::VectorXd R;
     Eigen::MatrixXd K;
-    double energy = 0.0;
     bool valid = true;
   };
   std::vector<Local> locals(block);
@@ -82,18 +84,16 @@ SystemAssembler::Result SystemAssembler::assemble(const Eigen::VectorXd& u, Eige
         const Material& material = body.material_of(element.region);
         local.valid = element_residual_tangent(element, material, u_e, local.R,
                                                with_tangent ? &local.K : nullptr);
-        local.energy = local.valid ? element_energy(element, material, u_e) : 0.0;
       }
       // Scatter in element order: the same sums whatever the number of threads.
       for (int k = 0; k < count; ++k) {
         const Local& local = locals[k];
         if (!local.valid && result.valid) {
-          result = {false, b, first + k, 0.0};
+          result = {false, b, first + k};
         }
         if (!local.valid)
           continue;
         const std::vector<int> d = element_dofs(dofs_, b, body.mesh.elements[first + k]);
-        result.energy += local.energy;
         for (std::size_t i = 0; i < d.size(); ++i)
           R[d[i]] += local.R[i];
         if (with_tangent)

@@ -48,7 +48,6 @@ public:
   struct Result {
     bool valid = true;           ///< false if a material point was inverted
     int body = -1, element = -1; ///< where, if not valid
-    double energy = 0.0;         ///< total strain energy
   };
   /// Internal forces R (n_dofs) at the displacement u and, if with_tangent, the tangent.
   Result assemble(const Eigen::VectorXd& u, Eigen::VectorXd& R, bool with_tangent);

@@ -322,6 +322,7 @@ StepRecord StaticSolver::run(int n_steps, const std::function<void(const StepRec
     const double target = static_cast<double>(step) / n_steps;
     int cutbacks = 0;
     double seconds = 0.0;
+    const PhaseTimes at_start = phase_times();
     while (time_ < target - 1e-14) {
       const double t = std::min(target, time_ + dt);
       if (verbosity != Verbosity::quiet)
@@ -336,6 +337,7 @@ StepRecord StaticSolver::run(int n_steps, const std::function<void(const StepRec
           attempt.step = step;
           attempt.cutbacks = attempt.fatal ? cutbacks : cutbacks - 1;
           attempt.seconds = seconds;
+          attempt.times = phase_times() - at_start;
           return attempt;
         }
         dt = (t - time_) / 2; // (dt may have grown past the increment that failed)
@@ -348,6 +350,7 @@ StepRecord StaticSolver::run(int n_steps, const std::function<void(const StepRec
     last.step = step;
     last.cutbacks = cutbacks;
     last.seconds = seconds;
+    last.times = phase_times() - at_start;
     if (verbosity != Verbosity::quiet)
       log << "  step " << step << "/" << n_steps << " converged in " << last.iterations.size() - 1
           << " iterations (" << std::setprecision(3) << seconds << " s)\n";

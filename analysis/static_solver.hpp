@@ -9,6 +9,7 @@
 
 #include "analysis/boundary_conditions.hpp"
 #include "analysis/linear_solver.hpp"
+#include "analysis/phase_times.hpp"
 #include "analysis/system_contribution.hpp"
 
 #include <functional>
@@ -88,6 +89,7 @@ struct StepRecord {
   std::string failure;                     ///< why the last attempt failed, if it did
   bool fatal = false; ///< a failure that a smaller step cannot mend (a singular first tangent)
   double seconds = 0.0;
+  PhaseTimes times; ///< spent in each phase by the step (its failed attempts too), from run()
 };
 
 class StaticSolver {

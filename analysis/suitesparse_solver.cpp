@@ -2,6 +2,7 @@
 // the fallback of a build without SuiteSparse (MORTISE_HAVE_SUITESPARSE undefined).
 #include "analysis/linear_solver.hpp"
 
+#include "analysis/phase_times.hpp"
 #include "geometry/error.hpp"
 
 #ifdef MORTISE_HAVE_SUITESPARSE
@@ -20,9 +21,11 @@ public:
   explicit EigenSparseSolver(std::string name) : name_(std::move(name)) {}
   void factorize(const SparseMatrix& K) override {
     if (!analyzed_) {
+      const PhaseTimer timer(Phase::symbolic_factorization);
       solver_.analyzePattern(K);
       analyzed_ = true;
     }
+    const PhaseTimer timer(Phase::numeric_factorization);
     solver_.factorize(K);
     MORTISE_CHECK(solver_.info() == Eigen::Success,
                   name_ << ": the factorization failed: the tangent is singular"
@@ -33,6 +36,7 @@ public:
                         << ", or the factors do not fit in memory");
   }
   Eigen::VectorXd solve(const Eigen::VectorXd& b) override {
+    const PhaseTimer timer(Phase::solve);
     Eigen::VectorXd x = solver_.solve(b);
     MORTISE_CHECK(solver_.info() == Eigen::Success, name_ << ": the solve failed");
     return x;
@@ -57,9 +61,11 @@ public:
   void factorize(const SparseMatrix& K) override {
     K_long_ = K;
     if (!analyzed_) {
+      const PhaseTimer timer(Phase::symbolic_factorization);
       solver_.analyzePattern(K_long_);
       analyzed_ = true;
     }
+    const PhaseTimer timer(Phase::numeric_factorization);
     solver_.factorize(K_long_);
     MORTISE_CHECK(solver_.info() == Eigen::Success,
                   name() << ": the factorization failed (UMFPACK status "
@@ -67,6 +73,7 @@ public:
                          << "): the tangent is singular, or the factors do not fit in memory");
   }
   Eigen::VectorXd solve(const Eigen::VectorXd& b) override {
+    const PhaseTimer timer(Phase::solve);
     Eigen::VectorXd x = solver_.solve(b);
     MORTISE_CHECK(solver_.info() == Eigen::Success, name() << ": the solve failed");
     return x;

@@ -41,10 +41,12 @@ void add_analysis_command(CLI::App& app, std::function<int()>& run) {
       const auto start = std::chrono::steady_clock::now();
       if (o->threads > 0)
         omp_set_num_threads(o->threads);
+      std::optional<PhaseTimer> discretizing(std::in_place, Phase::discretize);
       const Scene scene = read_scene(o->scene);
       const std::string directory =
           o->output.empty() ? "out/" + std::filesystem::path(o->scene).stem().string() : o->output;
       ContactScene contact_scene = read_contact(scene);
+      discretizing.reset();
       ResultWriter writer(scene, directory);
       StaticSolver solver(scene.bodies, scene.loads, scene.newton, scene.linear_solver);
       // Contact adds multipliers and its share of the system; a scene without pairs has none.
@@ -112,10 +114,18 @@ void add_analysis_command(CLI::App& app, std::function<int()>& run) {
             }
           },
           verbosity == Verbosity::verbose ? Verbosity::verbose : Verbosity::quiet, log);
-      const double seconds =
+      double seconds =
           std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+      // Where the time went: the phase table (wall seconds from the start, CPU of the process).
+      auto print_times = [&] {
+        seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+        if (!o->quiet)
+          std::cout << "time per phase:\n"
+                    << phase_table(phase_times(), seconds, process_cpu_seconds());
+      };
       if (!last.converged) {
         writer.finish(solver, &last, seconds);
+        print_times();
         const double residual = last.iterations.empty() ? 0.0 : last.iterations.back().residual;
         std::ostringstream message;
         message << o->scene << ": step " << last.step << "/" << scene.steps
@@ -128,6 +138,7 @@ void add_analysis_command(CLI::App& app, std::function<int()>& run) {
         throw Error(message.str());
       }
       writer.finish(solver, nullptr, seconds);
+      print_times();
       std::cout << directory << ": " << scene.steps << " steps converged, " << solver.n_solves()
                 << " linear solves, " << std::setprecision(3) << seconds << " s\n";
       if (contact)

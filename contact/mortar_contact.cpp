@@ -2,10 +2,13 @@
 
 #include "contact/contact_kinematics.hpp"
 
+#include "analysis/phase_times.hpp"
+
 #include "geometry/error.hpp"
 
 #include <algorithm>
 #include <limits>
+#include <optional>
 #include <sstream>
 
 namespace mortise {
@@ -61,6 +64,7 @@ void merge(std::vector<std::pair<int, double>>& v) {
 std::vector<std::vector<MasterPoint>>
 project_slave_points(const ContactPair& pair, const Eigen::VectorXd& x, const DofMap& dofs,
                      std::vector<std::vector<MasterPiece>>& previous) {
+  std::optional<PhaseTimer> timer(std::in_place, Phase::contact_search);
   const SlaveSurface& slave = pair.slave;
   const MasterConfiguration master(pair.master, x, dofs, pair.search_margin);
   const int n_facets = static_cast<int>(slave.facets.size());
@@ -78,6 +82,8 @@ project_slave_points(const ContactPair& pair, const Eigen::VectorXd& x, const Do
       projected[f].resize(slave.facets[f].values.rows()); // MasterPoint::Status::far
     return projected;
   }
+  timer.reset();
+  const PhaseTimer projection(Phase::projection);
 #pragma omp parallel for schedule(dynamic)
   for (int f = 0; f < n_facets; ++f) {
     const Eigen::MatrixXd xs = slave_points(slave, f, x, dofs);
@@ -146,6 +152,7 @@ WeightedGaps weighted_gaps(const SlaveSurface& slave,
 
 void MortarContact::add(const Eigen::VectorXd& x, int first, const Evaluation& at,
                         Eigen::VectorXd& R, std::vector<Eigen::Triplet<double>>* K) {
+  const PhaseTimer timer(Phase::contact_assembly);
   for (std::size_t k = 0; k < pairs_.size(); ++k) {
     const ContactPair& pair = pairs_[k];
     const SlaveSurface& slave = pair.slave;

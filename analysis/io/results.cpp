@@ -1,6 +1,7 @@
 #include "analysis/io/results.hpp"
 
 #include "analysis/io/svg_plot.hpp"
+#include "analysis/phase_times.hpp"
 
 #include "analysis/postprocess.hpp"
 #include "geometry/error.hpp"
@@ -10,9 +11,11 @@
 
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <iomanip>
+#include <optional>
 #include <sstream>
 
 namespace mortise {
@@ -28,6 +31,18 @@ std::vector<Eigen::MatrixXd> per_patch(const SceneBody& model, const Eigen::Matr
     result.push_back(std::move(v));
   }
   return result;
+}
+
+/// Per phase with calls: {"calls", "wall", "cpu"} (seconds).
+nlohmann::ordered_json timing_json(const PhaseTimes& times) {
+  nlohmann::ordered_json out = nlohmann::ordered_json::object();
+  for (int p = 0; p < n_phases; ++p)
+    if (times.calls[p] > 0) {
+      std::string key = phase_name(static_cast<Phase>(p));
+      std::replace(key.begin(), key.end(), ' ', '_');
+      out[key] = {{"calls", times.calls[p]}, {"wall", times.wall[p]}, {"cpu", times.cpu[p]}};
+    }
+  return out;
 }
 
 } // namespace
@@ -72,6 +87,7 @@ ResultWriter::ResultWriter(const Scene& scene, std::string directory)
 }
 
 void ResultWriter::write_step(const StepRecord& record, const StaticSolver& solver, bool vtu) {
+  const PhaseTimer timer(Phase::output);
   steps_.push_back(record);
   std::vector<Reaction> reactions;
   for (const ReactionGroup& group : scene_.reaction_groups)
@@ -113,8 +129,10 @@ void ResultWriter::write_step(const StepRecord& record, const StaticSolver& solv
     for (std::size_t b = 0; b < scene_.bodies.size(); ++b) {
       const Body& body = scene_.bodies[b];
       const SceneBody& model = scene_.models[b];
+      std::optional<PhaseTimer> projecting(std::in_place, Phase::stress_projection);
       const NodalFields fields =
           nodal_fields(body, solver.dofs(), static_cast<int>(b), solver.displacement());
+      projecting.reset();
       const std::string file = step_file(body.name, static_cast<int>(written_.size()) + 1);
       const std::string path = directory_ + "/" + file;
       if (model.nurbs) {
@@ -198,6 +216,7 @@ void ResultWriter::set_summary_section(const std::string& key, const std::string
 }
 
 void ResultWriter::finish(const StaticSolver& solver, const StepRecord* failed, double seconds) {
+  const PhaseTimer timer(Phase::output);
   write_summary(solver, failed, seconds);
 }
 
@@ -250,7 +269,8 @@ void ResultWriter::write_summary(const StaticSolver& solver, const StepRecord* f
                      {"cutbacks", r.cutbacks},
                      {"residuals", residuals},
                      {"reactions", reactions},
-                     {"seconds", r.seconds}});
+                     {"seconds", r.seconds},
+                     {"timing", timing_json(r.times)}});
   }
   summary["steps"] = steps;
   Json oscillation = Json::object();
@@ -280,6 +300,10 @@ void ResultWriter::write_summary(const StaticSolver& solver, const StepRecord* f
     summary[key] = Json::parse(text);
   if (seconds >= 0)
     summary["seconds"] = seconds;
+  Json timing = timing_json(phase_times());
+  timing["total"] = {{"wall", seconds >= 0 ? seconds : 0.0}, {"cpu", process_cpu_seconds()}};
+  timing["peak_resident_mib"] = peak_resident_mebibytes();
+  summary["timing"] = timing;
   write_text_file_atomically(directory_ + "/summary.json", summary.dump(1) + "\n");
 }
 

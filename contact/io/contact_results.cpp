@@ -1,6 +1,7 @@
 #include "contact/io/contact_results.hpp"
 
 #include "analysis/io/svg_plot.hpp"
+#include "analysis/phase_times.hpp"
 
 #include "geometry/error.hpp"
 #include "geometry/io/file_utilities.hpp"
@@ -158,6 +159,7 @@ ContactResultWriter::ContactResultWriter(const Scene& scene, const ContactScene&
 
 void ContactResultWriter::write_step(const StepRecord& record, const StaticSolver& solver,
                                      const MortarContact& contact, bool vtu, ResultWriter& writer) {
+  const PhaseTimer timer(Phase::output);
   const std::vector<ContactPair>& pairs = contact.pairs();
   const Eigen::VectorXd& x = solver.displacement();
   for (std::size_t k = 0; k < pairs.size(); ++k)
