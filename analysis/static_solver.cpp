@@ -51,8 +51,39 @@ std::string scientific(double value) {
   return out.str();
 }
 
+/// Copies `next` into the pattern of `K` (zeros where `next` has no entry) if that pattern holds
+/// all of `next`'s entries; returns false (K unchanged) otherwise.
+bool scatter_into_pattern(const SparseMatrix& next, SparseMatrix& K) {
+  if (next.rows() != K.rows() || next.cols() != K.cols())
+    return false;
+  for (int c = 0; c < next.outerSize(); ++c) { // first check, so that K is unchanged on false
+    int k = K.outerIndexPtr()[c];
+    const int k_end = K.outerIndexPtr()[c + 1];
+    for (int i = next.outerIndexPtr()[c]; i < next.outerIndexPtr()[c + 1]; ++i) {
+      while (k < k_end && K.innerIndexPtr()[k] < next.innerIndexPtr()[i])
+        ++k;
+      if (k == k_end || K.innerIndexPtr()[k] != next.innerIndexPtr()[i])
+        return false;
+    }
+  }
+  for (int c = 0; c < next.outerSize(); ++c) {
+    int k = K.outerIndexPtr()[c];
+    for (int i = next.outerIndexPtr()[c]; i < next.outerIndexPtr()[c + 1]; ++i) {
+      for (; K.innerIndexPtr()[k] < next.innerIndexPtr()[i]; ++k)
+        K.valuePtr()[k] = 0.0;
+      K.valuePtr()[k++] = next.valuePtr()[i];
+    }
+    for (; k < K.outerIndexPtr()[c + 1]; ++k)
+      K.valuePtr()[k] = 0.0;
+  }
+  return true;
+}
+
 /// The bulk tangent (n x n) embedded in the system of all unknowns, plus the contributions'
-/// entries. Returns true if the pattern differs from `K`'s previous one.
+/// entries, into K. The pattern of K is kept while it holds the new entries (an active set that
+/// shrinks or returns), so that the factorization's symbolic analysis is reused; where it does
+/// not, K takes the union of the old and new patterns, or only the new one once the union has a
+/// quarter more entries than needed. Returns true if the pattern of K changed.
 bool combine_tangent(const SparseMatrix& bulk, std::vector<Eigen::Triplet<double>>& entries,
                      int n_total, SparseMatrix& K) {
   for (int d = bulk.rows(); d < n_total; ++d) // a structural diagonal for every own unknown
@@ -63,12 +94,18 @@ bool combine_tangent(const SparseMatrix& bulk, std::vector<Eigen::Triplet<double
   embedded.conservativeResize(n_total, n_total);
   SparseMatrix next = embedded + contributions; // (a merge of the sorted columns)
   next.makeCompressed();
-  const bool changed =
-      next.nonZeros() != K.nonZeros() || next.rows() != K.rows() ||
-      !std::equal(next.outerIndexPtr(), next.outerIndexPtr() + n_total + 1, K.outerIndexPtr()) ||
-      !std::equal(next.innerIndexPtr(), next.innerIndexPtr() + next.nonZeros(), K.innerIndexPtr());
+  if (scatter_into_pattern(next, K))
+    return false;
+  if (K.rows() == n_total && K.cols() == n_total) {
+    SparseMatrix merged = next + 0.0 * K; // (the union of the patterns, with next's values)
+    merged.makeCompressed();
+    if (merged.nonZeros() <= next.nonZeros() + next.nonZeros() / 4) {
+      K = std::move(merged);
+      return true;
+    }
+  }
   K = std::move(next);
-  return changed;
+  return true;
 }
 
 } // namespace
