@@ -5,6 +5,8 @@
 #include "geometry/error.hpp"
 
 #include <algorithm>
+#include <limits>
+#include <omp.h>
 
 namespace mortise {
 
@@ -15,42 +17,104 @@ DofMap::DofMap(const std::vector<Body>& bodies) {
   }
 }
 
-namespace {
-
-std::vector<int> element_dofs(const DofMap& dofs, int body, const ElementGeometry& element) {
-  std::vector<int> result;
-  result.reserve(3 * element.nodes.size());
-  for (const int node : element.nodes)
-    for (int i = 0; i < 3; ++i)
-      result.push_back(dofs.dof(body, node, i));
-  return result;
-}
-
-} // namespace
-
-SystemAssembler::SystemAssembler(const std::vector<Body>& bodies) : bodies_(bodies), dofs_(bodies) {
+SystemAssembler::SystemAssembler(const std::vector<Body>& bodies)
+    : bodies_(bodies), dofs_(bodies), patterns_(bodies.size()) {
   const PhaseTimer timer(Phase::pattern);
-  // Pattern: every pair of dofs of one element, column by column.
-  std::vector<std::vector<int>> columns(dofs_.n_dofs);
-  for (int b = 0; b < static_cast<int>(bodies.size()); ++b)
-    for (const ElementGeometry& element : bodies[b].mesh.elements) {
-      const std::vector<int> d = element_dofs(dofs_, b, element);
-      for (const int c : d)
-        columns[c].insert(columns[c].end(), d.begin(), d.end());
+  // Per body: the elements of each node, the sorted neighbours of each node (itself included;
+  // a node of no element keeps only itself, a diagonal entry), then the columns of its dofs.
+  std::vector<int> outer(dofs_.n_dofs + 1, 0), inner;
+  for (int b = 0; b < static_cast<int>(bodies.size()); ++b) {
+    const std::vector<ElementGeometry>& elements = bodies[b].mesh.elements;
+    const int n_nodes = bodies[b].mesh.n_nodes();
+    const int n_elements = static_cast<int>(elements.size());
+    std::vector<int> first_element(n_nodes + 1, 0), element_of;
+    for (const ElementGeometry& e : elements)
+      for (const int a : e.nodes)
+        ++first_element[a + 1];
+    for (int a = 0; a < n_nodes; ++a)
+      first_element[a + 1] += first_element[a];
+    element_of.resize(first_element[n_nodes]);
+    {
+      std::vector<int> next(first_element.begin(), first_element.end() - 1);
+      for (int e = 0; e < n_elements; ++e)
+        for (const int a : elements[e].nodes)
+          element_of[next[a]++] = e;
     }
-  std::vector<Eigen::Triplet<double>> entries;
-  for (int c = 0; c < dofs_.n_dofs; ++c) {
-    std::sort(columns[c].begin(), columns[c].end());
-    columns[c].erase(std::unique(columns[c].begin(), columns[c].end()), columns[c].end());
-    if (columns[c].empty()) // a node of no element keeps a diagonal entry
-      columns[c].push_back(c);
-    for (const int r : columns[c])
-      entries.emplace_back(r, c, 0.0);
-    std::vector<int>().swap(columns[c]);
+    std::vector<int> first_neighbour(n_nodes + 1, 0), neighbours, stamp(n_nodes, -1);
+    for (int a = 0; a < n_nodes; ++a) {
+      const std::size_t begin = neighbours.size();
+      stamp[a] = a;
+      neighbours.push_back(a);
+      for (int k = first_element[a]; k < first_element[a + 1]; ++k)
+        for (const int c : elements[element_of[k]].nodes)
+          if (stamp[c] != a) {
+            stamp[c] = a;
+            neighbours.push_back(c);
+          }
+      std::sort(neighbours.begin() + static_cast<std::ptrdiff_t>(begin), neighbours.end());
+      MORTISE_CHECK(neighbours.size() - begin <= 65535,
+                    "body \"" << bodies[b].name << "\": node " << a << " couples with "
+                              << neighbours.size() - begin << " nodes (at most 65535)");
+      first_neighbour[a + 1] = static_cast<int>(neighbours.size());
+    }
+    for (int a = 0; a < n_nodes; ++a)
+      for (int j = 0; j < 3; ++j) {
+        const int column = dofs_.dof(b, a, j);
+        for (int k = first_neighbour[a]; k < first_neighbour[a + 1]; ++k)
+          for (int i = 0; i < 3; ++i)
+            inner.push_back(dofs_.dof(b, neighbours[k], i));
+        outer[column + 1] = static_cast<int>(inner.size());
+      }
+
+    // The ranks of every element's node pairs, through a dense map of node b's neighbours.
+    BodyPattern& pattern = patterns_[b];
+    pattern.first_rank.assign(n_elements + 1, 0);
+    for (int e = 0; e < n_elements; ++e)
+      pattern.first_rank[e + 1] =
+          pattern.first_rank[e] + elements[e].nodes.size() * elements[e].nodes.size();
+    pattern.ranks.resize(pattern.first_rank[n_elements]);
+    std::vector<int> rank(n_nodes, -1);
+    for (int node = 0; node < n_nodes; ++node) {
+      for (int k = first_neighbour[node]; k < first_neighbour[node + 1]; ++k)
+        rank[neighbours[k]] = k - first_neighbour[node];
+      for (int k = first_element[node]; k < first_element[node + 1]; ++k) {
+        const int e = element_of[k];
+        const std::vector<int>& nodes = elements[e].nodes;
+        const std::size_t m = nodes.size();
+        for (std::size_t b_local = 0; b_local < m; ++b_local)
+          if (nodes[b_local] == node)
+            for (std::size_t a = 0; a < m; ++a)
+              pattern.ranks[pattern.first_rank[e] + b_local * m + a] =
+                  static_cast<std::uint16_t>(rank[nodes[a]]);
+      }
+    }
+
+    // Greedy colouring: each element takes the smallest colour no element sharing a node has.
+    std::vector<int> colour(n_elements, -1), taken;
+    for (int e = 0; e < n_elements; ++e) {
+      for (const int a : elements[e].nodes)
+        for (int k = first_element[a]; k < first_element[a + 1]; ++k) {
+          const int c = colour[element_of[k]];
+          if (c >= 0) {
+            if (c >= static_cast<int>(taken.size()))
+              taken.resize(c + 1, -1);
+            taken[c] = e;
+          }
+        }
+      int c = 0;
+      while (c < static_cast<int>(taken.size()) && taken[c] == e)
+        ++c;
+      colour[e] = c;
+      if (c >= static_cast<int>(pattern.colours.size()))
+        pattern.colours.resize(c + 1);
+      pattern.colours[c].push_back(e);
+    }
   }
   tangent_.resize(dofs_.n_dofs, dofs_.n_dofs);
-  tangent_.setFromTriplets(entries.begin(), entries.end());
-  tangent_.makeCompressed();
+  tangent_.resizeNonZeros(static_cast<Eigen::Index>(inner.size()));
+  std::copy(outer.begin(), outer.end(), tangent_.outerIndexPtr());
+  std::copy(inner.begin(), inner.end(), tangent_.innerIndexPtr());
+  std::fill(tangent_.valuePtr(), tangent_.valuePtr() + inner.size(), 0.0);
 }
 
 SystemAssembler::Result SystemAssembler::assemble(const Eigen::VectorXd& u, Eigen::VectorXd& R,
@@ -60,46 +124,53 @@ SystemAssembler::Result SystemAssembler::assemble(const Eigen::VectorXd& u, Eige
   if (with_tangent)
     std::fill(tangent_.valuePtr(), tangent_.valuePtr() + tangent_.nonZeros(), 0.0);
   Result result;
-  constexpr int block = 64;
   struct Local {
     Eigen::VectorXd R;
     Eigen::MatrixXd K;
-    bool valid = true;
+    Eigen::MatrixXd u_e;
   };
-  std::vector<Local> locals(block);
+  std::vector<Local> scratch(omp_get_max_threads());
+  const int* outer = tangent_.outerIndexPtr();
+  double* values = tangent_.valuePtr();
   for (int b = 0; b < static_cast<int>(bodies_.size()); ++b) {
     const Body& body = bodies_[b];
-    const int n_elements = static_cast<int>(body.mesh.elements.size());
-    for (int first = 0; first < n_elements; first += block) {
-      const int count = std::min(block, n_elements - first);
-#pragma omp parallel for schedule(dynamic)
-      for (int k = 0; k < count; ++k) {
-        const ElementGeometry& element = body.mesh.elements[first + k];
-        const int n = static_cast<int>(element.nodes.size());
-        Eigen::MatrixXd u_e(n, 3);
-        for (int a = 0; a < n; ++a)
+    const BodyPattern& pattern = patterns_[b];
+    int first_invalid = std::numeric_limits<int>::max();
+    for (const std::vector<int>& members : pattern.colours) {
+      // No two elements of a colour share a node: their scatters touch disjoint entries.
+#pragma omp parallel for schedule(dynamic, 4)
+      for (std::size_t k = 0; k < members.size(); ++k) {
+        const int e = members[k];
+        const ElementGeometry& element = body.mesh.elements[e];
+        const int m = static_cast<int>(element.nodes.size());
+        Local& local = scratch[omp_get_thread_num()];
+        local.u_e.resize(m, 3);
+        for (int a = 0; a < m; ++a)
           for (int i = 0; i < 3; ++i)
-            u_e(a, i) = u[dofs_.dof(b, element.nodes[a], i)];
-        Local& local = locals[k];
-        const Material& material = body.material_of(element.region);
-        local.valid = element_residual_tangent(element, material, u_e, local.R,
-                                               with_tangent ? &local.K : nullptr);
-      }
-      // Scatter in element order: the same sums whatever the number of threads.
-      for (int k = 0; k < count; ++k) {
-        const Local& local = locals[k];
-        if (!local.valid && result.valid) {
-          result = {false, b, first + k};
-        }
-        if (!local.valid)
+            local.u_e(a, i) = u[dofs_.dof(b, element.nodes[a], i)];
+        if (!element_residual_tangent(element, body.material_of(element.region), local.u_e, local.R,
+                                      with_tangent ? &local.K : nullptr)) {
+#pragma omp critical(mortise_first_invalid)
+          first_invalid = std::min(first_invalid, e);
           continue;
-        const std::vector<int> d = element_dofs(dofs_, b, body.mesh.elements[first + k]);
-        for (std::size_t i = 0; i < d.size(); ++i)
-          R[d[i]] += local.R[i];
-        if (with_tangent)
-          add_to_tangent(d, local.K);
+        }
+        for (int a = 0; a < m; ++a)
+          for (int i = 0; i < 3; ++i)
+            R[dofs_.dof(b, element.nodes[a], i)] += local.R[3 * a + i];
+        if (!with_tangent)
+          continue;
+        const std::uint16_t* rank = pattern.ranks.data() + pattern.first_rank[e];
+        for (int c = 0; c < m; ++c)
+          for (int j = 0; j < 3; ++j) {
+            double* column = values + outer[dofs_.dof(b, element.nodes[c], j)];
+            for (int a = 0; a < m; ++a)
+              for (int i = 0; i < 3; ++i)
+                column[3 * rank[c * m + a] + i] += local.K(3 * a + i, 3 * c + j);
+          }
       }
     }
+    if (first_invalid != std::numeric_limits<int>::max() && result.valid)
+      result = {false, b, first_invalid};
   }
   return result;
 }

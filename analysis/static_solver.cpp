@@ -10,6 +10,7 @@
 #include <ostream>
 #include <set>
 #include <sstream>
+#include <variant>
 
 namespace mortise {
 
@@ -108,6 +109,18 @@ bool combine_tangent(const SparseMatrix& bulk, std::vector<Eigen::Triplet<double
   return true;
 }
 
+bool all_linear_elastic(const std::vector<Body>& bodies) {
+  auto linear = [](const Material& m) { return std::holds_alternative<LinearElastic>(m); };
+  for (const Body& body : bodies) {
+    if (!linear(body.material))
+      return false;
+    for (const auto& [region, material] : body.region_materials)
+      if (!linear(material))
+        return false;
+  }
+  return true;
+}
+
 } // namespace
 
 StepRecord StaticSolver::solve_to(double t, Verbosity verbosity, std::ostream& log) {
@@ -182,9 +195,20 @@ StepRecord StaticSolver::solve_to(double t, Verbosity verbosity, std::ostream& l
   std::vector<char> state_start;
   std::set<std::vector<char>> seen_states; // the active sets of the iterates so far
   int backtracks = 0;
+  // A linear scene (small-strain materials, dead loads, no contributions) has R_int(u) = K u with
+  // the constant K of the first assembly: the residuals after it are one product, no assembly.
+  const bool linear = contributions_.empty() && !follower && all_linear_elastic(bodies_);
+  SparseMatrix K_linear;
   for (int iteration = 0; iteration <= settings_.max_iterations;) {
     // The residual (and tangent) at u.
-    const SystemAssembler::Result assembled = assembler_.assemble(u.head(n), R_bulk, true);
+    SystemAssembler::Result assembled;
+    if (linear && iteration > 0) {
+      R_bulk = K_linear * u.head(n);
+    } else {
+      assembled = assembler_.assemble(u.head(n), R_bulk, true);
+      if (linear)
+        K_linear = assembler_.tangent(); // (before the elimination of the prescribed dofs)
+    }
     double norm = std::numeric_limits<double>::quiet_NaN(), scale = 0.0;
     std::string status;
     std::vector<char> discrete_state;

@@ -1,6 +1,6 @@
 // Analysis benchmarks: assembly time per element and per dof (NURBS and Lagrange, p = 1..4, p+1
 // and 2p Gauss points), factorization and solve times with CHOLMOD and UMFPACK (10^4 to 10^5
-// dofs), and the OpenMP speed-up of the assembly. Results and the command line go in
+// dofs), the pattern and assembly of a 31 944-dof cube, and the OpenMP speed-up of the assembly. Results and the command line go in
 // BENCHMARKS.md.
 //
 //   build/bench/bench_analysis --benchmark_repetitions=3 --benchmark_report_aggregates_only=true
@@ -97,8 +97,45 @@ void assembly_threads(benchmark::State& state) {
   omp_set_num_threads(omp_get_num_procs());
 }
 
+/// The issue 11 cube: NURBS of degree p = 2 or 3, C^{p-1}, 31 944 dofs ((p + n)^3 = 22^3
+/// control points), linear elastic, p+1 Gauss points.
+std::vector<Body> large_cube(int p) {
+  const int n = 22 - p;
+  std::vector<Body> bodies = cube(p, n, true, QuadratureChoice::p_plus_1);
+  bodies[0].material = LinearElastic{lame};
+  return bodies;
+}
+
+void pattern_large(benchmark::State& state) {
+  const std::vector<Body> bodies = large_cube(static_cast<int>(state.range(0)));
+  for (auto _ : state) {
+    SystemAssembler assembler(bodies);
+    benchmark::DoNotOptimize(assembler.tangent().valuePtr());
+  }
+  state.counters["dofs"] = SystemAssembler(bodies).dofs().n_dofs;
+}
+
+void assembly_large(benchmark::State& state) {
+  const std::vector<Body> bodies = large_cube(static_cast<int>(state.range(0)));
+  omp_set_num_threads(static_cast<int>(state.range(1)));
+  SystemAssembler assembler(bodies);
+  Eigen::VectorXd u = Eigen::VectorXd::Constant(assembler.dofs().n_dofs, 1e-3), R;
+  for (auto _ : state) {
+    assembler.assemble(u, R, true);
+    benchmark::DoNotOptimize(R.data());
+  }
+  omp_set_num_threads(omp_get_num_procs());
+  state.counters["dofs"] = assembler.dofs().n_dofs;
+}
+
 } // namespace
 
+// (p): the pattern (the assembler's construction) and the assembly (p, threads) of 31 944 dofs
+BENCHMARK(pattern_large)->Arg(2)->Arg(3)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(assembly_large)
+    ->ArgsProduct({{2, 3}, {1, 2}})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
 // (p, nurbs?, rule: 0 = p+1, 1 = 2p)
 BENCHMARK(assembly)
     ->ArgsProduct({{1, 2, 3, 4}, {1, 0}, {0, 1}})

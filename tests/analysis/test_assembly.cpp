@@ -9,6 +9,7 @@
 #include <Eigen/Eigenvalues>
 #include <omp.h>
 #include <random>
+#include <set>
 
 using namespace mortise;
 
@@ -76,6 +77,49 @@ TEST(Assembly, ResultsDoNotDependOnTheThreadCount) {
   omp_set_num_threads(omp_get_num_procs());
   EXPECT_EQ((R1 - R2).cwiseAbs().maxCoeff(), 0.0); // the same sums in the same order
   EXPECT_EQ((K1 - K2).cwiseAbs().sum(), 0.0);
+}
+
+TEST(Assembly, ThePatternHoldsEveryPairOfDofsOfAnElementAndNothingElse) {
+  const std::vector<Body> bodies = two_bodies();
+  SystemAssembler assembler(bodies);
+  const DofMap& dofs = assembler.dofs();
+  std::set<std::pair<int, int>> expected;
+  for (int b = 0; b < 2; ++b)
+    for (const ElementGeometry& element : bodies[b].mesh.elements)
+      for (const int c : element.nodes)
+        for (const int a : element.nodes)
+          for (int j = 0; j < 3; ++j)
+            for (int i = 0; i < 3; ++i)
+              expected.emplace(dofs.dof(b, a, i), dofs.dof(b, c, j));
+  std::set<std::pair<int, int>> pattern;
+  const SparseMatrix& K = assembler.tangent();
+  for (int c = 0; c < K.outerSize(); ++c) {
+    for (SparseMatrix::InnerIterator it(K, c); it; ++it)
+      pattern.emplace(static_cast<int>(it.row()), c);
+    const int* rows = K.innerIndexPtr() + K.outerIndexPtr()[c];
+    EXPECT_TRUE(std::is_sorted(rows, K.innerIndexPtr() + K.outerIndexPtr()[c + 1]));
+  }
+  EXPECT_EQ(pattern, expected);
+}
+
+TEST(Assembly, NoTwoElementsOfAColourShareANode) {
+  const std::vector<Body> bodies = two_bodies();
+  SystemAssembler assembler(bodies);
+  for (int b = 0; b < 2; ++b) {
+    std::vector<int> seen(bodies[b].mesh.elements.size(), 0);
+    for (const std::vector<int>& colour : assembler.colours(b)) {
+      std::set<int> nodes;
+      for (const int e : colour) {
+        ++seen[e];
+        for (const int a : bodies[b].mesh.elements[e].nodes)
+          EXPECT_TRUE(nodes.insert(a).second) << "body " << b << ", element " << e;
+      }
+    }
+    EXPECT_EQ(std::count(seen.begin(), seen.end(), 1), static_cast<long>(seen.size()));
+    if (seen.size() > 1) { // (the ring's elements share nodes: more than one colour)
+      EXPECT_GT(assembler.colours(b).size(), 1u);
+    }
+  }
 }
 
 TEST(Assembly, StiffnessNullSpaceHoldsTheSixRigidModes) {

@@ -76,9 +76,13 @@ void expect_patch_test_passes(std::vector<Body> bodies) {
   }
   StaticSolver solver(bodies, loads, NewtonSettings{});
   std::ostringstream log;
+  reset_phase_times();
   const StepRecord step = solver.solve_to(1.0, Verbosity::quiet, log);
   ASSERT_TRUE(step.converged) << step.failure;
   EXPECT_EQ(solver.n_solves(), 1); // a linear problem takes exactly one solve
+  // and one assembly: the residual that confirms it is K u with the first tangent
+  EXPECT_EQ(phase_times().calls[static_cast<int>(Phase::bulk_assembly)], 1);
+  EXPECT_LT(step.iterations.back().residual, 1e-10 * step.iterations.front().residual);
   const Eigen::Matrix3d exact =
       stress_response(bodies[0].material, Eigen::Matrix3d::Identity() + A).P;
   double worst = 0.0;
