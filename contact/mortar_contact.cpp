@@ -29,7 +29,7 @@ Eigen::MatrixXd slave_points(const SlaveSurface& slave, int facet, const Eigen::
 
 MortarContact::MortarContact(std::vector<ContactPair> pairs, const DofMap& dofs)
     : pairs_(std::move(pairs)), dofs_(dofs), states_(pairs_.size()), touched_(pairs_.size()),
-      pieces_(pairs_.size()) {
+      pieces_(pairs_.size()), rigid_masters_(pairs_.size()) {
   for (ContactPair& pair : pairs_) {
     MORTISE_CHECK(pair.eps_N > 0, "contact pair \"" << pair.name << "\": eps_N must be positive");
     if (pair.search_margin <= 0)
@@ -58,15 +58,15 @@ void merge(std::vector<std::pair<int, double>>& v) {
   v.resize(out);
 }
 
-/// Search and projection of every slave Gauss point in the current configuration (3): per
-/// facet, per Gauss point. `previous`: the pieces that carried them at the last evaluation
-/// (updated).
+/// Search and projection of every slave Gauss point in the current configuration (3) of the
+/// master: per facet, per Gauss point. `previous`: the pieces that carried them at the last
+/// evaluation (updated).
 std::vector<std::vector<MasterPoint>>
-project_slave_points(const ContactPair& pair, const Eigen::VectorXd& x, const DofMap& dofs,
+project_slave_points(const ContactPair& pair, const MasterConfiguration& master,
+                     const Eigen::VectorXd& x, const DofMap& dofs,
                      std::vector<std::vector<MasterPiece>>& previous) {
   std::optional<PhaseTimer> timer(std::in_place, Phase::contact_search);
   const SlaveSurface& slave = pair.slave;
-  const MasterConfiguration master(pair.master, x, dofs, pair.search_margin);
   const int n_facets = static_cast<int>(slave.facets.size());
   std::vector<std::vector<MasterPoint>> projected(n_facets);
   previous.resize(n_facets);
@@ -161,8 +161,21 @@ void MortarContact::add(const Eigen::VectorXd& x, int first, const Evaluation& a
     const int n = slave.n_points();
     const int n_facets = static_cast<int>(slave.facets.size());
     const int n_g = slave.n_gauss * slave.n_gauss;
+    // The master's boxes and extraction: a rigid master's once, a body's at every evaluation.
+    std::unique_ptr<MasterConfiguration> deformed;
+    const MasterConfiguration* master = nullptr;
+    {
+      const PhaseTimer search(Phase::contact_search);
+      std::unique_ptr<MasterConfiguration>& rigid = rigid_masters_[k];
+      if (!pair.master.rigid() || !rigid) {
+        (pair.master.rigid() ? rigid : deformed) =
+            std::make_unique<MasterConfiguration>(pair.master, x, dofs_, pair.search_margin);
+        ++n_master_builds_;
+      }
+      master = pair.master.rigid() ? rigid.get() : deformed.get();
+    }
     const std::vector<std::vector<MasterPoint>> projected =
-        project_slave_points(pair, x, dofs_, pieces_[k]);
+        project_slave_points(pair, *master, x, dofs_, pieces_[k]);
     const WeightedGaps gaps = weighted_gaps(slave, projected, state);
     const Eigen::VectorXd& gap_integral = gaps.integral;
     const Eigen::VectorXd& nearest = gaps.nearest;

@@ -43,6 +43,7 @@
 #include "contact/master_surface.hpp"
 #include "contact/slave_surface.hpp"
 
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -107,6 +108,8 @@ public:
   const std::vector<ContactState>& states() const { return states_; }
   /// Where the multipliers of pair k start among this contribution's unknowns (-1: penalty).
   int multiplier_offset(int k) const { return multiplier_offset_[k]; }
+  /// How many times a master configuration was built (a rigid master's only once).
+  int n_master_builds() const { return n_master_builds_; }
 
 private:
   std::vector<ContactPair> pairs_;
@@ -119,6 +122,9 @@ private:
   std::vector<std::vector<char>> touched_;
   /// Per pair, facet and Gauss point: the master piece that carried it at the last evaluation.
   std::vector<std::vector<std::vector<MasterPiece>>> pieces_;
+  /// Per pair with a rigid master: its configuration (boxes, extraction), built once.
+  std::vector<std::unique_ptr<MasterConfiguration>> rigid_masters_;
+  int n_master_builds_ = 0;
 };
 
 /// Current position of the slave Gauss points of facet f: (n_g^2 x 3).
