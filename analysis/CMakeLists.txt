@@ -29,6 +29,25 @@ else()
   message(WARNING "SuiteSparse not used: the analysis uses Eigen's own sparse solvers")
 endif()
 
+# MUMPS (sequential, Debian's libmumps-seq-dev): LDL^T of the symmetric contact saddle point;
+# without it, that system goes to LU.
+option(MORTISE_USE_MUMPS "Use MUMPS when it is found" ON)
+find_path(MUMPS_INCLUDE_DIR dmumps_c.h)
+find_library(DMUMPS_LIBRARY dmumps_seq)
+find_library(MUMPS_COMMON_LIBRARY mumps_common_seq)
+find_library(MUMPS_MPISEQ_LIBRARY mpiseq_seq)
+find_library(MUMPS_PORD_LIBRARY pord_seq)
+if(MORTISE_USE_MUMPS AND MUMPS_INCLUDE_DIR AND DMUMPS_LIBRARY AND MUMPS_COMMON_LIBRARY AND MUMPS_MPISEQ_LIBRARY AND MUMPS_PORD_LIBRARY)
+  message(STATUS "MUMPS: ${DMUMPS_LIBRARY}")
+  target_sources(mortise_analysis PRIVATE mumps_solver.cpp)
+  target_compile_definitions(mortise_analysis PRIVATE MORTISE_HAVE_MUMPS)
+  target_include_directories(mortise_analysis SYSTEM PRIVATE ${MUMPS_INCLUDE_DIR})
+  target_link_libraries(mortise_analysis PRIVATE ${DMUMPS_LIBRARY} ${MUMPS_COMMON_LIBRARY}
+                        ${MUMPS_PORD_LIBRARY} ${MUMPS_MPISEQ_LIBRARY})
+else()
+  message(WARNING "MUMPS not used: the contact saddle point is solved by LU")
+endif()
+
 # Scene files and result files: the JSON, VTK and gmsh adapters of the analysis stage.
 add_library(mortise_analysis_io io/scene_file.cpp io/results.cpp io/svg_plot.cpp)
 target_link_libraries(mortise_analysis_io

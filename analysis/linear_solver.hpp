@@ -1,8 +1,10 @@
 #pragma once
 // Sparse direct solvers behind one small interface. The SuiteSparse adapters (CHOLMOD supernodal
-// Cholesky, UMFPACK LU) live in suitesparse_solver.cpp; a build without SuiteSparse falls back to
-// Eigen's own SimplicialLDLT and SparseLU. The symbolic analysis is done once per sparsity pattern
-// (on the first factorization) and reused across Newton iterations and steps.
+// Cholesky, UMFPACK LU) live in suitesparse_solver.cpp, the MUMPS adapter (symmetric indefinite
+// LDL^T) in mumps_solver.cpp; a build without SuiteSparse falls back to Eigen's own
+// SimplicialLDLT and SparseLU, one without MUMPS to LU for symmetric indefinite systems. The
+// symbolic analysis is done once per sparsity pattern (on the first factorization) and reused
+// across Newton iterations and steps.
 
 #include "analysis/assembly.hpp"
 
@@ -12,8 +14,9 @@
 namespace mortise {
 
 enum class LinearSolverKind {
-  cholesky, ///< symmetric positive definite systems (the solid without contact)
-  lu        ///< general systems (the contact saddle point)
+  cholesky,             ///< symmetric positive definite systems (the solid without contact)
+  symmetric_indefinite, ///< symmetric saddle points (contact without follower loads): LDL^T
+  lu                    ///< general systems (follower loads make the tangent unsymmetric)
 };
 
 class LinearSolver {

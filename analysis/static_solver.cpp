@@ -17,7 +17,8 @@ namespace mortise {
 StaticSolver::StaticSolver(const std::vector<Body>& bodies, LoadCase loads, NewtonSettings settings,
                            LinearSolverKind solver)
     : bodies_(bodies), loads_(std::move(loads)), settings_(settings), assembler_(bodies),
-      solver_(make_linear_solver(has_follower_loads(loads_) ? LinearSolverKind::lu : solver)) {
+      solver_kind_(has_follower_loads(loads_) ? LinearSolverKind::lu : solver),
+      solver_(make_linear_solver(solver_kind_)) {
   check_conditions(bodies_, loads_);
   u_.setZero(assembler_.dofs().n_dofs);
   reactions_.setZero(assembler_.dofs().n_dofs);
@@ -40,8 +41,11 @@ void StaticSolver::add_contribution(SystemContribution& contribution) {
   u_.conservativeResize(u_.size() + contribution.n_unknowns());
   u_.tail(contribution.n_unknowns()).setZero();
   reactions_.setZero(u_.size());
-  if (solver_->name().find("LU") == std::string::npos)
-    solver_ = make_linear_solver(LinearSolverKind::lu);
+  // The saddle point is symmetric (the bulk and the contact tangent (62)-(71) are) unless
+  // follower loads or the scene ask for LU.
+  if (solver_kind_ != LinearSolverKind::lu)
+    solver_kind_ = LinearSolverKind::symmetric_indefinite;
+  solver_ = make_linear_solver(solver_kind_);
 }
 
 namespace {

@@ -106,8 +106,8 @@ public:
                  Verbosity verbosity, std::ostream& log);
 
   /// Adds what a later stage contributes to the system (borrowed: it must outlive the solver;
-  /// call before the first solve). With a contribution the solver is LU: contact makes the
-  /// system a saddle point.
+  /// call before the first solve). Contact makes the system a symmetric saddle point: the solver
+  /// is then symmetric indefinite (MUMPS LDL^T, or LU without MUMPS), or LU if it was already.
   void add_contribution(SystemContribution& contribution);
 
   /// One Newton solve from the current state to time t (no cutback). Restores the state on failure.
@@ -145,6 +145,7 @@ private:
   LoadCase loads_;
   NewtonSettings settings_;
   SystemAssembler assembler_;
+  LinearSolverKind solver_kind_;
   std::unique_ptr<LinearSolver> solver_;
   std::vector<SystemContribution*> contributions_;
   std::vector<int> offsets_;

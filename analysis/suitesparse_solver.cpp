@@ -90,7 +90,15 @@ private:
 
 } // namespace
 
+#ifdef MORTISE_HAVE_MUMPS
+std::unique_ptr<LinearSolver> make_mumps_symmetric_solver(); // mumps_solver.cpp
+#endif
+
 std::unique_ptr<LinearSolver> make_linear_solver(LinearSolverKind kind) {
+#ifdef MORTISE_HAVE_MUMPS
+  if (kind == LinearSolverKind::symmetric_indefinite)
+    return make_mumps_symmetric_solver();
+#endif
 #ifdef MORTISE_HAVE_SUITESPARSE
   if (kind == LinearSolverKind::cholesky)
     return std::make_unique<

@@ -12,7 +12,8 @@ packages=(
   libvtk9-dev              # .vtu output (Bezier and Lagrange cells)
   libgmsh-dev              # .msh, STEP, BREP exchange
   libsuitesparse-dev       # CHOLMOD, UMFPACK
-  libopenblas0-pthread     # optimized BLAS behind SuiteSparse
+  libopenblas0-pthread     # optimized BLAS behind SuiteSparse and MUMPS
+  libmumps-seq-dev         # LDL^T of the contact saddle point (sequential MUMPS)
   libgtest-dev libgmock-dev
   libbenchmark-dev         # bench/
 )

@@ -589,8 +589,11 @@ Scene parse_scene(const std::string& text, const std::string& source,
       const std::string solver = json::string_at(s["linear_solver"], sc["linear_solver"]);
       if (solver == "lu")
         scene.linear_solver = LinearSolverKind::lu;
+      else if (solver == "ldlt")
+        scene.linear_solver = LinearSolverKind::symmetric_indefinite;
       else if (solver != "cholesky")
-        sc["linear_solver"].fail("unknown solver \"" + solver + "\"; expected cholesky or lu");
+        sc["linear_solver"].fail("unknown solver \"" + solver +
+                                 "\"; expected cholesky, ldlt or lu");
     }
   }
   if (root.contains("output")) {

@@ -1,0 +1,83 @@
+// The sparse direct solvers on a saddle point like contact's: [K B^T; B -D] with D >= 0 and zero
+// where a constraint is active, symmetric and indefinite.
+#include "analysis/linear_solver.hpp"
+
+#include <gtest/gtest.h>
+
+#include <Eigen/Dense>
+#include <random>
+
+using namespace mortise;
+
+namespace {
+
+/// n_u displacement unknowns (a 1D chain of springs held at both ends: K SPD), n_l multipliers
+/// coupled to two neighbouring dofs each; the first half of them active (D = 0).
+SparseMatrix saddle_point(int n_u, int n_l, double scale) {
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> unit(0.5, 1.5);
+  std::vector<Eigen::Triplet<double>> t;
+  for (int i = 0; i < n_u; ++i) {
+    t.emplace_back(i, i, scale * (2.0 + unit(rng)));
+    if (i + 1 < n_u) {
+      const double k = -scale * unit(rng);
+      t.emplace_back(i, i + 1, k);
+      t.emplace_back(i + 1, i, k);
+    }
+  }
+  for (int a = 0; a < n_l; ++a) {
+    const int row = n_u + a, dof = (3 * a) % (n_u - 1);
+    const double b1 = unit(rng), b2 = -unit(rng);
+    for (const auto& [d, b] : {std::pair{dof, b1}, std::pair{dof + 1, b2}}) {
+      t.emplace_back(row, d, b);
+      t.emplace_back(d, row, b);
+    }
+    t.emplace_back(row, row, a < n_l / 2 ? 0.0 : -unit(rng)); // active: 0, inactive: -A / eps
+  }
+  SparseMatrix A(n_u + n_l, n_u + n_l);
+  A.setFromTriplets(t.begin(), t.end());
+  A.makeCompressed();
+  return A;
+}
+
+} // namespace
+
+TEST(LinearSolver, SymmetricIndefiniteAndLuSolveASaddlePointToRoundOff) {
+  for (const LinearSolverKind kind :
+       {LinearSolverKind::symmetric_indefinite, LinearSolverKind::lu}) {
+    std::unique_ptr<LinearSolver> solver = make_linear_solver(kind);
+    SparseMatrix A = saddle_point(60, 12, 1.0);
+    const Eigen::VectorXd b = Eigen::VectorXd::LinSpaced(A.rows(), -1.0, 2.0);
+    solver->factorize(A);
+    const Eigen::VectorXd exact = Eigen::MatrixXd(A).fullPivLu().solve(b);
+    EXPECT_LT((solver->solve(b) - exact).norm(), 1e-12 * exact.norm()) << solver->name();
+    // New values on the same pattern: only factorized again.
+    A *= 3.0;
+    solver->factorize(A);
+    EXPECT_LT((solver->solve(b) - exact / 3.0).norm(), 1e-12 * exact.norm()) << solver->name();
+    // Another pattern after reset().
+    solver->reset();
+    const SparseMatrix C = saddle_point(40, 6, 2.0);
+    const Eigen::VectorXd c = Eigen::VectorXd::Ones(C.rows());
+    solver->factorize(C);
+    const Eigen::VectorXd exact_c = Eigen::MatrixXd(C).fullPivLu().solve(c);
+    EXPECT_LT((solver->solve(c) - exact_c).norm(), 1e-12 * exact_c.norm()) << solver->name();
+  }
+}
+
+TEST(LinearSolver, ASingularSaddlePointIsAnErrorThatSaysSo) {
+  std::unique_ptr<LinearSolver> solver = make_linear_solver(LinearSolverKind::symmetric_indefinite);
+  SparseMatrix A = saddle_point(20, 4, 1.0);
+  // a multiplier row that is zero: nothing couples it
+  for (int c = 0; c < A.outerSize(); ++c)
+    for (SparseMatrix::InnerIterator it(A, c); it; ++it)
+      if (it.row() == 20 || c == 20)
+        it.valueRef() = 0.0;
+  try {
+    solver->factorize(A);
+    solver->solve(Eigen::VectorXd::Ones(A.rows()));
+    ADD_FAILURE() << "a singular matrix solved: " << solver->name();
+  } catch (const std::exception& e) {
+    EXPECT_NE(std::string(e.what()).find("singular"), std::string::npos) << e.what();
+  }
+}
