@@ -4,6 +4,7 @@
 #include "geometry/quadrature.hpp"
 
 #include <cmath>
+#include <map>
 #include <numeric>
 
 namespace mortise {
@@ -159,6 +160,7 @@ LagrangeMesh to_lagrange(const MultiPatch& multipatch, const LagrangeConversion&
     const int i = index - e * p;
     return g.breaks[d][e] + t[i] * (g.breaks[d][e + 1] - g.breaks[d][e]);
   };
+  std::vector<char> on_side;
   for (int q = 0; q < n_patches; ++q) {
     const PatchGrid& g = grids[q];
     for (int k = 0; k < g.size[2]; ++k)
@@ -170,8 +172,37 @@ LagrangeMesh to_lagrange(const MultiPatch& multipatch, const LagrangeConversion&
             positions.push_back(
                 evaluate(multipatch.patches[q],
                          {parameter(g, 0, i), parameter(g, 1, j), parameter(g, 2, k)}));
+            on_side.push_back(i == 0 || j == 0 || k == 0 || i == g.size[0] - 1 ||
+                              j == g.size[1] - 1 || k == g.size[2] - 1);
           }
         }
+  }
+  // Welding, as global_control_points does for control points: nodes on a side of their patch
+  // that coincide (to 1e-10 of the model's size: a collapsed pole or edge, a seam, patches that
+  // meet) are one node.
+  {
+    const double tolerance = std::max(1e-300, 1e-10 * model_size(multipatch));
+    std::map<std::array<long long, 3>, int> first_at;
+    std::vector<int> number(positions.size(), -1);
+    std::vector<Eigen::Vector3d> kept;
+    for (std::size_t a = 0; a < positions.size(); ++a) {
+      if (on_side[a]) {
+        std::array<long long, 3> cell;
+        for (int i = 0; i < 3; ++i)
+          cell[i] = std::llround(positions[a][i] / tolerance);
+        const auto [it, inserted] = first_at.emplace(cell, static_cast<int>(kept.size()));
+        if (!inserted) {
+          number[a] = it->second;
+          continue;
+        }
+      }
+      number[a] = static_cast<int>(kept.size());
+      kept.push_back(positions[a]);
+    }
+    for (int& n : node_of)
+      if (n >= 0)
+        n = number[n];
+    positions = std::move(kept);
   }
   mesh.nodes.resize(static_cast<int>(positions.size()), 3);
   for (int a = 0; a < static_cast<int>(positions.size()); ++a)

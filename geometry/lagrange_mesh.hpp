@@ -6,7 +6,8 @@
 // a = i + (p+1)(j + (p+1)k), i fastest, node i of a direction at reference coordinate nodes[i] in
 // [0, 1]. A boundary quadrilateral has (p+1)^2 nodes in the same tensor order along the two face
 // directions of boundary(patch, side) (nurbs_patch.hpp), so its normal points out of the body.
-// Writers permute these to VTK's and gmsh's own orders.
+// Writers permute these to VTK's and gmsh's own orders. Nodes on conforming interfaces are
+// shared, and nodes on patch sides that coincide (a collapsed pole, a seam) are welded into one.
 
 #include "geometry/multipatch.hpp"
 

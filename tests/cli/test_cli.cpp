@@ -192,14 +192,15 @@ TEST_F(Cli, ConvertAndImport) {
   ASSERT_EQ(run("refine " + shell + " --h 2 -o " + shell).status, 0);
   Result r = run("convert " + shell + " --to lagrange --order 3 --nodes gll -o " + path("s.msh"));
   ASSERT_EQ(r.status, 0) << r.output;
-  EXPECT_NE(r.output.find("8 Lagrange hexahedra of order 3, 343 nodes"), std::string::npos)
+  // 7^3 grid nodes less the pole's welded 6 x 7
+  EXPECT_NE(r.output.find("8 Lagrange hexahedra of order 3, 301 nodes"), std::string::npos)
       << r.output;
   r = run("convert " + shell + " --to lagrange --order 2 --msh-version 2.2 -o " + path("q.msh"));
   ASSERT_EQ(r.status, 0) << r.output;
   r = run("convert " + path("q.msh") + " -o " + path("q.vtu")); // gmsh file back to VTK
   ASSERT_EQ(r.status, 0) << r.output;
-  EXPECT_NE(r.output.find("8 Lagrange hexahedra of order 2, 125 nodes"), std::string::npos)
-      << r.output;
+  EXPECT_NE(r.output.find("8 Lagrange hexahedra of order 2, 105 nodes"), std::string::npos)
+      << r.output; // (5^3 less the pole's welded 4 x 5, through gmsh and back)
   EXPECT_TRUE(fs::exists(path("q.boundary.vtu")));
   r = run("convert " + shell + " --to lagrange --matched outer -o " + path("m.vtu"));
   ASSERT_EQ(r.status, 0) << r.output;

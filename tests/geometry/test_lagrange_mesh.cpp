@@ -97,8 +97,11 @@ TEST(LagrangeMesh, NodesLieOnTheNurbsMap) {
       EXPECT_EQ(outer.size(), 9);
       for (const int n : outer.connectivity)
         EXPECT_NEAR(mesh.nodes.row(n).norm(), 1.0, test::round_off);
-      // Node count of a block: (n_e p + 1) per direction.
-      EXPECT_EQ(mesh.n_nodes(), (3 * p + 1) * (3 * p + 1) * (3 * p + 1));
+      // Node count of a block, (n_e p + 1) per direction, less the welded pole: its side of
+      // (n_e p + 1)^2 grid nodes collapses to one line of n_e p + 1.
+      const int n = 3 * p + 1;
+      EXPECT_EQ(mesh.n_nodes(), n * n * n - (n - 1) * n);
+      EXPECT_EQ(distinct_positions(mesh, 1e-12), mesh.n_nodes());
     }
   }
 }
@@ -152,6 +155,19 @@ TEST(LagrangeMesh, SharedNodesAcrossTheFicheraInterfaces) {
   }
 }
 
+TEST(LagrangeMesh, TheCollapsedPoleOfASphereOctantIsOneNode) {
+  // One element of the octant: its side u = 0 collapses to the pole line, the poles of the two
+  // spheres and the points between them; coincident nodes are welded, so every node has its own
+  // position and the elements stay connected through the pole.
+  const MultiPatch octant = spherical_shell_octant({0, 0, 0}, 0.8, 1.0);
+  for (int p = 1; p <= 3; ++p) {
+    const LagrangeMesh mesh = to_lagrange(octant, {p, NodePlacement::equispaced, false, ""});
+    EXPECT_EQ(distinct_positions(mesh, 1e-12), mesh.n_nodes()) << "order " << p;
+    // (p+1)^3 grid nodes, of which the p+1 rows of p+1 along the pole are p+1 nodes
+    EXPECT_EQ(mesh.n_nodes(), (p + 1) * (p + 1) * (p + 1) - p * (p + 1)) << "order " << p;
+  }
+}
+
 TEST(LagrangeMesh, BoundaryQuadsPointOutward) {
   const MultiPatch ring = cylindrical_shell_sector({0, 0, 0.525}, 0.475, {0.025, 0.025}, 2.8, 0.8);
   const LagrangeMesh mesh = to_lagrange(ring, {2, NodePlacement::equispaced, false, ""});
@@ -181,9 +197,10 @@ TEST(LagrangeMesh, MatchedResolutionHalvesTheQuadraticElements) {
   ASSERT_EQ(patch.n_basis(0), 10); // N2, 8 elements, C^1
   LagrangeConversion matched{2, NodePlacement::equispaced, true, "outer"};
   const LagrangeMesh mesh = to_lagrange(shell, matched);
-  // u and v: 4 elements (9 nodes for 10 control points); w (normal to "outer") keeps 8.
+  // u and v: 4 elements (9 nodes for 10 control points); w (normal to "outer") keeps 8; the pole
+  // (u = 0) welds its 9 x 17 nodes into 17.
   EXPECT_EQ(mesh.n_elements(), 4 * 4 * 8);
-  EXPECT_EQ(mesh.n_nodes(), 9 * 9 * 17);
+  EXPECT_EQ(mesh.n_nodes(), 9 * 9 * 17 - 8 * 17);
   // The grading survives: the first matched break is the NURBS model's second breakpoint.
   const std::vector<double> breaks = patch.knot_vector(0).unique_knots();
   // node i = 2 of element 0 ends the first matched element: the NURBS breakpoint 2
