@@ -416,10 +416,7 @@ StepRecord StaticSolver::run(int n_steps, const std::function<void(const StepRec
     last.cutbacks = cutbacks;
     last.seconds = seconds;
     last.times = phase_times() - at_start;
-    if (verbosity != Verbosity::quiet)
-      log << "  step " << step << "/" << n_steps << " converged in " << last.iterations.size() - 1
-          << " iterations (" << std::setprecision(3) << seconds << " s)\n";
-    on_step(last);
+    on_step(last); // (which reports the step: one line per step, not one here and one there)
   }
   return last;
 }

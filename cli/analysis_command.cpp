@@ -98,7 +98,7 @@ void add_analysis_command(CLI::App& app, std::function<int()>& run) {
                         << step.iterations.back().residual << std::defaultfloat
                         << (step.cutbacks ? "  (" + std::to_string(step.cutbacks) + " cutbacks)"
                                           : "")
-                        << "  " << std::setprecision(3) << elapsed << " s\n";
+                        << "  " << readable_seconds(elapsed) << "\n";
               if (contact)
                 for (std::size_t k = 0; k < contact->pairs().size(); ++k) {
                   const ContactState& c = contact->states()[k];
@@ -134,13 +134,17 @@ void add_analysis_command(CLI::App& app, std::function<int()>& run) {
         if (!last.iterations.empty())
           message << " (last residual " << std::scientific << std::setprecision(3) << residual
                   << ")";
-        message << "; the results of the converged steps are in " << directory;
+        if (last.step > 1)
+          message << "; the results of the " << last.step - 1 << " converged step"
+                  << (last.step > 2 ? "s" : "") << " are in " << directory;
+        else
+          message << "; no step converged (" << directory << "/summary.json says why)";
         throw Error(message.str());
       }
       writer.finish(solver, nullptr, seconds);
       print_times();
       std::cout << directory << ": " << scene.steps << " steps converged, " << solver.n_solves()
-                << " linear solves, " << std::setprecision(3) << seconds << " s\n";
+                << " linear solves, " << readable_seconds(seconds) << "\n";
       if (contact)
         for (std::size_t k = 0; k < contact->pairs().size(); ++k) {
           const std::optional<ProfileSummary>& p = contact_writer->profile(static_cast<int>(k));

@@ -293,6 +293,23 @@ TEST_F(Cli, AnalyzeSamplesMatchTheirClosedForms) {
               1e-7 * load);
 }
 
+TEST_F(Cli, AnalyzeFailureInTheFirstStepSaysThatNoStepConverged) {
+  const std::string scene = write("fails_at_once.json", R"({
+ "mortise_scene": 1,
+ "bodies": [{"name": "cube", "geometry": {"box": {"origin": [0, 0, 0], "size": [1, 1, 1]}},
+             "material": {"model": "neo_hookean", "E": 1.0, "nu": 0.3}}],
+ "boundary_conditions": [{"body": "cube", "face": "xmin", "fix": ["x", "y", "z"]},
+                         {"body": "cube", "face": "xmax", "displacement": {"x": -1.2}}],
+ "steps": 1,
+ "solver": {"max_iterations": 4, "max_cutbacks": 1}
+})");
+  const Result r = run("analyze " + scene + " -o " + path("fails_at_once"));
+  EXPECT_EQ(r.status, 1) << r.output;
+  EXPECT_NE(r.output.find("step 1/1 did not converge"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("no step converged"), std::string::npos) << r.output;
+  EXPECT_EQ(r.output.find("converged step"), std::string::npos) << r.output;
+}
+
 TEST_F(Cli, AnalyzeFailureKeepsTheConvergedSteps) {
   const std::string scene = write("fails.json", R"({
  "mortise_scene": 1,
@@ -307,7 +324,8 @@ TEST_F(Cli, AnalyzeFailureKeepsTheConvergedSteps) {
   const Result r = run("analyze " + scene + " -o " + path("fails"));
   EXPECT_EQ(r.status, 1) << r.output;
   EXPECT_NE(r.output.find("step 2/2 did not converge"), std::string::npos) << r.output;
-  EXPECT_NE(r.output.find("the results of the converged steps are in"), std::string::npos);
+  EXPECT_NE(r.output.find("the results of the 1 converged step are in"), std::string::npos)
+      << r.output;
   const nlohmann::json summary = read_json(path("fails/summary.json"));
   EXPECT_EQ(summary["status"], "failed");
   EXPECT_EQ(summary["steps"].size(), 1u);
