@@ -287,8 +287,9 @@ void add_geometry_commands(CLI::App& app, std::function<int()>& run) {
         "sphere-shell", "One eighth of a spherical shell: the lower hemisphere cut by x = 0 and "
                         "y = 0 about the centre (the Hertz body)");
     shell->add_option("--center", o->center, "Centre x,y,z")->delimiter(',')->expected(3);
-    shell->add_option("--r-inner", o->r_inner, "Inner radius (default 0.8)");
-    shell->add_option("--r-outer", o->r_outer, "Outer radius (default 1)");
+    // (--inner-radius as for cylinder-shell; --r-inner and --r-outer are the older names)
+    shell->add_option("--inner-radius,--r-inner", o->r_inner, "Inner radius (default 0.8)");
+    shell->add_option("--outer-radius,--r-outer", o->r_outer, "Outer radius (default 1)");
     output_option(shell);
     shell->callback([&run, o] {
       run = [o] {

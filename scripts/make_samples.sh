@@ -7,7 +7,7 @@ mortise=${1:-"$root/build/cli/mortise"}
 out="$root/samples/geometry"
 mkdir -p "$out"
 # 1. Hertz: spherical shell octant between r = 0.8 and r = 1 about the origin; contact point (0, 0, -1).
-"$mortise" create sphere-shell --center 0,0,0 --r-inner 0.8 --r-outer 1 -o "$out/hertz_shell.json"
+"$mortise" create sphere-shell --center 0,0,0 --inner-radius 0.8 --outer-radius 1 -o "$out/hertz_shell.json"
 # 2. Elastic ring: mean radius 0.5, two layers of 0.025 (inner E = 100, outer E = 10), 160 degrees,
 #    width 0.8; its lowest point touches the slab top z = 0. Slab 1.2 x 1.2 x 0.3 below z = 0.
 "$mortise" create cylinder-shell --center 0,0,0.525 --inner-radius 0.475 --layers 0.025,0.025 \

@@ -59,6 +59,9 @@ const std::string good_box = R"({
 
 TEST_F(Cli, CreateRefineAndInfo) {
   const std::string shell = path("shell.json");
+  ASSERT_EQ(run("create sphere-shell --inner-radius 0.7 --outer-radius 1 -o " + shell).status, 0);
+  EXPECT_NEAR(read_geometry_json(shell).patches[0].control_points().rowwise().norm().minCoeff(),
+              0.7, 1e-12); // (the names of cylinder-shell; the older --r-inner still works)
   ASSERT_EQ(run("create sphere-shell --r-inner 0.8 --r-outer 1 -o " + shell).status, 0);
   const std::string refined = path("refined.json");
   const Result r =
