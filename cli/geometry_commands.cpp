@@ -180,7 +180,9 @@ void add_geometry_commands(CLI::App& app, std::function<int()>& run) {
     auto file = std::make_shared<std::string>();
     CLI::App* info = app.add_subcommand(
         "info", "Describe a geometry file: patches, degrees, knot vectors, control point and "
-                "element counts, continuity, boundaries, interfaces, bounding box, volume.");
+                "element counts, continuity, boundaries, interfaces, seams and poles, bounding "
+                "box, volume, and the repairs made on reading (notes). Example: mortise info "
+                "samples/geometry/hertz_shell.json");
     info->add_option("file", *file, "Geometry file (.json or G+Smo .xml)")->required();
     info->callback([&run, file] {
       run = [file] {
