@@ -8,7 +8,6 @@
 
 #include <algorithm>
 #include <limits>
-#include <optional>
 #include <sstream>
 
 namespace mortise {
@@ -65,7 +64,6 @@ std::vector<std::vector<MasterPoint>>
 project_slave_points(const ContactPair& pair, const MasterConfiguration& master,
                      const Eigen::VectorXd& x, const DofMap& dofs,
                      std::vector<std::vector<MasterPiece>>& previous) {
-  std::optional<PhaseTimer> timer(std::in_place, Phase::contact_search);
   const SlaveSurface& slave = pair.slave;
   const int n_facets = static_cast<int>(slave.facets.size());
   std::vector<std::vector<MasterPoint>> projected(n_facets);
@@ -82,7 +80,6 @@ project_slave_points(const ContactPair& pair, const MasterConfiguration& master,
       projected[f].resize(slave.facets[f].values.rows()); // MasterPoint::Status::far
     return projected;
   }
-  timer.reset();
   const PhaseTimer projection(Phase::projection);
 #pragma omp parallel for schedule(dynamic)
   for (int f = 0; f < n_facets; ++f) {
