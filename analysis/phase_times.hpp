@@ -16,7 +16,7 @@ enum class Phase {
   bulk_assembly,    ///< element residuals and tangents, their scatter
   contact_search,   ///< the master's configuration: its boxes and extraction
   projection,       ///< closest point projections of the slave Gauss points
-  contact_assembly, ///< the contact residual and tangent
+  contact_assembly, ///< the contact residual and tangent, merged into the system's
   symbolic_factorization,
   numeric_factorization,
   solve,             ///< forward and back substitution

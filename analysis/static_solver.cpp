@@ -313,6 +313,7 @@ StepRecord StaticSolver::solve_to(double t, Verbosity verbosity, std::ostream& l
 
     SparseMatrix* K = &assembler_.tangent();
     if (!contributions_.empty()) {
+      const PhaseTimer timer(Phase::contact_assembly); // (the contributions' share of K)
       if (combine_tangent(*K, entries, n_total, full_tangent_))
         solver_->reset();
       K = &full_tangent_;
