@@ -145,6 +145,41 @@ WeightedGaps weighted_gaps(const SlaveSurface& slave,
   return gaps;
 }
 
+/// A dense block of the tangent over the dofs it has met: the geometric tangents of one slave
+/// facet's Gauss points (its slave dofs and those of the master pieces they project on), summed
+/// here and emitted as triplets once per facet rather than once per Gauss point.
+struct LocalTangent {
+  std::vector<int> dofs;
+  Eigen::MatrixXd K;
+  void add(const std::vector<int>& d, const Eigen::MatrixXd& k) {
+    std::vector<int> at(d.size());
+    for (std::size_t i = 0; i < d.size(); ++i) {
+      const auto found = std::find(dofs.begin(), dofs.end(), d[i]);
+      at[i] = static_cast<int>(found - dofs.begin());
+      if (found == dofs.end())
+        dofs.push_back(d[i]);
+    }
+    const int n = static_cast<int>(dofs.size());
+    if (n > K.rows()) { // grow, keeping the sums so far
+      Eigen::MatrixXd bigger = Eigen::MatrixXd::Zero(2 * n, 2 * n);
+      bigger.topLeftCorner(K.rows(), K.cols()) = K;
+      K.swap(bigger);
+    }
+    for (std::size_t j = 0; j < d.size(); ++j)
+      for (std::size_t i = 0; i < d.size(); ++i)
+        K(at[i], at[j]) += k(i, j);
+  }
+  /// Appends the block to `out` and starts again empty.
+  void emit(std::vector<Eigen::Triplet<double>>& out) {
+    const int n = static_cast<int>(dofs.size());
+    for (int j = 0; j < n; ++j)
+      for (int i = 0; i < n; ++i)
+        out.emplace_back(dofs[i], dofs[j], K(i, j));
+    K.topLeftCorner(n, n).setZero();
+    dofs.clear();
+  }
+};
+
 } // namespace
 
 void MortarContact::add(const Eigen::VectorXd& x, int first, const Evaluation& at,
@@ -226,6 +261,7 @@ void MortarContact::add(const Eigen::VectorXd& x, int first, const Evaluation& a
     // point; int R_A N dGamma per active control point for the main tangent (61)-(66).
     std::vector<std::vector<std::pair<int, double>>> RN(n);
     const bool curved = !pair.master.plane.has_value() && pair.geometric_tangent;
+    LocalTangent geometric;
     for (int f = 0; f < n_facets; ++f) {
       const SlaveFacet& facet = slave.facets[f];
       const int n_s = static_cast<int>(facet.points.size());
@@ -262,11 +298,11 @@ void MortarContact::add(const Eigen::VectorXd& x, int first, const Evaluation& a
               (m.kink ? kink_second_variation(facet.values.row(g).transpose(), m,
                                               kink_smallest_gap * slave.largest_facet)
                       : gap_second_variation(v, m.projection.frame, m.projection.gap));
-          for (std::size_t j = 0; j < v.dofs.size(); ++j)
-            for (std::size_t i = 0; i < v.dofs.size(); ++i)
-              K->emplace_back(v.dofs[i], v.dofs[j], Kg(i, j));
+          geometric.add(v.dofs, Kg);
         }
       }
+      if (K)
+        geometric.emit(*K);
     }
     if (!K)
       continue;
