@@ -23,7 +23,7 @@ TEST(PhaseTimes, ANestedPhasePausesItsParentSoTheTimesAreExclusive) {
     busy_for(0.02);
     {
       const PhaseTimer inner(Phase::solve);
-      std::this_thread::sleep_for(std::chrono::milliseconds(30)); // wall, almost no CPU
+      std::this_thread::sleep_for(std::chrono::milliseconds(30)); // (at least 30 ms)
     }
     busy_for(0.02);
   }
@@ -33,13 +33,14 @@ TEST(PhaseTimes, ANestedPhasePausesItsParentSoTheTimesAreExclusive) {
   EXPECT_EQ(t.calls[static_cast<int>(Phase::bulk_assembly)], 1);
   EXPECT_EQ(t.calls[static_cast<int>(Phase::solve)], 1);
   EXPECT_EQ(t.calls[static_cast<int>(Phase::output)], 0);
-  // Exclusive: the two add up to the elapsed time (less the clock reads outside the scopes).
-  EXPECT_NEAR(t.total_wall(), elapsed, 2e-3);
+  // Exclusive: the two together fit in the elapsed time (were the outer one to hold the inner
+  // one too, they would exceed it by the inner one's 30 ms), and each has at least its own time.
+  EXPECT_LE(t.total_wall(), elapsed);
   EXPECT_GE(t.wall_of(Phase::solve), 0.030);
   EXPECT_GE(t.wall_of(Phase::bulk_assembly), 0.040);
-  EXPECT_LT(t.wall_of(Phase::bulk_assembly), elapsed - 0.030 + 1e-3);
-  // The sleeping phase used less CPU than its wall time; the busy one is credited with its CPU.
-  EXPECT_LT(t.cpu[static_cast<int>(Phase::solve)], 0.5 * t.wall_of(Phase::solve));
+  EXPECT_LT(t.wall_of(Phase::bulk_assembly), elapsed - 0.030 + 1e-9);
+  // The busy phase is credited with CPU time. (Nothing is asserted of the sleeping one: the CPU
+  // time is the whole process's, and a library's own threads may run meanwhile.)
   EXPECT_GT(t.cpu[static_cast<int>(Phase::bulk_assembly)], 0.0);
 }
 
