@@ -294,7 +294,17 @@ StepRecord StaticSolver::solve_to(double t, Verbosity verbosity, std::ostream& l
         log << " (the predictor's right-hand side)";
       if (step_length < 1.0)
         log << "  step length " << std::defaultfloat << step_length << std::scientific;
-      log << (status.empty() ? "" : "  " + status) << "\n" << std::defaultfloat;
+      log << (status.empty() ? "" : "  " + status);
+      if (iteration > 0 && discrete_state.size() == state_start.size()) {
+        int on = 0, off = 0;
+        for (std::size_t i = 0; i < discrete_state.size(); ++i) {
+          on += discrete_state[i] && !state_start[i];
+          off += !discrete_state[i] && state_start[i];
+        }
+        if (on || off)
+          log << " (+" << on << " -" << off << ")";
+      }
+      log << "\n" << std::defaultfloat;
     };
     if (iteration > 0)
       print(norm);
@@ -441,8 +451,11 @@ StaticSolver::Balance StaticSolver::balance() const {
   Balance b;
   for (int d = 0; d < n; ++d) {
     b.loads[d % 3] += f[d];
-    if (d < static_cast<int>(constrained_.size()) && constrained_[d])
+    b.gross[d % 3] += std::abs(f[d]);
+    if (d < static_cast<int>(constrained_.size()) && constrained_[d]) {
       b.supports[d % 3] += reactions_[d];
+      b.gross[d % 3] += std::abs(reactions_[d]);
+    }
   }
   return b;
 }

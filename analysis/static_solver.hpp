@@ -134,6 +134,9 @@ public:
   struct Balance {
     Eigen::Vector3d supports = Eigen::Vector3d::Zero();
     Eigen::Vector3d loads = Eigen::Vector3d::Zero();
+    /// Per direction, the sum of the magnitudes of every support and load entry: the scale of
+    /// the balance (supports of two bodies that press on each other cancel in `supports`).
+    Eigen::Vector3d gross = Eigen::Vector3d::Zero();
   };
   Balance balance() const;
   const DofMap& dofs() const { return assembler_.dofs(); }

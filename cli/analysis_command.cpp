@@ -186,12 +186,12 @@ void add_analysis_command(CLI::App& app, std::function<int()>& run) {
           if (contact->pairs()[k].master.rigid())
             rigid += contact->states()[k].force;
       const Eigen::Vector3d sum = balance.supports + balance.loads + rigid;
-      const double scale = std::max({balance.supports.norm(), balance.loads.norm(), rigid.norm()});
+      const double scale = (balance.gross + rigid.cwiseAbs()).norm();
       if (scale > 0)
         std::cout << "  equilibrium: supports + loads"
                   << (contact ? " + rigid masters' contact" : "") << " = [" << std::setprecision(3)
                   << sum.x() << ", " << sum.y() << ", " << sum.z() << "], " << sum.norm() / scale
-                  << " of the largest\n";
+                  << " of the forces' gross magnitude\n";
       return 0;
     };
   });

@@ -144,6 +144,9 @@ TEST(SceneConditions, EachConstrainedDofIsCountedOnce) {
   EXPECT_NEAR(balance.loads.y(), 2e-4, 1e-15);
   EXPECT_LT((balance.supports - total).norm(), 1e-15);
   EXPECT_LT((balance.supports + balance.loads).norm(), 1e-10 * balance.loads.norm());
+  // Its scale: every entry's magnitude, here the load's and at least as much in the supports.
+  EXPECT_GE(balance.gross.x(), 2e-3 - 1e-15);
+  EXPECT_GE(balance.gross.y(), 4e-4 - 1e-15);
 }
 
 TEST(SceneConditions, AHoldAndAMotionOnTheSameDofsAreAnError) {
