@@ -13,6 +13,7 @@
 #include <algorithm>
 #include <cmath>
 #include <iomanip>
+#include <limits>
 #include <map>
 #include <sstream>
 
@@ -157,13 +158,28 @@ ContactResultWriter::ContactResultWriter(const Scene& scene, const ContactScene&
     : scene_(scene), contact_(contact), directory_(std::move(directory)),
       rows_(contact.profiles.size()), profiles_(contact.profiles.size()) {}
 
+PressureRange pressure_range(const SlaveSurface& slave, const ContactState& state) {
+  PressureRange range{std::numeric_limits<double>::infinity(),
+                      -std::numeric_limits<double>::infinity()};
+  for (const SlaveFacet& facet : slave.facets)
+    for (int g = 0; g < facet.values.rows(); ++g) {
+      double p = 0.0;
+      for (std::size_t a = 0; a < facet.points.size(); ++a)
+        p -= facet.values(g, a) * state.lambda_eff[facet.points[a]];
+      range.min = std::min(range.min, p);
+      range.max = std::max(range.max, p);
+    }
+  return slave.facets.empty() ? PressureRange{} : range;
+}
+
 void ContactResultWriter::write_step(const StepRecord& record, const StaticSolver& solver,
                                      const MortarContact& contact, bool vtu, ResultWriter& writer) {
   const PhaseTimer timer(Phase::output);
   const std::vector<ContactPair>& pairs = contact.pairs();
   const Eigen::VectorXd& x = solver.displacement();
   for (std::size_t k = 0; k < pairs.size(); ++k)
-    rows_[k].push_back({record.step, record.time, contact.states()[k]});
+    rows_[k].push_back({record.step, record.time, contact.states()[k],
+                        pressure_range(pairs[k].slave, contact.states()[k])});
 
   std::ostringstream csv;
   csv << std::setprecision(12)
@@ -257,7 +273,8 @@ void ContactResultWriter::write_step(const StepRecord& record, const StaticSolve
                        {"force", {row.state.force.x(), row.state.force.y(), row.state.force.z()}},
                        {"active", row.state.n_active},
                        {"projection_failures", row.state.n_failed},
-                       {"not_projected", row.state.n_outside + row.state.n_far}});
+                       {"not_projected", row.state.n_outside + row.state.n_far},
+                       {"pressure", {{"min", row.pressure.min}, {"max", row.pressure.max}}}});
     Json entry = {{"name", pair.name},
                   {"method", pair.method == ContactMethod::penalty ? "penalty" : "al"},
                   {"eps_N", pair.eps_N},

@@ -35,6 +35,14 @@ struct ProfileSummary {
 ProfileSummary pressure_profile(const Scene& scene, const ContactPair& pair,
                                 const ContactState& state, const RadialProfile& profile);
 
+/// The smallest and largest contact pressure p = -sum_A R_A lambda_eff_A at the slave Gauss
+/// points. With NURBS (R_A >= 0) p >= 0 by construction; Lagrange functions have negative lobes,
+/// so p < 0 where an active node borders inactive ones (the paper's Fig. 4).
+struct PressureRange {
+  double min = 0.0, max = 0.0;
+};
+PressureRange pressure_range(const SlaveSurface& slave, const ContactState& state);
+
 class ContactResultWriter {
 public:
   /// `contact`: its profiles are read (its pairs may have been moved into the MortarContact).
@@ -56,6 +64,7 @@ private:
     int step;
     double time;
     ContactState state;
+    PressureRange pressure;
   };
   std::vector<std::vector<Row>> rows_;                               ///< per pair
   std::vector<std::pair<double, std::vector<std::string>>> written_; ///< time, file per pair

@@ -69,6 +69,26 @@ TEST_F(Samples, RingTwoLayersPressedIntoTheSlab) {
   const double contact = summary["contact"][0]["steps"].back()["force"][2].get<double>();
   EXPECT_NEAR(Rz, -2.25e-3, 0.05 * 2.25e-3);
   EXPECT_NEAR(Rz, -contact, 1e-8 * std::abs(Rz));
+  // Fig. 4: the NURBS pressure is never negative (R_A >= 0, lambda_hat_A <= 0 where active).
+  for (const Json& step : summary["contact"][0]["steps"]) {
+    EXPECT_GE(step["pressure"]["min"].get<double>(), 0.0) << "step " << step["step"];
+    EXPECT_GT(step["pressure"]["max"].get<double>(), 0.0) << "step " << step["step"];
+  }
+}
+
+TEST_F(Samples, RingWithLagrangeElementsHasNegativePressureAtTheContactEdge) {
+  // The L2 ring, the first 3 steps as above: the same reaction within 3%, and after step 1 the
+  // pressure interpolated by the Lagrange functions is negative next to the edge of the
+  // contact zone (the paper's Fig. 4; here -12% of the peak).
+  Json scene = sample("ring/ring_l2.json");
+  for (Json& c : scene["boundary_conditions"])
+    if (c.contains("displacement"))
+      c["displacement"]["z"] = -0.03;
+  scene["steps"] = 3;
+  const Json summary = analyze(scene, "ring_l2");
+  EXPECT_NEAR(last_force(summary, "ring_ends", 2), -2.25e-3, 0.03 * 2.25e-3);
+  const Json& first = summary["contact"][0]["steps"][0]["pressure"];
+  EXPECT_LT(first["min"].get<double>(), -0.05 * first["max"].get<double>());
 }
 
 TEST_F(Samples, BlockIroningSlidesWithTheIndentationHeld) {
