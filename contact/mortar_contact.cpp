@@ -28,7 +28,8 @@ Eigen::MatrixXd slave_points(const SlaveSurface& slave, int facet, const Eigen::
 
 MortarContact::MortarContact(std::vector<ContactPair> pairs, const DofMap& dofs)
     : pairs_(std::move(pairs)), dofs_(dofs), states_(pairs_.size()), touched_(pairs_.size()),
-      pieces_(pairs_.size()), rigid_masters_(pairs_.size()) {
+      last_active_(pairs_.size()), establishing_(pairs_.size(), 0), pieces_(pairs_.size()),
+      rigid_masters_(pairs_.size()) {
   for (ContactPair& pair : pairs_) {
     MORTISE_CHECK(pair.eps_N > 0, "contact pair \"" << pair.name << "\": eps_N must be positive");
     if (pair.search_margin <= 0)
@@ -231,12 +232,26 @@ void MortarContact::add(const Eigen::VectorXd& x, int first, const Evaluation& a
       state.active[a] =
           (al ? lambda_hat[a] <= 0 : lambda_hat[a] < 0) && (!pair.open_support || touched[a]);
     }
-    if (at.iteration == 0 && pair.initial_gap >= 0 &&
-        std::none_of(state.active.begin(), state.active.end(), [](char c) { return c; }))
+    const bool none_active =
+        std::none_of(state.active.begin(), state.active.end(), [](char c) { return c; });
+    std::vector<char>& last = last_active_[k];
+    if (at.iteration == 0)
+      establishing_[k] = none_active;
+    else if (establishing_[k] && pair.growth_limit > 0 && static_cast<int>(last.size()) == n) {
+      double deepest = 0.0; // the smallest lambda_hat of the points (41) switches on
+      for (int a = 0; a < n; ++a)
+        if (state.active[a] && !last[a])
+          deepest = std::min(deepest, lambda_hat[a]);
+      for (int a = 0; a < n; ++a)
+        if (state.active[a] && !last[a] && lambda_hat[a] > pair.growth_limit * deepest)
+          state.active[a] = 0;
+    }
+    if (at.iteration == 0 && pair.initial_gap >= 0 && none_active)
       for (int a = 0; a < n; ++a)
         if (state.projected_area[a] > 0 && state.weighted_gap[a] <= pair.initial_gap &&
             nearest[a] <= pair.initial_gap)
           state.active[a] = 1;
+    last = state.active;
     for (int a = 0; a < n; ++a)
       if (state.active[a]) {
         state.lambda_eff[a] = lambda_hat[a];

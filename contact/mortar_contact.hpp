@@ -25,6 +25,16 @@
 // (MasterConfiguration::project): the residual is then smooth along Newton's iterates near a
 // kink, and a point changes pieces only after moving that far, so it cannot cycle between them.
 //
+// Growth of a contact zone from nothing (`ContactPair::growth_limit`): a step whose first
+// iterate has no active point (a cold start, with or without `initial_gap`) takes, at each
+// evaluation, only the deepest of the points that (41) switches on: lambda_hat_A <= 0.7 times the
+// smallest lambda_hat_A among them. A solve with too small a zone lets the surface just outside
+// it penetrate; taken all at once, those points hold the outer rings in tension, and (41) then
+// releases one ring per iteration (the lever of the elastic surface keeps the next ring
+// pressed): 10 iterations on the Hertz mesh with u = 160 graded. Taking the deepest first does
+// not overshoot (4 iterations). The converged state obeys (41): the limit only withholds points
+// that the next evaluation offers again, and it never withholds the deepest.
+//
 // Open supports (`ContactPair::open_support`, on for Lagrange slaves, off for NURBS: the scene's
 // default): a control point is active only if its support has been touched in the step:
 // some projected Gauss point of its support had g_N <= 0 at the step's start or at an
@@ -65,6 +75,12 @@ struct ContactPair {
   /// state obeys (41)). Without it, a body held only by contact has a singular first tangent
   /// (a load-controlled Hertz start: every g_NA > 0). Negative: off.
   double initial_gap = -1.0;
+  /// Establishing contact (a step that starts with no active point of the pair, such as the cold
+  /// start of a load-controlled body): of the control points that (41) would newly switch on at
+  /// an evaluation, only those with lambda_hat_A <= growth_limit * (the smallest lambda_hat of
+  /// them) are taken, the deepest new penetrations first; the others wait for the next
+  /// evaluation. 0: off (every new point at once).
+  double growth_limit = 0.7;
   /// Off: the tangent has the main part only (for comparisons; the run then loses quadratic
   /// convergence on curved masters).
   bool geometric_tangent = true;
@@ -120,6 +136,10 @@ private:
   /// Per pair and slave control point: some Gauss point of its support has been closed
   /// (g_N <= 0) at an evaluation of this step (the open-support rule, above).
   std::vector<std::vector<char>> touched_;
+  /// Per pair: the active flags of the last evaluation, and whether the step being solved started
+  /// with none (the growth limit applies).
+  std::vector<std::vector<char>> last_active_;
+  std::vector<char> establishing_;
   /// Per pair, facet and Gauss point: the master piece that carried it at the last evaluation.
   std::vector<std::vector<std::vector<MasterPiece>>> pieces_;
   /// Per pair with a rigid master: its configuration (boxes, extraction), built once.

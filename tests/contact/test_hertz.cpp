@@ -103,3 +103,32 @@ TEST(Hertz, CoarseLagrangeStartsConvergeWithoutCutbacks) {
   EXPECT_LE(l2.iterations, 5) << l2.log;
   EXPECT_NEAR(l2.state.force.z(), std::numbers::pi * 1e-4 / 4, 1e-2 * std::numbers::pi * 1e-4 / 4);
 }
+
+TEST(Hertz, AColdStartTakesTheDeepestPenetrationsFirstAndDoesNotOvershoot) {
+  // Fine in the inclination (u = 120 graded), coarse elsewhere: taking every new penetration
+  // at once overshoots by several rings of control points, which the active set then releases
+  // one per iteration; the growth limit (mortar_contact.hpp) takes the deepest first.
+  std::ifstream in(std::string(MORTISE_SAMPLES_DIR) + "/hertz/hertz.json");
+  std::stringstream text;
+  text << in.rdbuf();
+  const std::string fine = test::with(
+      text.str(),
+      R"("refine": {"grade": ["u=max:40:0.75:0.1", "w=max:12:0.75:0.1"], "h": ["v=6"]})",
+      R"("refine": {"grade": ["u=max:120:0.75:0.1", "w=max:6:0.75:0.1"], "h": ["v=2"]})");
+  const std::string dir = std::string(MORTISE_SAMPLES_DIR) + "/hertz";
+  Scene limited_scene = parse_scene(fine, "hertz_u120.json", dir);
+  const HertzRun limited = solve(limited_scene);
+  Scene all_scene = parse_scene(
+      test::with(fine, R"("initial_gap": 1e-3,)", R"("initial_gap": 1e-3, "growth_limit": 0,)"),
+      "hertz_u120_all.json", dir);
+  const HertzRun all = solve(all_scene);
+  ASSERT_TRUE(limited.converged) << limited.log;
+  ASSERT_TRUE(all.converged) << all.log;
+  EXPECT_LE(limited.iterations, 4) << limited.log;
+  EXPECT_GE(all.iterations, 6) << all.log; // (7 when measured)
+  // the same answer: the converged state obeys (41) either way
+  EXPECT_EQ(limited.state.active, all.state.active);
+  EXPECT_NEAR(limited.state.force.z(), std::numbers::pi * 1e-4 / 4, 1e-12);
+  EXPECT_LT((limited.state.multiplier - all.state.multiplier).lpNorm<Eigen::Infinity>(),
+            1e-9 * all.state.multiplier.lpNorm<Eigen::Infinity>());
+}

@@ -68,6 +68,18 @@ TEST(ContactScene, ReadsAGoodScene) {
   EXPECT_TRUE(c.master.rigid());
   EXPECT_EQ(c.master.patches.size(), 1u);
   EXPECT_TRUE(c.master.patches[0].nodes.empty());
+  EXPECT_EQ(b.growth_limit, 0.7); // (the default)
+  // the optional keys of a pair are read
+  const ContactPair tuned = read_contact(parse_scene(with(good, "\"initial_gap\": 0.01",
+                                                          "\"initial_gap\": 0.01, "
+                                                          "\"growth_limit\": 0.5, "
+                                                          "\"open_support\": true, "
+                                                          "\"kink_hysteresis\": 0.2"),
+                                                     "scene.json", MORTISE_SAMPLES_DIR))
+                                .pairs[1];
+  EXPECT_EQ(tuned.growth_limit, 0.5);
+  EXPECT_TRUE(tuned.open_support);
+  EXPECT_EQ(tuned.kink_hysteresis, 0.2);
   // a scene without contact has no pairs
   const std::string without = good.substr(0, good.find(",\n \"contact\"")) + "\n}";
   EXPECT_TRUE(read_contact(parse_scene(without, "scene.json", MORTISE_SAMPLES_DIR)).pairs.empty());
@@ -101,6 +113,10 @@ TEST(ContactScene, ErrorsNameTheFileAndTheJsonPath) {
   EXPECT_NE(error_of(with(good, "\"normal\": [0, 0, 2]", "\"normal\": [0, 0, 0]"))
                 .find("contact[1].master.plane.normal: expected a non-zero vector"),
             std::string::npos);
+  EXPECT_NE(
+      error_of(with(good, "\"initial_gap\": 0.01", "\"initial_gap\": 0.01, \"growth_limit\": 1"))
+          .find("contact[1].growth_limit: expected a fraction >= 0 and < 1"),
+      std::string::npos);
   EXPECT_NE(error_of(with(good, "\"initial_gap\": 0.01", "\"initial_gap\": -0.01"))
                 .find("contact[1].initial_gap: expected a gap >= 0"),
             std::string::npos);
