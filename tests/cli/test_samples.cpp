@@ -108,6 +108,20 @@ TEST_F(Samples, BlockIroningSlidesWithTheIndentationHeld) {
   EXPECT_TRUE(summary.contains("oscillation"));
 }
 
+TEST_F(Samples, BlockIroningWithTrilinearNurbsIndentsLikeN2) {
+  // The N1 sample's indentation (its first 2 steps, Uz = -1): C0 contact surfaces whose kinks
+  // the slave points cross; the force within 3% of N2's -8.10 (N3: -8.15).
+  Json scene = sample("ironing/ironing_n1_short.json");
+  scene["steps"] = 2;
+  scene["boundary_conditions"][1]["function"] = {{0, 0}, {1, 1}};
+  scene["boundary_conditions"][2]["translation_function"] = {{0, 0}, {1, 0}};
+  scene["reactions"][0].erase("oscillation_from");
+  const Json summary = analyze(scene, "ironing_n1");
+  const double Rz = last_force(summary, "block_top", 2);
+  EXPECT_NEAR(Rz, -8.10, 0.03 * 8.10);
+  EXPECT_LT(std::abs(last_force(summary, "block_top", 1)), 1e-8 * std::abs(Rz)); // symmetric in y
+}
+
 TEST_F(Samples, RotatingBlockIroningReportsItsTorque) {
   Json scene = sample("rotating-ironing/rotating_ironing_n2_short.json");
   scene["boundary_conditions"][1]["function"] = {{0, 0}, {0.5, 1}, {1, 1}};
