@@ -33,4 +33,7 @@ public:
 
 std::unique_ptr<LinearSolver> make_linear_solver(LinearSolverKind kind);
 
+/// The sparse direct solver libraries of this build and their versions (for --version).
+std::string linear_solver_libraries();
+
 } // namespace mortise

@@ -129,6 +129,10 @@ private:
 
 } // namespace
 
+std::string mumps_version() {
+  return MUMPS_VERSION;
+}
+
 std::unique_ptr<LinearSolver> make_mumps_symmetric_solver() {
   return std::make_unique<MumpsSymmetricSolver>();
 }

@@ -141,6 +141,8 @@ public:
   Balance balance() const;
   const DofMap& dofs() const { return assembler_.dofs(); }
   int n_solves() const { return n_solves_; }
+  /// The entries of the bulk tangent's pattern (without the contributions' unknowns).
+  long bulk_tangent_nonzeros() const { return assembler_.tangent().nonZeros(); }
   std::string linear_solver_name() const { return solver_->name(); }
 
 private:

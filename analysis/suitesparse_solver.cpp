@@ -92,7 +92,22 @@ private:
 
 #ifdef MORTISE_HAVE_MUMPS
 std::unique_ptr<LinearSolver> make_mumps_symmetric_solver(); // mumps_solver.cpp
+std::string mumps_version();                                 // mumps_solver.cpp
 #endif
+
+std::string linear_solver_libraries() {
+#ifdef MORTISE_HAVE_SUITESPARSE
+  std::string text = "SuiteSparse " + std::to_string(SUITESPARSE_MAIN_VERSION) + "." +
+                     std::to_string(SUITESPARSE_SUB_VERSION) + "." +
+                     std::to_string(SUITESPARSE_SUBSUB_VERSION) + " (CHOLMOD, UMFPACK)";
+#else
+  std::string text = "Eigen's sparse solvers (no SuiteSparse)";
+#endif
+#ifdef MORTISE_HAVE_MUMPS
+  text += ", MUMPS " + mumps_version() + " (sequential)";
+#endif
+  return text;
+}
 
 std::unique_ptr<LinearSolver> make_linear_solver(LinearSolverKind kind) {
 #ifdef MORTISE_HAVE_MUMPS

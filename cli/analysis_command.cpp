@@ -5,6 +5,7 @@
 #include "contact/io/contact_results.hpp"
 #include "contact/io/contact_scene.hpp"
 #include "geometry/error.hpp"
+#include "geometry/io/file_utilities.hpp"
 
 #include <chrono>
 #include <filesystem>
@@ -16,12 +17,44 @@
 #include <sstream>
 
 namespace mortise {
+namespace {
+
+/// `analyze --check`: what the scene would run, its size and the memory in use, and nothing else.
+void report_check(const std::string& file, const Scene& scene, const StaticSolver& solver,
+                  const MortarContact* contact) {
+  const long nnz = solver.bulk_tangent_nonzeros();
+  std::cout << file << ": the scene is valid\n  " << scene.bodies.size() << " bod"
+            << (scene.bodies.size() == 1 ? "y" : "ies") << ":";
+  for (const Body& body : scene.bodies)
+    std::cout << " " << body.name << " (" << body.mesh.n_nodes() << " nodes, "
+              << body.mesh.elements.size() << " elements)";
+  std::cout << "\n  " << solver.dofs().n_dofs << " dofs";
+  if (contact)
+    std::cout << " + " << contact->n_unknowns() << " contact multipliers";
+  std::cout << ", " << scene.steps << " step" << (scene.steps == 1 ? "" : "s") << ", "
+            << solver.linear_solver_name() << "\n";
+  if (contact)
+    for (const ContactPair& pair : contact->pairs())
+      std::cout << "  contact " << pair.name << ": "
+                << (pair.method == ContactMethod::penalty ? "penalty" : "augmented Lagrangian")
+                << ", " << pair.slave.n_points() << " slave control points, "
+                << pair.slave.facets.size() << " facets\n";
+  std::cout
+      << "  the bulk tangent: " << nnz << " nonzeros (" << std::setprecision(3)
+      << nnz * 12.0 / (1 << 20)
+      << " MiB; a direct factorization needs several times that), peak resident memory so far "
+      << std::setprecision(4) << peak_resident_mebibytes() << " MiB\n"
+      << "  nothing solved or written (--check)\n";
+}
+
+} // namespace
 
 void add_analysis_command(CLI::App& app, std::function<int()>& run) {
   struct Options {
     std::string scene, output;
+    std::vector<std::string> overrides;
     int threads = 0;
-    bool quiet = false, verbose = false;
+    bool quiet = false, verbose = false, check = false;
   };
   auto o = std::make_shared<Options>();
   CLI::App* analyze = app.add_subcommand(
@@ -36,18 +69,28 @@ void add_analysis_command(CLI::App& app, std::function<int()>& run) {
       ->check(CLI::Range(1, 4096));
   analyze->add_flag("-q,--quiet", o->quiet, "Print only the summary");
   analyze->add_flag("-v,--verbose", o->verbose, "Print every Newton iteration");
+  analyze->add_option("--set", o->overrides,
+                      "Change the scene before it is read: PATH=VALUE, PATH a JSON path into "
+                      "the scene (e.g. --set steps=5 --set contact[0].eps_N=100); repeatable");
+  analyze->add_flag("--check", o->check,
+                    "Read and discretize the scene, print what would run (bodies, dofs, steps, "
+                    "contact pairs, the tangent's size and the memory so far) and stop: nothing "
+                    "is solved or written");
   analyze->callback([&run, o] {
     run = [o] {
       const auto start = std::chrono::steady_clock::now();
       if (o->threads > 0)
         omp_set_num_threads(o->threads);
       std::optional<PhaseTimer> discretizing(std::in_place, Phase::discretize);
-      const Scene scene = read_scene(o->scene);
+      const Scene scene =
+          o->overrides.empty()
+              ? read_scene(o->scene)
+              : parse_scene(apply_overrides(read_text_file(o->scene), o->scene, o->overrides),
+                            o->scene, std::filesystem::path(o->scene).parent_path().string());
       const std::string directory =
           o->output.empty() ? "out/" + std::filesystem::path(o->scene).stem().string() : o->output;
       ContactScene contact_scene = read_contact(scene);
       discretizing.reset();
-      ResultWriter writer(scene, directory);
       StaticSolver solver(scene.bodies, scene.loads, scene.newton, scene.linear_solver);
       // Contact adds multipliers and its share of the system; a scene without pairs has none.
       std::optional<MortarContact> contact;
@@ -55,8 +98,14 @@ void add_analysis_command(CLI::App& app, std::function<int()>& run) {
       if (!contact_scene.pairs.empty()) {
         contact.emplace(std::move(contact_scene.pairs), solver.dofs());
         solver.add_contribution(*contact);
-        contact_writer.emplace(scene, contact_scene, directory);
+        if (!o->check)
+          contact_writer.emplace(scene, contact_scene, directory);
       }
+      if (o->check) {
+        report_check(o->scene, scene, solver, contact ? &*contact : nullptr);
+        return 0;
+      }
+      ResultWriter writer(scene, directory);
       const Verbosity verbosity =
           o->quiet ? Verbosity::quiet : (o->verbose ? Verbosity::verbose : Verbosity::normal);
       if (!o->quiet) {

@@ -615,4 +615,59 @@ Scene read_scene(const std::string& path) {
                      std::filesystem::path(path).parent_path().string());
 }
 
+std::string apply_overrides(const std::string& text, const std::string& source,
+                            const std::vector<std::string>& overrides) {
+  if (overrides.empty())
+    return text;
+  Json root = json::parse(text, source);
+  for (const std::string& entry : overrides) {
+    const std::size_t equals = entry.find('=');
+    MORTISE_CHECK(equals != std::string::npos && equals > 0,
+                  "--set " << entry << ": expected PATH=VALUE, e.g. contact[0].eps_N=100");
+    const std::string path = entry.substr(0, equals), value = entry.substr(equals + 1);
+    // The path as a list of object keys and array indices.
+    Json* node = &root;
+    std::string walked;
+    std::size_t at = 0;
+    while (at < path.size()) {
+      if (path[at] == '[') {
+        const std::size_t close = path.find(']', at);
+        MORTISE_CHECK(close != std::string::npos, "--set " << entry << ": a '[' without ']'");
+        const std::string digits = path.substr(at + 1, close - at - 1);
+        MORTISE_CHECK(!digits.empty() &&
+                          digits.find_first_not_of("0123456789") == std::string::npos,
+                      "--set " << entry << ": expected an index in [" << digits << "]");
+        MORTISE_CHECK(node->is_array(), "--set " << entry << ": " << source << ": "
+                                                 << (walked.empty() ? "the scene" : walked)
+                                                 << " is not an array");
+        const std::size_t index = std::stoul(digits);
+        MORTISE_CHECK(index < node->size(), "--set " << entry << ": " << source << ": " << walked
+                                                     << " has " << node->size() << " entries");
+        node = &(*node)[index];
+        walked += "[" + digits + "]";
+        at = close + 1;
+        if (at < path.size() && path[at] == '.')
+          ++at;
+        continue;
+      }
+      const std::size_t end = std::min(path.find('.', at), path.find('[', at));
+      const std::string key = path.substr(at, end - at);
+      MORTISE_CHECK(!key.empty(), "--set " << entry << ": an empty key in the path");
+      MORTISE_CHECK(node->is_object(), "--set " << entry << ": " << source << ": "
+                                                << (walked.empty() ? "the scene" : walked)
+                                                << " is not an object");
+      const bool last = end == std::string::npos;
+      MORTISE_CHECK(last || node->contains(key), "--set " << entry << ": " << source << ": "
+                                                          << (walked.empty() ? "the scene" : walked)
+                                                          << " has no \"" << key << "\"");
+      node = &(*node)[key];
+      walked += (walked.empty() ? "" : ".") + key;
+      at = last ? path.size() : (path[end] == '.' ? end + 1 : end);
+    }
+    Json parsed = Json::parse(value, nullptr, false);
+    *node = parsed.is_discarded() ? Json(value) : parsed;
+  }
+  return root.dump(1);
+}
+
 } // namespace mortise

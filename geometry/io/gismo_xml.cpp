@@ -394,4 +394,9 @@ void write_gismo_xml(const MultiPatch& multipatch, const std::string& path) {
   write_text_file_atomically(path, gismo_xml(multipatch));
 }
 
+std::string xml_library_version() {
+  return "pugixml " + std::to_string(PUGIXML_VERSION / 1000) + "." +
+         std::to_string(PUGIXML_VERSION % 1000 / 10);
+}
+
 } // namespace mortise

@@ -21,4 +21,7 @@ MultiPatch read_gismo_xml(const std::string& path);
 std::string gismo_xml(const MultiPatch& multipatch);
 void write_gismo_xml(const MultiPatch& multipatch, const std::string& path);
 
+/// The XML library's name and version (for --version).
+std::string xml_library_version();
+
 } // namespace mortise

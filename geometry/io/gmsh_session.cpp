@@ -8,6 +8,10 @@
 
 namespace mortise {
 
+std::string gmsh_version() {
+  return GMSH_API_VERSION;
+}
+
 GmshSession::GmshSession() {
   gmsh::initialize(0, nullptr, false);
   gmsh::option::setNumber("General.Terminal", 0);

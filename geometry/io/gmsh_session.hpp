@@ -7,6 +7,9 @@
 
 namespace mortise {
 
+/// The gmsh library's version (for --version).
+std::string gmsh_version();
+
 class GmshSession {
 public:
   GmshSession();

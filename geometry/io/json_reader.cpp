@@ -100,4 +100,10 @@ Eigen::Vector3d unit_vector3_at(const Json& j, const Context& at) {
   return v.normalized();
 }
 
+std::string library_version() {
+  return "nlohmann-json " + std::to_string(NLOHMANN_JSON_VERSION_MAJOR) + "." +
+         std::to_string(NLOHMANN_JSON_VERSION_MINOR) + "." +
+         std::to_string(NLOHMANN_JSON_VERSION_PATCH);
+}
+
 } // namespace mortise::json

@@ -52,4 +52,7 @@ Eigen::Vector3d unit_vector3_at(const Json& j, const Context& at);
 /// An array of strings.
 std::vector<std::string> strings_at(const Json& j, const Context& at);
 
+/// The JSON library's name and version (for --version).
+std::string library_version();
+
 } // namespace mortise::json

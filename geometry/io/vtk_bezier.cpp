@@ -16,6 +16,7 @@
 #include <vtkPointData.h>
 #include <vtkPoints.h>
 #include <vtkUnstructuredGrid.h>
+#include <vtkVersion.h>
 #include <vtkXMLUnstructuredGridWriter.h>
 
 #include <cstdio>
@@ -34,6 +35,10 @@ int vtk_point_index(int dim, const std::array<int, 3>& ijk, const std::array<int
 }
 
 } // namespace
+
+std::string vtk_version() {
+  return vtkVersion::GetVTKVersion();
+}
 
 void write_vtu_atomically(vtkUnstructuredGrid* grid, const std::string& path) {
   const std::string temporary = temporary_beside(path, ".vtu");

@@ -11,4 +11,7 @@ namespace mortise {
 /// place: no half-written output. Throws mortise::Error naming the file.
 void write_vtu_atomically(vtkUnstructuredGrid* grid, const std::string& path);
 
+/// The VTK library's version (for --version).
+std::string vtk_version();
+
 } // namespace mortise

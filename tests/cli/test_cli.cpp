@@ -49,6 +49,11 @@ protected:
   }
 };
 
+nlohmann::json read_json(const std::string& path) {
+  std::ifstream in(path);
+  return nlohmann::json::parse(in);
+}
+
 const std::string good_box = R"({
  "mortise_geometry": 1,
  "patches": [{"degrees": [1,1,1], "knots": [[0,0,1,1],[0,0,1,1],[0,0,1,1]],
@@ -185,8 +190,50 @@ TEST_F(Cli, BadInput) {
 TEST_F(Cli, VersionAndHelpExitWithZero) {
   const Result version = run("--version");
   EXPECT_EQ(version.status, 0);
-  EXPECT_EQ(version.output, "mortise " MORTISE_VERSION "\n");
+  // the version, then the libraries it was built with and the threads
+  EXPECT_EQ(version.output.rfind("mortise " MORTISE_VERSION "\n", 0), 0u) << version.output;
+  for (const char* library : {"Eigen 3.", "VTK 9.", "gmsh 4.", "nlohmann-json 3.", "pugixml 1.",
+                              "CLI11 2.", "OpenMP threads: "})
+    EXPECT_NE(version.output.find(library), std::string::npos) << library << version.output;
   EXPECT_EQ(run("--help").status, 0);
+}
+
+TEST_F(Cli, AnalyzeCheckReadsTheSceneAndWritesNothing) {
+  const std::string scene = std::string(MORTISE_SAMPLES_DIR) + "/hertz/hertz.json";
+  Result r = run("analyze " + scene + " --check -o " + path("checked"));
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_NE(r.output.find("the scene is valid"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("12831 dofs + 329 contact multipliers, 1 step"), std::string::npos)
+      << r.output;
+  EXPECT_NE(r.output.find("nonzeros"), std::string::npos) << r.output;
+  EXPECT_FALSE(fs::exists(path("checked")));
+  // a bad scene is the same error as without --check
+  expect_failure("analyze " + write("bad.json", R"({"mortise_scene": 1, "bodies": []})") +
+                     " --check -o " + path("bad"),
+                 "bad.json", path("bad"));
+}
+
+TEST_F(Cli, AnalyzeSetChangesTheSceneBeforeItIsRead) {
+  // --set on the stretch sample: 2 steps instead of 5, and a stiffer material; the reaction of
+  // the stretch to 1.5 scales with E (a neo-Hookean P_11 is linear in E at a given stretch).
+  const std::string scene = std::string(MORTISE_SAMPLES_DIR) + "/stretch/stretch.json";
+  Result r = run("analyze " + scene + " -q --set steps=2 --set bodies[0].material.E=2 -o " +
+                 path("stretch2"));
+  ASSERT_EQ(r.status, 0) << r.output;
+  const nlohmann::json summary = read_json(path("stretch2/summary.json"));
+  ASSERT_EQ(summary["steps"].size(), 2u);
+  const nlohmann::json original = read_json(scene);
+  const double E = original["bodies"][0]["material"]["E"].get<double>();
+  EXPECT_NEAR(summary["steps"][1]["reactions"]["cube/xmax"]["force"][0].get<double>(),
+              0.3782801763943 * 2 / E, 1e-9);
+  // a path that leaves the scene, and a value the scene refuses: one error line each
+  expect_failure("analyze " + scene + " --set bodies[3].material.E=2 -o " + path("x"),
+                 "--set bodies[3].material.E=2: " + scene + ": bodies has 1 entries", path("x"));
+  expect_failure("analyze " + scene + " --set bodies[0].materal.E=2 -o " + path("x"),
+                 "bodies[0] has no \"materal\"", path("x"));
+  expect_failure("analyze " + scene + " --set steps=-1 -o " + path("x"), "steps", path("x"));
+  expect_failure("analyze " + scene + " --set steps -o " + path("x"), "expected PATH=VALUE",
+                 path("x"));
 }
 
 TEST_F(Cli, ConvertAndImport) {
@@ -239,15 +286,6 @@ TEST_F(Cli, ConvertBadInput) {
   expect_failure("import " + good + " -o " + path("out.json"), "CAD import reads .step",
                  path("out.json"));
 }
-
-namespace {
-
-nlohmann::json read_json(const std::string& path) {
-  std::ifstream in(path);
-  return nlohmann::json::parse(in);
-}
-
-} // namespace
 
 TEST_F(Cli, AnalyzeSamplesMatchTheirClosedForms) {
   // The neo-Hookean stretch to 1.5: reaction = P_11 of the closed form (lateral stretch 0.880175).
