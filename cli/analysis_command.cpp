@@ -1,5 +1,8 @@
 #include "cli/analysis_command.hpp"
 
+#include "cli/run_log.hpp"
+#include "cli/version.hpp"
+
 #include "analysis/io/results.hpp"
 #include "analysis/io/scene_file.hpp"
 #include "contact/io/contact_results.hpp"
@@ -8,6 +11,7 @@
 #include "geometry/io/file_utilities.hpp"
 
 #include <chrono>
+#include <ctime>
 #include <filesystem>
 #include <iomanip>
 #include <iostream>
@@ -82,11 +86,10 @@ void add_analysis_command(CLI::App& app, std::function<int()>& run) {
       if (o->threads > 0)
         omp_set_num_threads(o->threads);
       std::optional<PhaseTimer> discretizing(std::in_place, Phase::discretize);
+      const std::string scene_text =
+          apply_overrides(read_text_file(o->scene), o->scene, o->overrides);
       const Scene scene =
-          o->overrides.empty()
-              ? read_scene(o->scene)
-              : parse_scene(apply_overrides(read_text_file(o->scene), o->scene, o->overrides),
-                            o->scene, std::filesystem::path(o->scene).parent_path().string());
+          parse_scene(scene_text, o->scene, std::filesystem::path(o->scene).parent_path().string());
       const std::string directory =
           o->output.empty() ? "out/" + std::filesystem::path(o->scene).stem().string() : o->output;
       ContactScene contact_scene = read_contact(scene);
@@ -106,6 +109,19 @@ void add_analysis_command(CLI::App& app, std::function<int()>& run) {
         return 0;
       }
       ResultWriter writer(scene, directory);
+      // Everything printed from here, and every Newton iteration, also goes to OUT/mortise.log
+      // (it lives until the process ends, so that main's error line goes in too).
+      static std::unique_ptr<RunLog> run_log;
+      {
+        const std::time_t now = std::time(nullptr);
+        std::ostringstream header;
+        header << "mortise analyze " << o->scene << ", started "
+               << std::put_time(std::localtime(&now), "%Y-%m-%d %H:%M:%S") << "\n"
+               << version_text() << "\nthe scene"
+               << (o->overrides.empty() ? "" : " with the --set overrides") << ":\n"
+               << scene_text << (scene_text.ends_with('\n') ? "" : "\n") << "\n";
+        run_log = std::make_unique<RunLog>(directory + "/mortise.log", header.str());
+      }
       const Verbosity verbosity =
           o->quiet ? Verbosity::quiet : (o->verbose ? Verbosity::verbose : Verbosity::normal);
       if (!o->quiet) {
@@ -126,9 +142,12 @@ void add_analysis_command(CLI::App& app, std::function<int()>& run) {
                       << pair.slave.n_gauss << "x" << pair.slave.n_gauss << " Gauss points\n";
           }
       }
-      // Only the step summaries unless -v: Newton's lines go to a sink.
-      std::ostringstream sink;
-      std::ostream& log = verbosity == Verbosity::verbose ? std::cout : sink;
+      // Only the step summaries unless -v: Newton's lines go to the log file (and, on a
+      // terminal, to one live line).
+      std::ostream& log =
+          verbosity == Verbosity::verbose
+              ? std::cout
+              : run_log->iterations(verbosity == Verbosity::normal && stdout_is_terminal());
       const StepRecord last = solver.run(
           scene.steps,
           [&](const StepRecord& step) {
@@ -137,6 +156,7 @@ void add_analysis_command(CLI::App& app, std::function<int()>& run) {
             if (contact)
               contact_writer->write_step(step, solver, *contact, vtu, writer);
             writer.write_step(step, solver, vtu);
+            run_log->end_live_line();
             if (verbosity != Verbosity::quiet) {
               const double elapsed =
                   std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
@@ -162,7 +182,7 @@ void add_analysis_command(CLI::App& app, std::function<int()>& run) {
               std::cout.flush(); // a step's lines as soon as it is done, also into a file
             }
           },
-          verbosity == Verbosity::verbose ? Verbosity::verbose : Verbosity::quiet, log);
+          Verbosity::verbose, log);
       double seconds =
           std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
       // Where the time went: the phase table (wall seconds from the start, CPU of the process).

@@ -5,39 +5,19 @@
 // CLI11's message) and the exit status is 1; anything else that escapes is an internal error,
 // status 2.
 
-#include "analysis/linear_solver.hpp"
 #include "cli/analysis_command.hpp"
 #include "cli/exchange_commands.hpp"
 #include "cli/geometry_commands.hpp"
+#include "cli/version.hpp"
 #include "geometry/error.hpp"
-#include "geometry/io/gismo_xml.hpp"
-#include "geometry/io/gmsh_session.hpp"
-#include "geometry/io/json_reader.hpp"
-#include "geometry/io/vtk_writer.hpp"
 
 #include <CLI/CLI.hpp>
-#include <Eigen/Core>
-#include <omp.h>
 
 #include <iostream>
 
-namespace {
-
-/// mortise's version, the libraries it was built with, and the threads it would use.
-std::string version_text() {
-  return "mortise " MORTISE_VERSION "\n  Eigen " + std::to_string(EIGEN_WORLD_VERSION) + "." +
-         std::to_string(EIGEN_MAJOR_VERSION) + "." + std::to_string(EIGEN_MINOR_VERSION) +
-         ", VTK " + mortise::vtk_version() + ", gmsh " + mortise::gmsh_version() + ", " +
-         mortise::linear_solver_libraries() + ", " + mortise::json::library_version() + ", " +
-         mortise::xml_library_version() +
-         ", CLI11 " CLI11_VERSION "\n  OpenMP threads: " + std::to_string(omp_get_max_threads());
-}
-
-} // namespace
-
 int main(int argc, char** argv) {
   CLI::App app{"mortise: exact NURBS geometry, refinement and isogeometric contact analysis"};
-  app.set_version_flag("--version", version_text);
+  app.set_version_flag("--version", mortise::version_text);
   app.require_subcommand(1);
   std::function<int()> run;
   mortise::add_geometry_commands(app, run);

@@ -373,6 +373,15 @@ TEST_F(Cli, AnalyzeFailureKeepsTheConvergedSteps) {
   EXPECT_EQ(summary["failure"]["step"], 2);
   EXPECT_TRUE(fs::exists(path("fails/cube_0001.vtu")));
   EXPECT_FALSE(fs::exists(path("fails/cube_0002.vtu")));
+  // The log holds what was printed, the Newton iterations (not printed without -v) and the error.
+  std::ifstream in(path("fails/mortise.log"));
+  const std::string log((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  for (const char* expected : {"mortise analyze ", "Eigen 3.", "\"max_cutbacks\": 1", "1 body, ",
+                               "    iteration  1  |r| = ", "step 1/2  t = ", "time per phase:",
+                               "mortise: error: ", "step 2/2 did not converge"})
+    EXPECT_NE(log.find(expected), std::string::npos) << expected << "\n" << log;
+  EXPECT_EQ(r.output.find("    iteration"), std::string::npos) << r.output;
+  EXPECT_EQ(r.output.find('\r'), std::string::npos); // (not a terminal: no live line)
 }
 
 TEST_F(Cli, AnalyzeBadScene) {
