@@ -209,7 +209,7 @@ ParsedBody body_at(const Json& j, const Context& at, const std::string& director
     at.fail("expected \"material\" (or \"region_materials\" for every patch)");
   ParsedBody parsed;
   Body& body = parsed.body;
-  body.name = json::string_at(j["name"], at["name"]);
+  body.name = json::name_at(j["name"], at["name"]);
   if (j.contains("material"))
     body.material = material_at(j["material"], at["material"]);
   // Quadrature
@@ -460,7 +460,7 @@ Scene parse_scene(const std::string& text, const std::string& source,
       json::expect_keys(r, at, {"name", "body", "faces"},
                         {"moment_about", "moment_follows", "oscillation_from"});
       ReactionGroup group;
-      group.name = json::string_at(r["name"], at["name"]);
+      group.name = json::name_at(r["name"], at["name"]);
       for (const ReactionGroup& g : scene.reaction_groups)
         if (g.name == group.name)
           at["name"].fail("a second reaction named \"" + group.name + "\"");

@@ -113,7 +113,7 @@ ContactScene read_contact(const Scene& scene) {
     }
     pair.master = master_at(scene, j["master"], at["master"], slave_body);
     pair.name = j.contains("name")
-                    ? json::string_at(j["name"], at["name"])
+                    ? json::name_at(j["name"], at["name"])
                     : scene.bodies[slave_body].name + "/" + slave_face + "-" + pair.master.name;
     for (std::size_t other = 0; other < k; ++other)
       if (result.pairs[other].name == pair.name)

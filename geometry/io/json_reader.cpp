@@ -2,6 +2,9 @@
 
 #include "geometry/io/file_utilities.hpp"
 
+#include <algorithm>
+#include <cctype>
+
 namespace mortise::json {
 
 Json parse(const std::string& text, const std::string& source) {
@@ -98,6 +101,20 @@ Eigen::Vector3d unit_vector3_at(const Json& j, const Context& at) {
   if (v.norm() < 1e-300)
     at.fail("expected a non-zero vector");
   return v.normalized();
+}
+
+std::string name_at(const Json& j, const Context& at) {
+  const std::string name = string_at(j, at);
+  const bool safe =
+      !name.empty() && name.size() <= 64 && name.front() != '.' &&
+      std::all_of(name.begin(), name.end(), [](char c) {
+        return std::isalnum(static_cast<unsigned char>(c)) || c == '-' || c == '_' || c == '.';
+      });
+  if (!safe)
+    at.fail("expected a name of 1 to 64 letters, digits, '-', '_' and '.', not starting with "
+            "'.' (it becomes part of file names), got \"" +
+            name + "\"");
+  return name;
 }
 
 std::string library_version() {

@@ -51,6 +51,9 @@ Eigen::Vector3d vector3_at(const Json& j, const Context& at);
 Eigen::Vector3d unit_vector3_at(const Json& j, const Context& at);
 /// An array of strings.
 std::vector<std::string> strings_at(const Json& j, const Context& at);
+/// A name that becomes part of file names and of CSV and XML files (a body, a contact pair, a
+/// reaction): 1 to 64 letters, digits, '-', '_' and '.', not starting with '.'.
+std::string name_at(const Json& j, const Context& at);
 
 /// The JSON library's name and version (for --version).
 std::string library_version();

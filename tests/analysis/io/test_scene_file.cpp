@@ -53,6 +53,12 @@ TEST(SceneFile, ErrorsNameTheFileAndTheJsonPath) {
   EXPECT_NE(error_of(with(good, "\"E\": 1.0", "\"E\": -1.0"))
                 .find("scene.json: bodies[0].material.E: Young's modulus must be positive"),
             std::string::npos);
+  // names become file names: none that leaves the output folder, hides a file or breaks CSV/XML
+  for (const char* name : {"../../escaped", "", ".hidden", "a/b", "q\\\"&<x", "a,b"})
+    EXPECT_NE(error_of(with(good, "\"name\": \"cube\"", std::string("\"name\": \"") + name + "\""))
+                  .find("scene.json: bodies[0].name: expected a name of 1 to 64 letters"),
+              std::string::npos)
+        << name;
   EXPECT_NE(error_of(with(good, "\"nu\": 0.3", "\"nu\": \"0.3\""))
                 .find("scene.json: bodies[0].material.nu: expected a number, got string"),
             std::string::npos);
