@@ -10,6 +10,8 @@ namespace mortise {
 KnotVector::KnotVector(int degree, std::vector<double> knots)
     : degree_(degree), knots_(std::move(knots)) {
   MORTISE_CHECK(degree_ >= 0, "degree " << degree_ << " is negative; expected degree >= 0");
+  MORTISE_CHECK(degree_ <= max_degree,
+                "degree " << degree_ << " is too high; expected degree <= " << max_degree);
   const int p = degree_;
   const int m = size();
   MORTISE_CHECK(m >= 2 * (p + 1), "a knot vector of degree " << p << " needs at least "

@@ -35,6 +35,8 @@ public:
   /// The open knot vector on [a, b] with interior knots uniformly spaced: n_elements spans.
   static KnotVector uniform(int degree, int n_elements, double a = 0.0, double b = 1.0);
 
+  /// The highest degree accepted (beyond it the basis is neither useful nor cheap).
+  static constexpr int max_degree = 64;
   int degree() const { return degree_; }
   std::span<const double> knots() const { return knots_; }
   double operator[](int i) const { return knots_[i]; }

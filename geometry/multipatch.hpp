@@ -60,8 +60,9 @@ double model_size(const MultiPatch& multipatch);
 
 /// One number per distinct control point of the model: control points joined by an interface get
 /// the same number, and so are control points on sides of their patches that coincide (to 1e-10
-/// of the model's size: welded): a collapsed pole or edge is one point. Returns, per patch, the global number of each local control point; numbers
-/// run 0..n_global-1 in order of first appearance (patch by patch, first direction fastest).
+/// of the model's size: welded): a collapsed pole or edge is one point. Returns, per patch, the
+/// global number of each local control point; numbers run 0..n_global-1 in order of first
+/// appearance (patch by patch, first direction fastest).
 std::vector<std::vector<int>> global_control_points(const MultiPatch& multipatch, int& n_global);
 
 /// The sign of det(dX/dxi) of a volume patch at 3 x 3 x 3 points inside every element: +1 if

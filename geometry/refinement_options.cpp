@@ -123,6 +123,26 @@ MultiPatch apply_refinement(const MultiPatch& multipatch, const RefinementOption
                       << "uvw"[d] << " does not exist in a model with " << dim
                       << " parametric directions");
   }
+  // The size it will have, bounded from below (one new control point per new span, none per
+  // elevation of an interior knot): a refinement past the bound is refused before it allocates.
+  double at_least = 0.0;
+  for (const NurbsPatch& patch : multipatch.patches) {
+    double points = 1.0;
+    for (int d = 0; d < dim; ++d) {
+      const DirectionRefinement& r = options.directions[d];
+      const KnotVector& knots = patch.knot_vector(d);
+      const double spans =
+          r.grading ? r.grading->n_elements : static_cast<double>(knots.unique_knots().size() - 1);
+      points *=
+          (spans + static_cast<double>(r.knots.size())) * r.split + knots.degree() + r.elevate;
+    }
+    at_least += points;
+  }
+  MORTISE_CHECK(at_least <= max_refined_control_points,
+                "the refinement would make at least "
+                    << at_least << " control points, more than the " << max_refined_control_points
+                    << " mortise refines to (about " << max_refined_control_points * 32 / (1 << 30)
+                    << " GiB of coordinates and weights)");
   for (NurbsPatch& patch : refined.patches)
     for (int d = 0; d < dim; ++d) {
       const DirectionRefinement& r = options.directions[d];

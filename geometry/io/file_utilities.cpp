@@ -14,11 +14,19 @@ namespace mortise {
 std::string read_text_file(const std::string& path) {
   MORTISE_CHECK(std::filesystem::exists(path), path << ": no such file");
   MORTISE_CHECK(!std::filesystem::is_directory(path), path << ": is a directory, expected a file");
+  // A regular file of bounded size (not a device such as /dev/zero, read without end).
+  MORTISE_CHECK(std::filesystem::is_regular_file(path),
+                path << ": is not a regular file (a device, a pipe or a socket)");
+  const std::uintmax_t size = std::filesystem::file_size(path);
+  MORTISE_CHECK(size <= max_text_file_bytes, path << ": " << size << " bytes, more than the "
+                                                  << max_text_file_bytes
+                                                  << " a geometry or scene file may have");
   std::ifstream in(path, std::ios::binary);
   MORTISE_CHECK(in, path << ": cannot be opened for reading");
-  std::ostringstream buffer;
-  buffer << in.rdbuf();
-  return buffer.str();
+  std::string text(size, '\0');
+  in.read(text.data(), static_cast<std::streamsize>(size));
+  MORTISE_CHECK(in.gcount() == static_cast<std::streamsize>(size), path << ": cannot be read");
+  return text;
 }
 
 void move_into_place(const std::string& temporary, const std::string& path) {

@@ -1,12 +1,15 @@
 #pragma once
 // Small helpers shared by the file adapters.
 
+#include <cstdint>
 #include <string>
 
 namespace mortise {
 
 /// The whole file as a string; throws mortise::Error naming the file if it cannot be read.
 std::string read_text_file(const std::string& path);
+/// The largest text file read_text_file accepts (1 GiB).
+constexpr std::uintmax_t max_text_file_bytes = std::uintmax_t{1} << 30;
 
 /// Writes `content` to a temporary file beside `path` and renames it into place, so that a failed
 /// write never leaves a half-written output. Throws mortise::Error naming the file.

@@ -131,6 +131,13 @@ TEST_F(Cli, BadInput) {
   expect_failure("info " + path("missing.json"), "missing.json: no such file", out);
   expect_failure("refine " + path("missing.json") + " -o " + out, "missing.json: no such file",
                  out);
+  // bounded resources: a refinement past 1e8 control points is refused before it allocates, and
+  // a file that is not a regular file (a link to /dev/zero) is not read
+  expect_failure("refine " + write("box.json", good_box) + " --h u=5000 --h v=5000 --h w=5000 -o " +
+                     out,
+                 "the refinement would make at least 1.25", out);
+  fs::create_symlink("/dev/zero", path("zero.json"));
+  expect_failure("info " + path("zero.json"), "zero.json: is not a regular file", out);
   expect_failure("refine " + write("malformed.json", "{\"patches\": [") + " -o " + out,
                  "malformed.json: malformed JSON at line 1", out);
   expect_failure("refine " + write("malformed.xml", "<xml><Geometry type=\"TensorBSpline3\">") +

@@ -3,6 +3,8 @@
 
 #include <gtest/gtest.h>
 
+#include <limits>
+
 using namespace mortise;
 
 TEST(KnotVector, CountsAndSpans) {
@@ -37,6 +39,13 @@ TEST(KnotVector, RejectsInvalid) {
   EXPECT_THROW(KnotVector(1, {0, 0, 0.5, 0.5, 0.5, 1, 1}), Error); // multiplicity > degree
   EXPECT_THROW(KnotVector(1, {1, 1, 1, 1}), Error);                // zero-length domain
   EXPECT_THROW(KnotVector(-1, {0, 1}), Error);                     // negative degree
+  try { // (no signed overflow in the message's p + 1: UBSan)
+    KnotVector(std::numeric_limits<int>::max(), {0, 0, 1, 1});
+    ADD_FAILURE() << "accepted degree INT_MAX";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("too high; expected degree <= 64"), std::string::npos)
+        << e.what();
+  }
   try {
     KnotVector(1, {0, 0, 0.6, 0.4, 1, 1});
   } catch (const Error& e) {
