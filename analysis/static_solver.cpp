@@ -204,6 +204,10 @@ StepRecord StaticSolver::solve_to(double t, Verbosity verbosity, std::ostream& l
   const bool linear = contributions_.empty() && !follower && all_linear_elastic(bodies_);
   SparseMatrix K_linear;
   for (int iteration = 0; iteration <= settings_.max_iterations;) {
+    if (stop_requested_ && stop_requested_()) {
+      record.interrupted = true;
+      return fail("interrupted", true);
+    }
     // The residual (and tangent) at u.
     SystemAssembler::Result assembled;
     if (linear && iteration > 0) {

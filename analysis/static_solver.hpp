@@ -88,6 +88,7 @@ struct StepRecord {
   std::vector<IterationRecord> iterations; ///< of the final, successful attempt
   std::string failure;                     ///< why the last attempt failed, if it did
   bool fatal = false; ///< a failure that a smaller step cannot mend (a singular first tangent)
+  bool interrupted = false; ///< stopped on request (set_stop_request) before it converged
   double seconds = 0.0;
   PhaseTimes times; ///< spent in each phase by the step (its failed attempts too), from run()
 };
@@ -109,6 +110,10 @@ public:
   /// call before the first solve). Contact makes the system a symmetric saddle point: the solver
   /// is then symmetric indefinite (MUMPS LDL^T, or LU without MUMPS), or LU if it was already.
   void add_contribution(SystemContribution& contribution);
+
+  /// Asked before every Newton iteration: if it returns true, the step stops unconverged with
+  /// `interrupted` set (the converged steps stay as they are).
+  void set_stop_request(std::function<bool()> stop) { stop_requested_ = std::move(stop); }
 
   /// One Newton solve from the current state to time t (no cutback). Restores the state on failure.
   StepRecord solve_to(double t, Verbosity verbosity, std::ostream& log);
@@ -146,6 +151,7 @@ public:
   std::string linear_solver_name() const { return solver_->name(); }
 
 private:
+  std::function<bool()> stop_requested_;
   const std::vector<Body>& bodies_;
   LoadCase loads_;
   NewtonSettings settings_;

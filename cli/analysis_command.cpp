@@ -11,6 +11,8 @@
 #include "geometry/io/file_utilities.hpp"
 
 #include <chrono>
+#include <csignal>
+#include <cstring>
 #include <ctime>
 #include <filesystem>
 #include <iomanip>
@@ -22,6 +24,23 @@
 
 namespace mortise {
 namespace {
+
+/// Set by SIGINT or SIGTERM: the run stops before its next Newton iteration (a second signal
+/// ends the process at once).
+volatile std::sig_atomic_t stop_signal = 0;
+
+void on_stop_signal(int signal) {
+  stop_signal = signal;
+}
+
+void stop_on_signals() {
+  struct sigaction action {};
+  action.sa_handler = on_stop_signal;
+  sigemptyset(&action.sa_mask);
+  action.sa_flags = SA_RESETHAND;
+  sigaction(SIGINT, &action, nullptr);
+  sigaction(SIGTERM, &action, nullptr);
+}
 
 /// `analyze --check`: what the scene would run, its size and the memory in use, and nothing else.
 void report_check(const std::string& file, const Scene& scene, const StaticSolver& solver,
@@ -122,6 +141,8 @@ void add_analysis_command(CLI::App& app, std::function<int()>& run) {
                << scene_text << (scene_text.ends_with('\n') ? "" : "\n") << "\n";
         run_log = std::make_unique<RunLog>(directory + "/mortise.log", header.str());
       }
+      stop_on_signals();
+      solver.set_stop_request([] { return stop_signal != 0; });
       const Verbosity verbosity =
           o->quiet ? Verbosity::quiet : (o->verbose ? Verbosity::verbose : Verbosity::normal);
       if (!o->quiet) {
@@ -192,6 +213,18 @@ void add_analysis_command(CLI::App& app, std::function<int()>& run) {
           std::cout << "time per phase:\n"
                     << phase_table(phase_times(), seconds, process_cpu_seconds());
       };
+      if (last.interrupted) {
+        writer.finish(solver, &last, seconds);
+        print_times();
+        std::cerr << "mortise: " << o->scene << ": interrupted (" << strsignal(stop_signal)
+                  << ") in step " << last.step << "/" << scene.steps << "; "
+                  << (last.step > 1 ? "the results of the " + std::to_string(last.step - 1) +
+                                          " converged step" + (last.step > 2 ? "s" : "") +
+                                          " are in " + directory
+                                    : "no step converged")
+                  << "\n";
+        return 130;
+      }
       if (!last.converged) {
         writer.finish(solver, &last, seconds);
         print_times();

@@ -225,7 +225,8 @@ void ResultWriter::write_summary(const StaticSolver& solver, const StepRecord* f
   using Json = nlohmann::ordered_json;
   Json summary;
   summary["scene"] = scene_.source;
-  summary["status"] = failed ? "failed" : (seconds < 0 ? "running" : "converged");
+  summary["status"] = failed ? (failed->interrupted ? "interrupted" : "failed")
+                             : (seconds < 0 ? "running" : "converged");
   summary["dofs"] = solver.dofs().n_dofs;
   summary["linear_solver"] = solver.linear_solver_name();
   summary["linear_solves"] = solver.n_solves();

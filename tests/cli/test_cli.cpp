@@ -12,11 +12,14 @@
 #include <vtkUnstructuredGrid.h>
 #include <vtkXMLUnstructuredGridReader.h>
 
+#include <csignal>
 #include <cstdio>
+#include <fcntl.h>
 #include <filesystem>
 #include <fstream>
 #include <numbers>
 #include <sys/wait.h>
+#include <unistd.h>
 
 using namespace mortise;
 namespace fs = std::filesystem;
@@ -389,6 +392,39 @@ TEST_F(Cli, AnalyzeFailureKeepsTheConvergedSteps) {
     EXPECT_NE(log.find(expected), std::string::npos) << expected << "\n" << log;
   EXPECT_EQ(r.output.find("    iteration"), std::string::npos) << r.output;
   EXPECT_EQ(r.output.find('\r'), std::string::npos); // (not a terminal: no live line)
+}
+
+TEST_F(Cli, AnalyzeInterruptedBySigintKeepsTheConvergedSteps) {
+  // The stretch sample in 400 small steps, interrupted once some steps are written: exit 130,
+  // summary.json "interrupted" with the converged steps listed.
+  const std::string scene = std::string(MORTISE_SAMPLES_DIR) + "/stretch/stretch.json";
+  const std::string out = path("interrupted");
+  const pid_t child = fork();
+  ASSERT_GE(child, 0);
+  if (child == 0) {
+    const int null = ::open("/dev/null", O_WRONLY);
+    dup2(null, STDOUT_FILENO);
+    dup2(null, STDERR_FILENO);
+    execl(MORTISE_BINARY, MORTISE_BINARY, "analyze", scene.c_str(), "-q", "--set", "steps=400",
+          "-o", out.c_str(), static_cast<char*>(nullptr));
+    _exit(127);
+  }
+  // wait for the second step's file (ASan builds are slow: up to a minute)
+  for (int k = 0; k < 600 && !fs::exists(out + "/cube_0002.vtu"); ++k)
+    usleep(100000);
+  ASSERT_TRUE(fs::exists(out + "/cube_0002.vtu"));
+  kill(child, SIGINT);
+  int status = 0;
+  ASSERT_EQ(waitpid(child, &status, 0), child);
+  ASSERT_TRUE(WIFEXITED(status));
+  EXPECT_EQ(WEXITSTATUS(status), 130);
+  const nlohmann::json summary = read_json(out + "/summary.json");
+  EXPECT_EQ(summary["status"], "interrupted");
+  EXPECT_EQ(summary["failure"]["reason"], "interrupted");
+  const int converged = static_cast<int>(summary["steps"].size());
+  EXPECT_GE(converged, 2);
+  EXPECT_LT(converged, 400);
+  EXPECT_EQ(summary["failure"]["step"].get<int>(), converged + 1);
 }
 
 TEST_F(Cli, AnalyzeBadScene) {
