@@ -140,6 +140,7 @@ void add_analysis_command(CLI::App& app, std::function<int()>& run) {
                << (o->overrides.empty() ? "" : " with the --set overrides") << ":\n"
                << scene_text << (scene_text.ends_with('\n') ? "" : "\n") << "\n";
         run_log = std::make_unique<RunLog>(directory + "/mortise.log", header.str());
+        writer.add_file("mortise.log");
       }
       stop_on_signals();
       solver.set_stop_request([] { return stop_signal != 0; });

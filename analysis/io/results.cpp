@@ -84,6 +84,14 @@ ResultWriter::ResultWriter(const Scene& scene, std::string directory)
   std::filesystem::create_directories(directory_, error);
   MORTISE_CHECK(!error && std::filesystem::is_directory(directory_),
                 directory_ << ": cannot create the output directory (" << error.message() << ")");
+  const std::filesystem::path manifest = std::filesystem::path(directory_) / "manifest.txt";
+  if (std::filesystem::is_regular_file(manifest)) {
+    std::istringstream listed(read_text_file(manifest.string()));
+    for (std::string name; std::getline(listed, name);)
+      if (!name.empty() && name.find('/') == std::string::npos && name != "." && name != "..")
+        std::filesystem::remove(std::filesystem::path(directory_) / name, error);
+    std::filesystem::remove(manifest, error);
+  }
 }
 
 void ResultWriter::write_step(const StepRecord& record, const StaticSolver& solver, bool vtu) {
@@ -121,8 +129,11 @@ void ResultWriter::write_step(const StepRecord& record, const StaticSolver& solv
     csv << "\n";
   }
   write_text_file_atomically(directory_ + "/reactions.csv", csv.str());
-  if (!scene_.reaction_groups.empty())
+  files_.insert("reactions.csv");
+  if (!scene_.reaction_groups.empty()) {
     write_text_file_atomically(directory_ + "/reactions.svg", reaction_plots());
+    files_.insert("reactions.svg");
+  }
 
   if (vtu) {
     Written written{record.step, record.time, {}};
@@ -160,6 +171,7 @@ void ResultWriter::write_step(const StepRecord& record, const StaticSolver& solv
                             {"J", fields.J}});
       }
       written.files.push_back(file);
+      files_.insert(file);
     }
     written_.push_back(written);
     // one .pvd time series per body
@@ -168,6 +180,7 @@ void ResultWriter::write_step(const StepRecord& record, const StaticSolver& solv
       for (const Written& w : written_)
         series.emplace_back(w.time, w.files[b]);
       write_pvd(directory_ + "/" + scene_.bodies[b].name + ".pvd", series);
+      files_.insert(scene_.bodies[b].name + ".pvd");
     }
   }
   write_summary(solver, nullptr, -1.0);
@@ -221,7 +234,7 @@ void ResultWriter::finish(const StaticSolver& solver, const StepRecord* failed, 
 }
 
 void ResultWriter::write_summary(const StaticSolver& solver, const StepRecord* failed,
-                                 double seconds) const {
+                                 double seconds) {
   using Json = nlohmann::ordered_json;
   Json summary;
   summary["scene"] = scene_.source;
@@ -306,6 +319,13 @@ void ResultWriter::write_summary(const StaticSolver& solver, const StepRecord* f
   timing["peak_resident_mib"] = peak_resident_mebibytes();
   summary["timing"] = timing;
   write_text_file_atomically(directory_ + "/summary.json", summary.dump(1) + "\n");
+  files_.insert("summary.json");
+  // The manifest last: it lists what is there.
+  files_.insert("manifest.txt");
+  std::string manifest;
+  for (const std::string& name : files_)
+    manifest += name + "\n";
+  write_text_file_atomically(directory_ + "/manifest.txt", manifest);
 }
 
 } // namespace mortise

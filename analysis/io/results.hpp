@@ -9,6 +9,7 @@
 
 #include "analysis/scene.hpp"
 
+#include <set>
 #include <string>
 #include <vector>
 
@@ -21,7 +22,10 @@ void write_pvd(const std::string& path, const std::vector<std::pair<double, std:
 
 class ResultWriter {
 public:
-  /// Creates `directory` if needed.
+  /// Creates `directory` if needed. A run owns its folder through `manifest.txt`, the list of
+  /// the files it wrote: the files an earlier run listed there are removed first (files that
+  /// no run of mortise wrote are left alone), so that no step file of a longer earlier run
+  /// sits beside the new ones.
   ResultWriter(const Scene& scene, std::string directory);
 
   /// Records step `record` of the converged state of `solver`; writes the VTK files if `vtu`.
@@ -30,12 +34,14 @@ public:
   void finish(const StaticSolver& solver, const StepRecord* failed, double seconds);
 
   const std::string& directory() const { return directory_; }
+  /// Lists a file (a name in the directory) that another stage wrote into it in the manifest.
+  void add_file(const std::string& name) { files_.insert(name); }
 
   /// A section that a later stage adds to summary.json (JSON text, replaced on every call).
   void set_summary_section(const std::string& key, const std::string& json);
 
 private:
-  void write_summary(const StaticSolver& solver, const StepRecord* failed, double seconds) const;
+  void write_summary(const StaticSolver& solver, const StepRecord* failed, double seconds);
 
   const Scene& scene_;
   std::string directory_;
@@ -51,6 +57,7 @@ private:
   reaction_histories(std::size_t group) const;
   std::string reaction_plots() const;
   std::vector<std::pair<std::string, std::string>> sections_;
+  std::set<std::string> files_; ///< written by this run (the manifest)
 };
 
 } // namespace mortise

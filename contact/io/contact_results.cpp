@@ -193,6 +193,7 @@ void ContactResultWriter::write_step(const StepRecord& record, const StaticSolve
           << s.n_far << "," << s.n_failed << "\n";
     }
   write_text_file_atomically(directory_ + "/contact.csv", csv.str());
+  writer.add_file("contact.csv");
 
   for (std::size_t k = 0; k < pairs.size(); ++k) {
     if (!contact_.profiles[k])
@@ -214,6 +215,8 @@ void ContactResultWriter::write_step(const StepRecord& record, const StaticSolve
       }
       out << "\n";
     }
+    writer.add_file(file_name(pairs[k].name) + "_profile.csv");
+    writer.add_file(file_name(pairs[k].name) + "_profile.svg");
     write_text_file_atomically(directory_ + "/" + file_name(pairs[k].name) + "_profile.csv",
                                out.str());
     // The same as a picture: p/p0 against r/a beside the Hertz curve (or p against r).
@@ -252,6 +255,7 @@ void ContactResultWriter::write_step(const StepRecord& record, const StaticSolve
       write_slave_vtu(scene_, pairs[k], contact.states()[k], x, solver.dofs(),
                       directory_ + "/" + file);
       files.push_back(file);
+      writer.add_file(file);
     }
     written_.emplace_back(record.time, files);
     for (std::size_t k = 0; k < pairs.size(); ++k) {
@@ -259,6 +263,7 @@ void ContactResultWriter::write_step(const StepRecord& record, const StaticSolve
       for (const auto& [time, names] : written_)
         series.emplace_back(time, names[k]);
       write_pvd(directory_ + "/" + file_name(pairs[k].name) + ".pvd", series);
+      writer.add_file(file_name(pairs[k].name) + ".pvd");
     }
   }
 

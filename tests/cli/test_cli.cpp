@@ -18,6 +18,7 @@
 #include <filesystem>
 #include <fstream>
 #include <numbers>
+#include <set>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -425,6 +426,32 @@ TEST_F(Cli, AnalyzeInterruptedBySigintKeepsTheConvergedSteps) {
   EXPECT_GE(converged, 2);
   EXPECT_LT(converged, 400);
   EXPECT_EQ(summary["failure"]["step"].get<int>(), converged + 1);
+}
+
+TEST_F(Cli, AShorterRunIntoTheSameFolderLeavesNoFileOfTheFirst) {
+  // 5 steps, then 2 into the same folder: the files of steps 3-5 are gone, a file that no run
+  // wrote stays, and the manifest lists exactly the run's files.
+  const std::string scene = std::string(MORTISE_SAMPLES_DIR) + "/stretch/stretch.json";
+  const std::string out = path("twice");
+  ASSERT_EQ(run("analyze " + scene + " -q -o " + out).status, 0);
+  ASSERT_TRUE(fs::exists(out + "/cube_0005.vtu"));
+  std::ofstream(out + "/notes.txt") << "mine\n";
+  ASSERT_EQ(run("analyze " + scene + " -q --set steps=2 -o " + out).status, 0);
+  EXPECT_TRUE(fs::exists(out + "/notes.txt"));
+  std::ifstream in(out + "/manifest.txt");
+  std::set<std::string> listed;
+  for (std::string name; std::getline(in, name);)
+    listed.insert(name);
+  std::set<std::string> present;
+  for (const auto& entry : fs::directory_iterator(out))
+    if (entry.path().filename() != "notes.txt")
+      present.insert(entry.path().filename().string());
+  EXPECT_EQ(listed, present);
+  for (const char* name : {"cube_0001.vtu", "cube_0002.vtu", "cube.pvd", "summary.json",
+                           "reactions.csv", "mortise.log", "manifest.txt"})
+    EXPECT_EQ(listed.count(name), 1u) << name;
+  EXPECT_FALSE(fs::exists(out + "/cube_0003.vtu"));
+  EXPECT_FALSE(fs::exists(out + "/cube_0005.vtu"));
 }
 
 TEST_F(Cli, AnalyzeBadScene) {
