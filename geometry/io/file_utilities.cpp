@@ -4,8 +4,10 @@
 
 #include <algorithm>
 #include <cstdio>
+#include <fcntl.h>
 #include <filesystem>
 #include <fstream>
+#include <optional>
 #include <sstream>
 #include <unistd.h>
 
@@ -42,6 +44,30 @@ std::string temporary_beside(const std::string& path, const std::string& extensi
   return path + ".tmp-" + std::to_string(::getpid()) + extension;
 }
 
+void check_written(const std::string& temporary, const std::string& path,
+                   std::optional<std::uintmax_t> size, const std::string& tail) {
+  // On disk before it is renamed into place (fsync), as long as was written, and ending as the
+  // format ends: a full disk can truncate a file whose writer still reported success.
+  const int fd = ::open(temporary.c_str(), O_RDONLY);
+  bool complete = fd >= 0 && ::fsync(fd) == 0;
+  std::error_code error;
+  const std::uintmax_t written = std::filesystem::file_size(temporary, error);
+  complete = complete && !error && (!size || written == *size) && written >= tail.size();
+  if (complete && !tail.empty()) {
+    std::string end(tail.size(), '\0');
+    complete = ::pread(fd, end.data(), end.size(), static_cast<off_t>(written - tail.size())) ==
+                   static_cast<ssize_t>(end.size()) &&
+               end == tail;
+  }
+  if (fd >= 0)
+    ::close(fd);
+  if (!complete) {
+    std::remove(temporary.c_str());
+    throw Error(path + ": writing failed (the file is incomplete: is the disk full?); the "
+                       "previous version, if any, is left in place");
+  }
+}
+
 void write_text_file_atomically(const std::string& path, const std::string& content) {
   const std::string temporary = temporary_beside(path);
   {
@@ -54,6 +80,7 @@ void write_text_file_atomically(const std::string& path, const std::string& cont
       throw Error(path + ": writing failed");
     }
   }
+  check_written(temporary, path, content.size(), "");
   move_into_place(temporary, path);
 }
 

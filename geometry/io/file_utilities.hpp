@@ -2,6 +2,7 @@
 // Small helpers shared by the file adapters.
 
 #include <cstdint>
+#include <optional>
 #include <string>
 
 namespace mortise {
@@ -10,6 +11,12 @@ namespace mortise {
 std::string read_text_file(const std::string& path);
 /// The largest text file read_text_file accepts (1 GiB).
 constexpr std::uintmax_t max_text_file_bytes = std::uintmax_t{1} << 30;
+
+/// Checks a temporary file written for `path` before it is renamed into place: fsync, its size
+/// (if given) and its last bytes (`tail`, if not empty). Throws mortise::Error naming `path`,
+/// and removes the temporary, if it is incomplete.
+void check_written(const std::string& temporary, const std::string& path,
+                   std::optional<std::uintmax_t> size, const std::string& tail);
 
 /// Writes `content` to a temporary file beside `path` and renames it into place, so that a failed
 /// write never leaves a half-written output. Throws mortise::Error naming the file.

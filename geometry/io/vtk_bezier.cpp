@@ -51,6 +51,7 @@ void write_vtu_atomically(vtkUnstructuredGrid* grid, const std::string& path) {
     std::remove(temporary.c_str());
     throw Error(path + ": VTK could not write the file");
   }
+  check_written(temporary, path, std::nullopt, "</VTKFile>\n");
   move_into_place(temporary, path);
 }
 

@@ -1,5 +1,6 @@
 #include "geometry/constructors.hpp"
 #include "geometry/error.hpp"
+#include "geometry/io/file_utilities.hpp"
 #include "geometry/io/geometry_file.hpp"
 #include "geometry/io/gismo_xml.hpp"
 #include "geometry/io/json_geometry.hpp"
@@ -263,4 +264,29 @@ TEST(GeometryFile, ReversingALeftHandedPatchKeepsItsInterfacesConforming) {
   EXPECT_EQ(orientation(model.patches[1]), 1);
   EXPECT_TRUE(is_conforming(model, model.interfaces[0], 1e-12));
   EXPECT_EQ(model.boundaries["top"][1], (PatchSide{1, Side::w_max}));
+}
+
+TEST(FileUtilities, AnIncompleteFileIsNeverRenamedIntoPlace) {
+  // A temporary cut short (as on a full disk, where a writer may still report success): the
+  // check throws naming the final path, removes the temporary, and the previous file stays.
+  const std::filesystem::path dir = std::filesystem::temp_directory_path();
+  const std::string path = (dir / ("mortise_final_" + std::to_string(getpid()) + ".vtu")).string();
+  const std::string temporary = temporary_beside(path, ".vtu");
+  write_text_file_atomically(path, "previous\n");
+  write_text_file_atomically(temporary, "<VTKFile>\n  <AppendedData>\n_abc");
+  try {
+    check_written(temporary, path, std::nullopt, "</VTKFile>\n");
+    ADD_FAILURE() << "a truncated file passed";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find(path + ": writing failed"), std::string::npos) << e.what();
+  }
+  EXPECT_FALSE(std::filesystem::exists(temporary));
+  EXPECT_EQ(read_text_file(path), "previous\n");
+  // the size check: 9 bytes written where 10 were meant
+  write_text_file_atomically(temporary, "123456789");
+  EXPECT_THROW(check_written(temporary, path, 10, ""), Error);
+  write_text_file_atomically(temporary, "x</VTKFile>\n");
+  EXPECT_NO_THROW(check_written(temporary, path, 12, "</VTKFile>\n"));
+  std::filesystem::remove(temporary);
+  std::filesystem::remove(path);
 }
