@@ -135,16 +135,16 @@ void ResultWriter::write_step(const StepRecord& record, const StaticSolver& solv
     files_.insert("reactions.svg");
   }
 
-  if (vtu) {
-    Written written{record.step, record.time, {}};
+  // One frame of every body: its geometry moved by u, its fields, the time in "TimeValue".
+  auto write_frame = [&](int step, double time, const Eigen::VectorXd& u) {
+    Written written{step, time, {}};
     for (std::size_t b = 0; b < scene_.bodies.size(); ++b) {
       const Body& body = scene_.bodies[b];
       const SceneBody& model = scene_.models[b];
       std::optional<PhaseTimer> projecting(std::in_place, Phase::stress_projection);
-      const NodalFields fields =
-          nodal_fields(body, solver.dofs(), static_cast<int>(b), solver.displacement());
+      const NodalFields fields = nodal_fields(body, solver.dofs(), static_cast<int>(b), u);
       projecting.reset();
-      const std::string file = step_file(body.name, static_cast<int>(written_.size()) + 1);
+      const std::string file = step_file(body.name, static_cast<int>(written_.size()));
       const std::string path = directory_ + "/" + file;
       if (model.nurbs) {
         // the deformed exact geometry: control points moved by their displacements
@@ -160,7 +160,8 @@ void ResultWriter::write_step(const StepRecord& record, const StaticSolver& solv
                          {{"displacement", per_patch(model, fields.displacement)},
                           {"cauchy_stress", per_patch(model, fields.cauchy)},
                           {"von_mises", per_patch(model, fields.von_mises)},
-                          {"J", per_patch(model, fields.J)}});
+                          {"J", per_patch(model, fields.J)}},
+                         time);
       } else {
         LagrangeMesh deformed = *model.lagrange;
         deformed.nodes += fields.displacement;
@@ -168,12 +169,19 @@ void ResultWriter::write_step(const StepRecord& record, const StaticSolver& solv
                            {{"displacement", fields.displacement},
                             {"cauchy_stress", fields.cauchy},
                             {"von_mises", fields.von_mises},
-                            {"J", fields.J}});
+                            {"J", fields.J}},
+                           time);
       }
       written.files.push_back(file);
       files_.insert(file);
     }
     written_.push_back(written);
+  };
+  if (vtu) {
+    // The series starts with the undeformed state at t = 0 (BODY_0000.vtu).
+    if (written_.empty())
+      write_frame(0, 0.0, Eigen::VectorXd::Zero(solver.displacement().size()));
+    write_frame(record.step, record.time, solver.displacement());
     // one .pvd time series per body
     for (std::size_t b = 0; b < scene_.bodies.size(); ++b) {
       std::vector<std::pair<double, std::string>> series;

@@ -27,7 +27,8 @@ Eigen::Vector3d node_displacement(const Eigen::VectorXd& x, const DofMap& dofs, 
 
 /// The slave surface in the current configuration with its fields at the control points.
 void write_slave_vtu(const Scene& scene, const ContactPair& pair, const ContactState& state,
-                     const Eigen::VectorXd& x, const DofMap& dofs, const std::string& path) {
+                     const Eigen::VectorXd& x, const DofMap& dofs, const std::string& path,
+                     double time) {
   const SlaveSurface& slave = pair.slave;
   const SceneBody& model = scene.models[slave.body];
   std::map<int, int> point_of;
@@ -58,7 +59,7 @@ void write_slave_vtu(const Scene& scene, const ContactPair& pair, const ContactS
       gap.values.push_back(g);
       active.values.push_back(f);
     }
-    write_bezier_vtu(surfaces, path, {pressure, gap, active});
+    write_bezier_vtu(surfaces, path, {pressure, gap, active}, time);
     return;
   }
   LagrangeMesh deformed = *model.lagrange;
@@ -68,7 +69,7 @@ void write_slave_vtu(const Scene& scene, const ContactPair& pair, const ContactS
   for (int a = 0; a < slave.n_points(); ++a)
     fields_of(a, p(slave.nodes[a], 0), g(slave.nodes[a], 0), f(slave.nodes[a], 0));
   write_lagrange_surface_vtu(deformed, slave.face, path,
-                             {{"contact_pressure", p}, {"weighted_gap", g}, {"active", f}});
+                             {{"contact_pressure", p}, {"weighted_gap", g}, {"active", f}}, time);
 }
 
 /// A pair name as a file name: characters other than letters, digits, '-' and '_' become '_'.
@@ -253,7 +254,7 @@ void ContactResultWriter::write_step(const StepRecord& record, const StaticSolve
       const std::string file =
           step_file(file_name(pairs[k].name), static_cast<int>(written_.size()) + 1);
       write_slave_vtu(scene_, pairs[k], contact.states()[k], x, solver.dofs(),
-                      directory_ + "/" + file);
+                      directory_ + "/" + file, record.time);
       files.push_back(file);
       writer.add_file(file);
     }

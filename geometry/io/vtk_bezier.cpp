@@ -9,6 +9,7 @@
 #include <vtkCellData.h>
 #include <vtkCellType.h>
 #include <vtkDoubleArray.h>
+#include <vtkFieldData.h>
 #include <vtkHigherOrderHexahedron.h>
 #include <vtkHigherOrderQuadrilateral.h>
 #include <vtkIntArray.h>
@@ -40,7 +41,14 @@ std::string vtk_version() {
   return vtkVersion::GetVTKVersion();
 }
 
-void write_vtu_atomically(vtkUnstructuredGrid* grid, const std::string& path) {
+void write_vtu_atomically(vtkUnstructuredGrid* grid, const std::string& path,
+                          std::optional<double> time) {
+  if (time) {
+    vtkNew<vtkDoubleArray> value;
+    value->SetName("TimeValue");
+    value->InsertNextValue(*time);
+    grid->GetFieldData()->AddArray(value);
+  }
   const std::string temporary = temporary_beside(path, ".vtu");
   vtkNew<vtkXMLUnstructuredGridWriter> writer;
   writer->SetFileName(temporary.c_str());
@@ -56,7 +64,7 @@ void write_vtu_atomically(vtkUnstructuredGrid* grid, const std::string& path) {
 }
 
 void write_bezier_vtu(const MultiPatch& multipatch, const std::string& path,
-                      const std::vector<ControlPointField>& fields) {
+                      const std::vector<ControlPointField>& fields, std::optional<double> time) {
   const int dim = multipatch.parametric_dimension();
   MORTISE_CHECK(dim >= 1 && dim <= 3, path << ": nothing to write");
   const int cell_type = dim == 3   ? VTK_BEZIER_HEXAHEDRON
@@ -151,7 +159,7 @@ void write_bezier_vtu(const MultiPatch& multipatch, const std::string& path,
   grid->GetCellData()->AddArray(element_ids);
   for (auto& array : field_arrays)
     grid->GetPointData()->AddArray(array);
-  write_vtu_atomically(grid, path);
+  write_vtu_atomically(grid, path, time);
 }
 
 void write_control_net_vtu(const MultiPatch& multipatch, const std::string& path) {

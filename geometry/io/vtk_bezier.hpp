@@ -7,6 +7,7 @@
 
 #include "geometry/multipatch.hpp"
 
+#include <optional>
 #include <string>
 
 namespace mortise {
@@ -19,8 +20,10 @@ struct ControlPointField {
   std::vector<Eigen::MatrixXd> values;
 };
 
+/// With `time`: the field array "TimeValue" (a step of a time series).
 void write_bezier_vtu(const MultiPatch& multipatch, const std::string& path,
-                      const std::vector<ControlPointField>& fields = {});
+                      const std::vector<ControlPointField>& fields = {},
+                      std::optional<double> time = std::nullopt);
 
 /// The control net as line cells (the polygon along every parametric direction), with a point
 /// array "weight" and a cell array "patch".

@@ -58,7 +58,7 @@ std::vector<int> quadrilateral_vtk_order(int p) {
 } // namespace
 
 void write_lagrange_vtu(const LagrangeMesh& mesh, const std::string& path,
-                        const std::vector<NodeField>& fields) {
+                        const std::vector<NodeField>& fields, std::optional<double> time) {
   const int p = mesh.order;
   const int order[3] = {p, p, p};
   // position in VTK's order of the node with mortise's tensor index a
@@ -81,7 +81,7 @@ void write_lagrange_vtu(const LagrangeMesh& mesh, const std::string& path,
   }
   grid->GetCellData()->AddArray(regions);
   add_node_fields(mesh, fields, grid);
-  write_vtu_atomically(grid, path);
+  write_vtu_atomically(grid, path, time);
 }
 
 void write_lagrange_boundary_vtu(const LagrangeMesh& mesh, const std::string& path) {
@@ -110,7 +110,8 @@ void write_lagrange_boundary_vtu(const LagrangeMesh& mesh, const std::string& pa
 }
 
 void write_lagrange_surface_vtu(const LagrangeMesh& mesh, const std::string& boundary,
-                                const std::string& path, const std::vector<NodeField>& fields) {
+                                const std::string& path, const std::vector<NodeField>& fields,
+                                std::optional<double> time) {
   const auto found = mesh.boundaries.find(boundary);
   MORTISE_CHECK(found != mesh.boundaries.end(), "no boundary named \"" << boundary << "\"");
   const std::vector<int> vtk_index = quadrilateral_vtk_order(mesh.order);
@@ -124,7 +125,7 @@ void write_lagrange_surface_vtu(const LagrangeMesh& mesh, const std::string& bou
     grid->InsertNextCell(VTK_LAGRANGE_QUADRILATERAL, mesh.nodes_per_face(), cell.data());
   }
   add_node_fields(mesh, fields, grid);
-  write_vtu_atomically(grid, path);
+  write_vtu_atomically(grid, path, time);
 }
 
 std::string boundary_path(const std::string& vtu_path) {

@@ -6,6 +6,7 @@
 
 #include "geometry/lagrange_mesh.hpp"
 
+#include <optional>
 #include <string>
 
 namespace mortise {
@@ -16,8 +17,10 @@ struct NodeField {
   Eigen::MatrixXd values;
 };
 
+/// With `time`: the field array "TimeValue" (a step of a time series).
 void write_lagrange_vtu(const LagrangeMesh& mesh, const std::string& path,
-                        const std::vector<NodeField>& fields = {});
+                        const std::vector<NodeField>& fields = {},
+                        std::optional<double> time = std::nullopt);
 
 /// The boundary quadrilaterals as VTK_LAGRANGE_QUADRILATERAL cells with a cell array "boundary"
 /// (the index of the boundary name in the mesh's sorted boundary list, names in field data).
@@ -26,7 +29,8 @@ void write_lagrange_boundary_vtu(const LagrangeMesh& mesh, const std::string& pa
 /// The quadrilaterals of one named boundary with fields at the mesh's nodes (all nodes are
 /// written; those off the boundary belong to no cell).
 void write_lagrange_surface_vtu(const LagrangeMesh& mesh, const std::string& boundary,
-                                const std::string& path, const std::vector<NodeField>& fields);
+                                const std::string& path, const std::vector<NodeField>& fields,
+                                std::optional<double> time = std::nullopt);
 
 /// "out.vtu" -> "out.boundary.vtu".
 std::string boundary_path(const std::string& vtu_path);

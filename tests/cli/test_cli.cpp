@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 #include <vtkDataArray.h>
+#include <vtkFieldData.h>
 #include <vtkNew.h>
 #include <vtkPointData.h>
 #include <vtkUnstructuredGrid.h>
@@ -331,6 +332,28 @@ TEST_F(Cli, AnalyzeSamplesMatchTheirClosedForms) {
       EXPECT_NEAR(d[1], (1 - 1 / s) * x[1], 1e-10);
       EXPECT_NEAR(d[2], (1 - 1 / s) * x[2], 1e-10);
     }
+    // the time ParaView shows for the file
+    vtkDataArray* time = grid->GetFieldData()->GetArray("TimeValue");
+    ASSERT_NE(time, nullptr);
+    EXPECT_EQ(time->GetTuple1(0), 1.0);
+  }
+  // the series starts with the undeformed state at t = 0
+  {
+    vtkNew<vtkXMLUnstructuredGridReader> reader;
+    reader->SetFileName(path("stretch/cube_0000.vtu").c_str());
+    reader->Update();
+    vtkUnstructuredGrid* grid = reader->GetOutput();
+    ASSERT_GT(grid->GetNumberOfPoints(), 0);
+    vtkDataArray* u = grid->GetPointData()->GetArray("displacement");
+    ASSERT_NE(u, nullptr);
+    for (vtkIdType i = 0; i < grid->GetNumberOfPoints(); ++i)
+      EXPECT_EQ(u->GetTuple3(i)[0], 0.0);
+    EXPECT_EQ(grid->GetFieldData()->GetArray("TimeValue")->GetTuple1(0), 0.0);
+    std::ifstream pvd(path("stretch/cube.pvd"));
+    const std::string series((std::istreambuf_iterator<char>(pvd)),
+                             std::istreambuf_iterator<char>());
+    EXPECT_NE(series.find("timestep=\"0\""), std::string::npos) << series;
+    EXPECT_NE(series.find("cube_0000.vtu"), std::string::npos) << series;
   }
   EXPECT_TRUE(fs::exists(path("stretch/reactions.csv")));
   // Lame's sphere: linear, one solve; the reaction of the equator plane (the only face fixed in z)
