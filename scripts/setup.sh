@@ -16,6 +16,7 @@ packages=(
   libmumps-seq-dev         # LDL^T of the contact saddle point (sequential MUMPS)
   libgtest-dev libgmock-dev
   libbenchmark-dev         # bench/
+  python3-meshio           # tests only: the Lagrange .vtu and .msh outputs read by meshio
 )
 
 missing=()

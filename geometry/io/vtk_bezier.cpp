@@ -14,8 +14,10 @@
 #include <vtkHigherOrderQuadrilateral.h>
 #include <vtkIntArray.h>
 #include <vtkNew.h>
+#include <vtkObjectFactory.h>
 #include <vtkPointData.h>
 #include <vtkPoints.h>
+#include <vtkSmartPointer.h>
 #include <vtkUnstructuredGrid.h>
 #include <vtkVersion.h>
 #include <vtkXMLUnstructuredGridWriter.h>
@@ -41,8 +43,25 @@ std::string vtk_version() {
   return vtkVersion::GetVTKVersion();
 }
 
+namespace {
+
+/// VTK's XML writer with the file version 1.0 instead of 2.2.
+class VersionOneWriter final : public vtkXMLUnstructuredGridWriter {
+public:
+  static VersionOneWriter* New();
+  vtkTypeMacro(VersionOneWriter, vtkXMLUnstructuredGridWriter)
+
+      protected : int GetDataSetMajorVersion() override {
+    return 1;
+  }
+  int GetDataSetMinorVersion() override { return 0; }
+};
+vtkStandardNewMacro(VersionOneWriter);
+
+} // namespace
+
 void write_vtu_atomically(vtkUnstructuredGrid* grid, const std::string& path,
-                          std::optional<double> time) {
+                          std::optional<double> time, VtuFileVersion version) {
   if (time) {
     vtkNew<vtkDoubleArray> value;
     value->SetName("TimeValue");
@@ -50,7 +69,10 @@ void write_vtu_atomically(vtkUnstructuredGrid* grid, const std::string& path,
     grid->GetFieldData()->AddArray(value);
   }
   const std::string temporary = temporary_beside(path, ".vtu");
-  vtkNew<vtkXMLUnstructuredGridWriter> writer;
+  vtkSmartPointer<vtkXMLUnstructuredGridWriter> writer =
+      version == VtuFileVersion::v1_0
+          ? vtkSmartPointer<vtkXMLUnstructuredGridWriter>::Take(VersionOneWriter::New())
+          : vtkSmartPointer<vtkXMLUnstructuredGridWriter>::New();
   writer->SetFileName(temporary.c_str());
   writer->SetInputData(grid);
   writer->SetDataModeToAppended();

@@ -14,7 +14,6 @@
 #include <vtkNew.h>
 #include <vtkPointData.h>
 #include <vtkPoints.h>
-#include <vtkStringArray.h>
 #include <vtkUnstructuredGrid.h>
 
 namespace mortise {
@@ -65,8 +64,14 @@ void write_lagrange_vtu(const LagrangeMesh& mesh, const std::string& path,
   std::vector<int> vtk_index(mesh.nodes_per_element());
   for (int k = 0, a = 0; k <= p; ++k)
     for (int j = 0; j <= p; ++j)
-      for (int i = 0; i <= p; ++i, ++a)
+      for (int i = 0; i <= p; ++i, ++a) {
         vtk_index[a] = vtkHigherOrderHexahedron::PointIndexFromIJK(i, j, k, order);
+        // A version 1.0 file (meshio reads no other) has VTK's old order: the nodes of edges 10
+        // (x = 1, y = 1) and 11 (x = 0, y = 1) trade places, which VTK's reader undoes.
+        const int first = 8 + 10 * (p - 1), width = p - 1;
+        if (vtk_index[a] >= first && vtk_index[a] < first + 2 * width)
+          vtk_index[a] += vtk_index[a] < first + width ? width : -width;
+      }
   vtkNew<vtkUnstructuredGrid> grid;
   grid->SetPoints(mesh_points(mesh));
   vtkNew<vtkIntArray> regions;
@@ -81,7 +86,7 @@ void write_lagrange_vtu(const LagrangeMesh& mesh, const std::string& path,
   }
   grid->GetCellData()->AddArray(regions);
   add_node_fields(mesh, fields, grid);
-  write_vtu_atomically(grid, path, time);
+  write_vtu_atomically(grid, path, time, VtuFileVersion::v1_0);
 }
 
 void write_lagrange_boundary_vtu(const LagrangeMesh& mesh, const std::string& path) {
@@ -90,12 +95,15 @@ void write_lagrange_boundary_vtu(const LagrangeMesh& mesh, const std::string& pa
   grid->SetPoints(mesh_points(mesh));
   vtkNew<vtkIntArray> boundary;
   boundary->SetName("boundary");
-  vtkNew<vtkStringArray> names;
-  names->SetName("boundary_names");
   std::vector<vtkIdType> cell(mesh.nodes_per_face());
   int index = 0;
   for (const auto& [name, quads] : mesh.boundaries) {
-    names->InsertNextValue(name);
+    // the name as a field array "boundary NAME" holding its index (no string arrays: meshio
+    // reads none)
+    vtkNew<vtkIntArray> named;
+    named->SetName(("boundary " + name).c_str());
+    named->InsertNextValue(index);
+    grid->GetFieldData()->AddArray(named);
     for (int q = 0; q < quads.size(); ++q) {
       for (int a = 0; a < mesh.nodes_per_face(); ++a)
         cell[vtk_index[a]] = quads.connectivity[q * mesh.nodes_per_face() + a];
@@ -105,8 +113,7 @@ void write_lagrange_boundary_vtu(const LagrangeMesh& mesh, const std::string& pa
     ++index;
   }
   grid->GetCellData()->AddArray(boundary);
-  grid->GetFieldData()->AddArray(names);
-  write_vtu_atomically(grid, path);
+  write_vtu_atomically(grid, path, std::nullopt, VtuFileVersion::v1_0);
 }
 
 void write_lagrange_surface_vtu(const LagrangeMesh& mesh, const std::string& boundary,
@@ -125,7 +132,7 @@ void write_lagrange_surface_vtu(const LagrangeMesh& mesh, const std::string& bou
     grid->InsertNextCell(VTK_LAGRANGE_QUADRILATERAL, mesh.nodes_per_face(), cell.data());
   }
   add_node_fields(mesh, fields, grid);
-  write_vtu_atomically(grid, path, time);
+  write_vtu_atomically(grid, path, time, VtuFileVersion::v1_0);
 }
 
 std::string boundary_path(const std::string& vtu_path) {

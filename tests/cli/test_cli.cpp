@@ -279,6 +279,38 @@ TEST_F(Cli, ConvertAndImport) {
   EXPECT_EQ(read_geometry_json(path("t.json")).parametric_dimension(), 3);
 }
 
+TEST_F(Cli, MeshioReadsTheLagrangeOutputs) {
+  // Debian's meshio (scripts/setup.sh) reads what convert and analyze write for Lagrange
+  // meshes: .vtu (file version 1.0, no string arrays), .boundary.vtu and .msh.
+  if (std::system("/usr/bin/python3 -c 'import meshio' > /dev/null 2>&1") != 0)
+    GTEST_SKIP() << "python3-meshio is not installed (scripts/setup.sh installs it)";
+  const std::string shell = std::string(MORTISE_SAMPLES_DIR) + "/geometry/hertz_shell.json";
+  ASSERT_EQ(run("convert " + shell + " --to lagrange --order 2 -o " + path("l2.vtu")).status, 0);
+  ASSERT_EQ(run("convert " + shell + " --to lagrange --order 3 -o " + path("l3.msh")).status, 0);
+  Result r = run(std::string("analyze ") + MORTISE_SAMPLES_DIR +
+                 "/hertz/hertz_l2.json -q --set "
+                 "'bodies[0].refine.grade=[\"u=max:10:0.75:0.1\", \"w=max:3:0.75:0.1\"]' "
+                 "--set 'bodies[0].refine.h=[\"v=2\"]' -o " +
+                 path("hertz"));
+  ASSERT_EQ(r.status, 0) << r.output;
+  const std::string script = write("read.py", R"(import sys, meshio
+for name, cells, points in [("l2.vtu", "VTK_LAGRANGE_HEXAHEDRON", 21),
+                            ("l2.boundary.vtu", "VTK_LAGRANGE_QUADRILATERAL", 21),
+                            ("l3.msh", "hexahedron64", 52),
+                            ("hertz/sphere_0001.vtu", "VTK_LAGRANGE_HEXAHEDRON", 0),
+                            ("hertz/sphere-plane_0001.vtu", "VTK_LAGRANGE_QUADRILATERAL", 0)]:
+    m = meshio.read(sys.argv[1] + "/" + name)
+    assert cells in [c.type for c in m.cells], (name, [c.type for c in m.cells])
+    assert points == 0 or len(m.points) == points, (name, len(m.points))
+    if name.startswith("hertz/sphere_"):
+        assert m.point_data["displacement"].shape == (len(m.points), 3)
+print("read")
+)");
+  const Result read = test::run_command("/usr/bin/python3 " + script + " " + dir.string());
+  EXPECT_EQ(read.status, 0) << read.output;
+  EXPECT_TRUE(read.output.ends_with("read\n")) << read.output; // (meshio prints a blank line)
+}
+
 TEST_F(Cli, ConvertBadInput) {
   const std::string good = write("good.json", good_box);
   expect_failure("convert " + good + " -o " + path("out.msh"), "(add --to lagrange)",

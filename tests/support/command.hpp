@@ -16,9 +16,9 @@ struct CommandResult {
   std::string output; ///< stdout and stderr together
 };
 
-/// Runs `mortise ARGUMENTS` (MORTISE_BINARY) and collects what it prints.
-inline CommandResult run_mortise(const std::string& arguments) {
-  const std::string command = std::string(MORTISE_BINARY) + " " + arguments + " 2>&1";
+/// Runs a shell command and collects what it prints.
+inline CommandResult run_command(const std::string& shell_command) {
+  const std::string command = shell_command + " 2>&1";
   FILE* pipe = ::popen(command.c_str(), "r");
   std::string output;
   char buffer[4096];
@@ -26,6 +26,11 @@ inline CommandResult run_mortise(const std::string& arguments) {
     output += buffer;
   const int status = ::pclose(pipe);
   return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, output};
+}
+
+/// Runs `mortise ARGUMENTS` (MORTISE_BINARY) and collects what it prints.
+inline CommandResult run_mortise(const std::string& arguments) {
+  return run_command(std::string(MORTISE_BINARY) + " " + arguments);
 }
 
 /// A fixture with an empty directory per test (`prefix`_PID_TEST), removed after it.

@@ -13,6 +13,7 @@
 #include <vtkXMLUnstructuredGridReader.h>
 
 #include <filesystem>
+#include <fstream>
 #include <random>
 
 using namespace mortise;
@@ -38,6 +39,12 @@ TEST(VtkLagrange, CellsEvaluateToTheElementMaps) {
   for (int p = 1; p <= 4; ++p) {
     const LagrangeMesh mesh = to_lagrange(shell, {p, NodePlacement::equispaced, false, ""});
     write_lagrange_vtu(mesh, path);
+    { // the file version other readers accept (the hexahedra then in VTK's old point order)
+      std::ifstream in(path);
+      std::string head(200, '\0');
+      in.read(head.data(), 200);
+      EXPECT_NE(head.find("version=\"1.0\""), std::string::npos) << head;
+    }
     vtkNew<vtkXMLUnstructuredGridReader> reader;
     vtkUnstructuredGrid* grid = read(reader, path);
     ASSERT_EQ(grid->GetNumberOfCells(), mesh.n_elements());
