@@ -4,12 +4,15 @@
 #include "geometry/error.hpp"
 #include "geometry/io/file_utilities.hpp"
 #include "geometry/io/geometry_file.hpp"
+#include "geometry/io/gmsh_mesh.hpp"
+#include "geometry/lagrange_mesh.hpp"
 #include "geometry/quadrature.hpp"
 #include "geometry/refinement_options.hpp"
 
 #include <cmath>
 #include <iomanip>
 #include <iostream>
+#include <map>
 #include <memory>
 #include <numbers>
 #include <sstream>
@@ -41,6 +44,35 @@ std::string continuity(const KnotVector& kv) {
     lowest = std::min(lowest, kv.continuity_at(unique[i]));
   return "lowest continuity C^" + std::to_string(lowest) + " over " +
          count(static_cast<long>(unique.size()) - 2, "interior knot");
+}
+
+/// `mortise info FILE.msh`: a Lagrange mesh's nodes, elements, regions, boundaries, bounding
+/// box, volume and Jacobian range.
+void print_mesh_info(const LagrangeMesh& mesh, const std::string& file, std::ostream& out) {
+  out << file << ": " << count(mesh.n_nodes(), "node") << ", " << mesh.n_elements()
+      << (mesh.n_elements() == 1 ? " hexahedron" : " hexahedra") << " of order " << mesh.order
+      << " (" << (mesh.placement == NodePlacement::equispaced ? "equispaced" : "Gauss-Lobatto")
+      << " nodes, " << mesh.nodes_per_element() << " per element)\n";
+  std::map<int, int> per_region;
+  for (const int r : mesh.element_patch)
+    ++per_region[r];
+  for (const auto& [region, n] : per_region) {
+    out << "region " << region;
+    if (region >= 0 && region < static_cast<int>(mesh.region_names.size()) &&
+        !mesh.region_names[region].empty())
+      out << " \"" << mesh.region_names[region] << "\"";
+    out << ": " << count(n, "element") << "\n";
+  }
+  for (const auto& [name, quads] : mesh.boundaries)
+    out << "boundary \"" << name << "\": " << count(quads.size(), "quadrilateral") << "\n";
+  const LagrangeMeshStatistics stats = mesh_statistics(mesh);
+  out << std::setprecision(6) << "bounding box [" << stats.low.x() << ", " << stats.low.y() << ", "
+      << stats.low.z() << "] to [" << stats.high.x() << ", " << stats.high.y() << ", "
+      << stats.high.z() << "]\nvolume " << stats.volume << "\ndet J from " << stats.min_det_j
+      << " to " << stats.max_det_j << " (over the unit cube of every element)\n";
+  if (stats.inverted_elements > 0)
+    out << "warning: " << count(stats.inverted_elements, "element")
+        << " with det J <= 0 (inverted or degenerate): the mesh cannot be analysed\n";
 }
 
 void print_info(const MultiPatch& model, const std::string& file, std::ostream& out) {
@@ -181,11 +213,18 @@ void add_geometry_commands(CLI::App& app, std::function<int()>& run) {
     CLI::App* info = app.add_subcommand(
         "info", "Describe a geometry file: patches, degrees, knot vectors, control point and "
                 "element counts, continuity, boundaries, interfaces, seams and poles, bounding "
-                "box, volume, and the repairs made on reading (notes). Example: mortise info "
+                "box, volume, and the repairs made on reading (notes); of a gmsh .msh mesh its "
+                "nodes, elements, regions, boundaries, bounding box, volume and det J range. "
+                "Example: mortise info "
                 "samples/geometry/hertz_shell.json");
-    info->add_option("file", *file, "Geometry file (.json or G+Smo .xml)")->required();
+    info->add_option("file", *file, "Geometry file (.json or G+Smo .xml) or a gmsh .msh mesh")
+        ->required();
     info->callback([&run, file] {
       run = [file] {
+        if (file_extension(*file) == ".msh") {
+          print_mesh_info(read_msh(*file), *file, std::cout);
+          return 0;
+        }
         std::vector<std::string> notes;
         const MultiPatch model = read_geometry(*file, &notes);
         for (const std::string& note : notes)

@@ -3,7 +3,9 @@
 #include "geometry/error.hpp"
 #include "geometry/quadrature.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
 #include <map>
 #include <numeric>
 
@@ -279,6 +281,50 @@ Eigen::Vector3d lagrange_point(const LagrangeMesh& mesh, int element, const Para
       for (int i = 0; i < n; ++i, ++a)
         x += L[0](0, i) * L[1](0, j) * L[2](0, k) * mesh.nodes.row(local[a]).transpose();
   return x;
+}
+
+LagrangeMeshStatistics mesh_statistics(const LagrangeMesh& mesh) {
+  LagrangeMeshStatistics stats;
+  if (mesh.n_nodes() > 0) {
+    stats.low = mesh.nodes.colwise().minCoeff().transpose();
+    stats.high = mesh.nodes.colwise().maxCoeff().transpose();
+  }
+  const int n = mesh.order + 1;
+  const std::vector<double> nodes = lagrange_nodes(mesh.order, mesh.placement);
+  const QuadratureRule rule = gauss_legendre(n);
+  // The 1D values and first derivatives at the quadrature points, once.
+  std::vector<Eigen::MatrixXd> basis(rule.size(), Eigen::MatrixXd(2, n));
+  for (int q = 0; q < rule.size(); ++q)
+    lagrange_basis(nodes, rule.points[q], 1, basis[q]);
+  stats.min_det_j = std::numeric_limits<double>::infinity();
+  stats.max_det_j = -stats.min_det_j;
+  for (int e = 0; e < mesh.n_elements(); ++e) {
+    const int* local = mesh.element_nodes(e);
+    bool inverted = false;
+    for (int qk = 0; qk < rule.size(); ++qk)
+      for (int qj = 0; qj < rule.size(); ++qj)
+        for (int qi = 0; qi < rule.size(); ++qi) {
+          Eigen::Matrix3d J = Eigen::Matrix3d::Zero(); // dx/dt, column d the derivative in t_d
+          int a = 0;
+          for (int k = 0; k < n; ++k)
+            for (int j = 0; j < n; ++j)
+              for (int i = 0; i < n; ++i, ++a) {
+                const Eigen::Vector3d x = mesh.nodes.row(local[a]).transpose();
+                J.col(0) += basis[qi](1, i) * basis[qj](0, j) * basis[qk](0, k) * x;
+                J.col(1) += basis[qi](0, i) * basis[qj](1, j) * basis[qk](0, k) * x;
+                J.col(2) += basis[qi](0, i) * basis[qj](0, j) * basis[qk](1, k) * x;
+              }
+          const double det = J.determinant();
+          stats.volume += det * rule.weights[qi] * rule.weights[qj] * rule.weights[qk];
+          stats.min_det_j = std::min(stats.min_det_j, det);
+          stats.max_det_j = std::max(stats.max_det_j, det);
+          inverted = inverted || det <= 0;
+        }
+    stats.inverted_elements += inverted;
+  }
+  if (mesh.n_elements() == 0)
+    stats.min_det_j = stats.max_det_j = 0.0;
+  return stats;
 }
 
 } // namespace mortise

@@ -78,4 +78,15 @@ LagrangeMesh to_lagrange(const MultiPatch& multipatch, const LagrangeConversion&
 /// The point of hexahedron e at reference coordinates t in [0, 1]^3 (isoparametric map).
 Eigen::Vector3d lagrange_point(const LagrangeMesh& mesh, int element, const ParametricPoint& t);
 
+/// What `mortise info` says of a mesh: its volume (Gauss-Legendre, p + 1 points per direction)
+/// and the range of det dx/dt over those points (det J scaled to the unit cube), with the
+/// elements where it is not positive.
+struct LagrangeMeshStatistics {
+  double volume = 0.0;
+  double min_det_j = 0.0, max_det_j = 0.0;
+  int inverted_elements = 0;
+  Eigen::Vector3d low = Eigen::Vector3d::Zero(), high = Eigen::Vector3d::Zero(); ///< of the nodes
+};
+LagrangeMeshStatistics mesh_statistics(const LagrangeMesh& mesh);
+
 } // namespace mortise

@@ -279,6 +279,24 @@ TEST_F(Cli, ConvertAndImport) {
   EXPECT_EQ(read_geometry_json(path("t.json")).parametric_dimension(), 3);
 }
 
+TEST_F(Cli, InfoDescribesAMshMesh) {
+  // The side-4 cube in 2 x 2 x 2 quadratic elements: 125 nodes, volume 64 exactly, det J = 8
+  // everywhere (each element is 2 x 2 x 2 over the unit cube); its faces as physical groups.
+  const std::string block = std::string(MORTISE_SAMPLES_DIR) + "/geometry/ironing_block.json";
+  ASSERT_EQ(run("refine " + block + " --h 2 -o " + path("block.json")).status, 0);
+  ASSERT_EQ(
+      run("convert " + path("block.json") + " --to lagrange --order 2 -o " + path("block.msh"))
+          .status,
+      0);
+  const Result r = run("info " + path("block.msh"));
+  ASSERT_EQ(r.status, 0) << r.output;
+  for (const char* expected :
+       {"125 nodes, 8 hexahedra of order 2", "boundary \"zmin\": 4 quadrilaterals",
+        "bounding box [2, 3, 0] to [6, 7, 4]", "volume 64\n", "det J from 8 to 8"})
+    EXPECT_NE(r.output.find(expected), std::string::npos) << expected << "\n" << r.output;
+  EXPECT_EQ(r.output.find("warning"), std::string::npos) << r.output;
+}
+
 TEST_F(Cli, MeshioReadsTheLagrangeOutputs) {
   // Debian's meshio (scripts/setup.sh) reads what convert and analyze write for Lagrange
   // meshes: .vtu (file version 1.0, no string arrays), .boundary.vtu and .msh.
