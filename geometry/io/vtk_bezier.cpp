@@ -49,11 +49,9 @@ namespace {
 class VersionOneWriter final : public vtkXMLUnstructuredGridWriter {
 public:
   static VersionOneWriter* New();
-  vtkTypeMacro(VersionOneWriter, vtkXMLUnstructuredGridWriter)
 
-      protected : int GetDataSetMajorVersion() override {
-    return 1;
-  }
+protected:
+  int GetDataSetMajorVersion() override { return 1; }
   int GetDataSetMinorVersion() override { return 0; }
 };
 vtkStandardNewMacro(VersionOneWriter);
