@@ -10,6 +10,7 @@
 #include <vtkFieldData.h>
 #include <vtkNew.h>
 #include <vtkPointData.h>
+#include <vtkSmartPointer.h>
 #include <vtkUnstructuredGrid.h>
 #include <vtkXMLUnstructuredGridReader.h>
 
@@ -53,6 +54,14 @@ protected:
     EXPECT_FALSE(fs::exists(output_file)) << output_file;
   }
 };
+
+/// A .vtu read by VTK (the grid outlives its reader).
+vtkSmartPointer<vtkUnstructuredGrid> read_vtu(const std::string& path) {
+  vtkNew<vtkXMLUnstructuredGridReader> reader;
+  reader->SetFileName(path.c_str());
+  reader->Update();
+  return reader->GetOutput();
+}
 
 nlohmann::json read_json(const std::string& path) {
   std::ifstream in(path);
@@ -366,10 +375,7 @@ TEST_F(Cli, AnalyzeSamplesMatchTheirClosedForms) {
   // The deformed exact geometry, read by VTK: the final state is x = (1.5 X, s Y, s Z), so at
   // every Bezier point the displacement array is (x / 3, (1 - 1/s) y, (1 - 1/s) z).
   {
-    vtkNew<vtkXMLUnstructuredGridReader> reader;
-    reader->SetFileName(path("stretch/cube_0005.vtu").c_str());
-    reader->Update();
-    vtkUnstructuredGrid* grid = reader->GetOutput();
+    const vtkSmartPointer<vtkUnstructuredGrid> grid = read_vtu(path("stretch/cube_0005.vtu"));
     vtkDataArray* u = grid->GetPointData()->GetArray("displacement");
     ASSERT_NE(u, nullptr);
     ASSERT_NE(grid->GetPointData()->GetArray("von_mises"), nullptr);
@@ -389,10 +395,7 @@ TEST_F(Cli, AnalyzeSamplesMatchTheirClosedForms) {
   }
   // the series starts with the undeformed state at t = 0
   {
-    vtkNew<vtkXMLUnstructuredGridReader> reader;
-    reader->SetFileName(path("stretch/cube_0000.vtu").c_str());
-    reader->Update();
-    vtkUnstructuredGrid* grid = reader->GetOutput();
+    const vtkSmartPointer<vtkUnstructuredGrid> grid = read_vtu(path("stretch/cube_0000.vtu"));
     ASSERT_GT(grid->GetNumberOfPoints(), 0);
     vtkDataArray* u = grid->GetPointData()->GetArray("displacement");
     ASSERT_NE(u, nullptr);
@@ -569,10 +572,7 @@ TEST_F(Cli, AnalyzeContactWritesPressureGapAndForce) {
   EXPECT_EQ(header, "step,time,pair,Fx,Fy,Fz,active,points,projected,outside,far,failed");
   EXPECT_EQ(row.substr(0, 10), "1,1,floor,");
   EXPECT_TRUE(fs::exists(path("contact/floor.pvd")));
-  vtkNew<vtkXMLUnstructuredGridReader> reader;
-  reader->SetFileName(path("contact/floor_0001.vtu").c_str());
-  reader->Update();
-  vtkUnstructuredGrid* grid = reader->GetOutput();
+  const vtkSmartPointer<vtkUnstructuredGrid> grid = read_vtu(path("contact/floor_0001.vtu"));
   EXPECT_EQ(grid->GetNumberOfCells(), 6);
   vtkDataArray* p = grid->GetPointData()->GetArray("contact_pressure");
   vtkDataArray* g = grid->GetPointData()->GetArray("weighted_gap");

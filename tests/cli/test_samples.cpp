@@ -31,6 +31,16 @@ protected:
     return scene;
   }
 
+  /// A ring sample shortened to its first 3 steps of the same size (Uz = -0.01 each).
+  static Json ring_first_steps(const std::string& name) {
+    Json scene = sample(name);
+    for (Json& c : scene["boundary_conditions"])
+      if (c.contains("displacement"))
+        c["displacement"]["z"] = -0.03;
+    scene["steps"] = 3;
+    return scene;
+  }
+
   /// Runs a scene; returns its summary.json (and fails the test if the run failed).
   Json analyze(const Json& scene, const std::string& name) {
     const fs::path file = dir / (name + ".json");
@@ -55,11 +65,7 @@ double last_force(const Json& summary, const std::string& group, int component) 
 
 TEST_F(Samples, RingTwoLayersPressedIntoTheSlab) {
   // The first 3 of the 25 steps (Uz = -0.01 each), N2, two materials in one body.
-  Json scene = sample("ring/ring_n2.json");
-  for (Json& c : scene["boundary_conditions"])
-    if (c.contains("displacement"))
-      c["displacement"]["z"] = -0.03;
-  scene["steps"] = 3;
+  const Json scene = ring_first_steps("ring/ring_n2.json");
   const Json summary = analyze(scene, "ring");
   EXPECT_EQ(summary["bodies"][0]["region_materials"].size(), 2u);
   // The supports push the ring's ends down (a reaction is the force on the body): Rz < 0, in
@@ -80,11 +86,7 @@ TEST_F(Samples, RingWithLagrangeElementsHasNegativePressureAtTheContactEdge) {
   // The L2 ring, the first 3 steps as above: the same reaction within 3%, and after step 1 the
   // pressure interpolated by the Lagrange functions is negative next to the edge of the
   // contact zone (the paper's Fig. 4; here -12% of the peak).
-  Json scene = sample("ring/ring_l2.json");
-  for (Json& c : scene["boundary_conditions"])
-    if (c.contains("displacement"))
-      c["displacement"]["z"] = -0.03;
-  scene["steps"] = 3;
+  const Json scene = ring_first_steps("ring/ring_l2.json");
   const Json summary = analyze(scene, "ring_l2");
   EXPECT_NEAR(last_force(summary, "ring_ends", 2), -2.25e-3, 0.03 * 2.25e-3);
   const Json& first = summary["contact"][0]["steps"][0]["pressure"];
