@@ -72,11 +72,16 @@ TEST(GmshCad, StepAndBrepRoundTripsAreExact) {
 TEST(GmshCad, RecoveredSurfacesMatchGmshsOwnEvaluation) {
   std::mt19937 rng(81);
   MultiPatch model;
-  model.patches = {test::random_patch(rng, 2), test::random_patch(rng, 2, false)};
+  // two random patches and a closed one (a full cylinder, which OpenCASCADE reads back as a
+  // periodic B-spline surface)
+  const MultiPatch ring =
+      cylindrical_shell_sector({0, 0, 0}, 1.0, {0.2}, 2 * std::numbers::pi, 1.0);
+  model.patches = {test::random_patch(rng, 2), test::random_patch(rng, 2, false),
+                   boundary(refine_uniformly(ring.patches[0], 0, 3), Side::v_max)};
   const std::string path = temporary("random.step");
   export_cad(model, path);
   const ImportedSurfaces imported = import_cad(path);
-  ASSERT_EQ(imported.surfaces.size(), 2u);
+  ASSERT_EQ(imported.surfaces.size(), 3u);
   const GmshSession session;
   gmsh::vectorpair entities;
   {
@@ -86,7 +91,7 @@ TEST(GmshCad, RecoveredSurfacesMatchGmshsOwnEvaluation) {
   gmsh::model::occ::synchronize();
   gmsh::vectorpair surfaces;
   gmsh::model::getEntities(surfaces, 2);
-  ASSERT_EQ(surfaces.size(), 2u);
+  ASSERT_EQ(surfaces.size(), 3u);
   for (const auto& [dim, tag] : surfaces) {
     std::vector<double> lo, hi;
     gmsh::model::getParametrizationBounds(dim, tag, lo, hi);
@@ -139,6 +144,41 @@ TEST(BrepSurfaces, SkipsOtherKindsAndReadsTrimmedBSplines) {
   EXPECT_NEAR(evaluate(parsed.surfaces[0], {0.5, 0.5, 0}).z(), 0.25, test::tight_round_off);
   EXPECT_NEAR(evaluate(parsed.surfaces[0], {1.0, 0.0, 0}).x(), 1.0, test::tight_round_off);
   EXPECT_THROW(parse_brep_surfaces("x\nSurfaces 1\n42 1 2 3\n", "bad.brep"), Error);
+}
+
+TEST(BrepSurfaces, PeriodicSurfacesAreClampedExactly) {
+  // A uniform periodic quadratic in u (C1 everywhere, 4 poles at the corners of a square),
+  // linear in v (z = 0 .. 1), as OpenCASCADE writes a closed surface read from STEP: at each
+  // knot the curve passes through the midpoint of two consecutive poles, and it closes C1.
+  std::string text = "CASCADE Topology V1\nSurfaces 1\n9 0 0 1 0 2 1 4 2 5 2\n";
+  const double corners[4][2] = {{1, 1}, {-1, 1}, {-1, -1}, {1, -1}};
+  for (const auto& c : corners)
+    for (int z = 0; z < 2; ++z)
+      text += std::to_string(c[0]) + " " + std::to_string(c[1]) + " " + std::to_string(z) + " ";
+  text += "\n0 1\n1 1\n2 1\n3 1\n4 1\n\n0 2\n1 2\n";
+  const BrepSurfaces parsed = parse_brep_surfaces(text, "periodic.brep");
+  ASSERT_EQ(parsed.surfaces.size(), 1u);
+  const NurbsPatch& s = parsed.surfaces[0];
+  EXPECT_EQ(s.knot_vector(0).first(), 0.0);
+  EXPECT_EQ(s.knot_vector(0).last(), 4.0);
+  std::vector<Eigen::Vector3d> at_knots;
+  for (int k = 0; k < 4; ++k)
+    at_knots.push_back(evaluate(s, {double(k), 0.5, 0}));
+  for (const Eigen::Vector3d& x : at_knots) { // a midpoint of the square's sides, z = 0.5
+    EXPECT_NEAR(std::abs(x.x()) + std::abs(x.y()), 1.0, test::tight_round_off) << x.transpose();
+    EXPECT_NEAR(x.x() * x.y(), 0.0, test::tight_round_off) << x.transpose();
+    EXPECT_NEAR(x.z(), 0.5, test::tight_round_off);
+  }
+  for (int k = 1; k < 4; ++k) // consecutive knots: neighbouring midpoints
+    EXPECT_NEAR((at_knots[k] - at_knots[k - 1]).norm(), std::sqrt(2.0), test::tight_round_off);
+  // closed, with the same tangent on both sides of the seam
+  const PatchDerivatives start = evaluate_derivatives(s, {0.0, 0.3, 0}, 1);
+  const PatchDerivatives end = evaluate_derivatives(s, {4.0, 0.3, 0}, 1);
+  EXPECT_LT((start.point - end.point).norm(), test::tight_round_off);
+  EXPECT_LT((start.first.col(0) - end.first.col(0)).norm(), 1e-12);
+  // inconsistent multiplicities (they must sum to the pole count) are an error
+  text.replace(text.find("\n4 1\n"), 5, "\n4 2\n");
+  EXPECT_THROW(parse_brep_surfaces(text, "periodic.brep"), Error);
 }
 
 TEST(Thicken, PlanarSurfaceIsExact) {
