@@ -9,6 +9,7 @@ function(mortise_test name)
   target_compile_options(${name} PRIVATE $<$<CXX_COMPILER_ID:GNU>:-Wno-restrict>)
   target_compile_definitions(${name} PRIVATE
     MORTISE_GISMO_DATA_DIR="${PROJECT_SOURCE_DIR}/tests/data/gismo"
+    MORTISE_TEST_DATA_DIR="${PROJECT_SOURCE_DIR}/tests/data"
     MORTISE_SAMPLES_DIR="${PROJECT_SOURCE_DIR}/samples"
     MORTISE_BINARY="$<TARGET_FILE:mortise>")
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)

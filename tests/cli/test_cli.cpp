@@ -306,6 +306,52 @@ TEST_F(Cli, InfoDescribesAMshMesh) {
   EXPECT_EQ(r.output.find("warning"), std::string::npos) << r.output;
 }
 
+TEST_F(Cli, AClosedLeftHandedPatchConvertsWithoutSeamOrInversion) {
+  // The G+Smo hollow cylinder r 1 .. 1.25, z 0 .. 1: one left-handed patch, the full circle in u
+  // (four C0 quarter arcs), its u_min and u_max sides coincident, nothing said of either.
+  const std::string cylinder = std::string(MORTISE_TEST_DATA_DIR) + "/closed_cylinder.xml";
+  Result r = run("info " + cylinder);
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_NE(r.output.find("patch 0 is left-handed"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("(closed in u)"), std::string::npos) << r.output;
+  // quadratic hexahedra: 8 x 3 x 3 nodes (the seam's nodes once), none inverted
+  r = run("convert " + cylinder + " --to lagrange --order 2 -o " + path("c.msh"));
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_NE(r.output.find("4 Lagrange hexahedra of order 2, 72 nodes"), std::string::npos)
+      << r.output;
+  r = run("info " + path("c.msh"));
+  ASSERT_EQ(r.status, 0) << r.output;
+  const std::size_t at = r.output.find("det J from ");
+  ASSERT_NE(at, std::string::npos) << r.output;
+  EXPECT_GT(std::stod(r.output.substr(at + 11)), 0.0) << r.output;
+  EXPECT_EQ(r.output.find("warning"), std::string::npos) << r.output;
+  // STEP: the inner and outer cylinders and the two annuli, no seam faces; read back exactly
+  // (OpenCASCADE stores the closed surfaces as periodic B-splines)
+  ASSERT_EQ(run("convert " + cylinder + " -o " + path("c.step")).status, 0);
+  std::ifstream step(path("c.step"));
+  const std::string text((std::istreambuf_iterator<char>(step)), std::istreambuf_iterator<char>());
+  int faces = 0;
+  for (std::size_t k = text.find("ADVANCED_FACE"); k != std::string::npos;
+       k = text.find("ADVANCED_FACE", k + 1))
+    ++faces;
+  EXPECT_EQ(faces, 4);
+  r = run("import " + path("c.step") + " -o " + path("c.json"));
+  ASSERT_EQ(r.status, 0) << r.output;
+  const MultiPatch surfaces = read_geometry_json(path("c.json"));
+  ASSERT_EQ(surfaces.patches.size(), 4u);
+  for (const NurbsPatch& s : surfaces.patches)
+    for (double u : {0.0, 0.1, 0.37, 0.5, 0.81, 1.0})
+      for (double v : {0.0, 0.4, 1.0}) {
+        const KnotVector &ku = s.knot_vector(0), &kv = s.knot_vector(1);
+        const Eigen::Vector3d x = evaluate(s, {ku.first() + u * (ku.last() - ku.first()),
+                                               kv.first() + v * (kv.last() - kv.first()), 0});
+        const double r_xy = std::hypot(x.x(), x.y());
+        const double off = std::min(
+            {std::abs(r_xy - 1.0), std::abs(r_xy - 1.25), std::abs(x.z()), std::abs(x.z() - 1.0)});
+        EXPECT_LT(off, 1e-9) << x.transpose();
+      }
+}
+
 TEST_F(Cli, MeshioReadsTheLagrangeOutputs) {
   // Debian's meshio (scripts/setup.sh) reads what convert and analyze write for Lagrange
   // meshes: .vtu (file version 1.0, no string arrays), .boundary.vtu and .msh.
