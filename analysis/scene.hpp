@@ -18,8 +18,9 @@ struct SceneBody {
 };
 
 struct OutputSettings {
-  bool vtu = true; ///< deformed geometry and fields per body and step
-  int every = 1;   ///< write every this many steps (and always the last)
+  bool vtu = true;    ///< deformed geometry and fields per body and step
+  int every = 1;      ///< write every this many steps (and always the last)
+  bool report = true; ///< report.html at the end of the run (analysis/io/report.hpp)
 };
 
 struct Scene {

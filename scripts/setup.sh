@@ -17,6 +17,7 @@ packages=(
   libgtest-dev libgmock-dev
   libbenchmark-dev         # bench/
   python3-meshio           # tests only: the Lagrange .vtu and .msh outputs read by meshio
+  chromium                 # tests only: report.html rendered by a real browser (headless)
 )
 
 missing=()

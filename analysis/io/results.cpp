@@ -1,5 +1,6 @@
 #include "analysis/io/results.hpp"
 
+#include "analysis/io/report.hpp"
 #include "analysis/io/svg_plot.hpp"
 #include "analysis/phase_times.hpp"
 
@@ -328,6 +329,15 @@ void ResultWriter::write_summary(const StaticSolver& solver, const StepRecord* f
   summary["timing"] = timing;
   write_text_file_atomically(directory_ + "/summary.json", summary.dump(1) + "\n");
   files_.insert("summary.json");
+  if (scene_.output.report && (failed || seconds >= 0)) { // at the end of the run
+    files_.insert("report.html");
+    std::vector<ReportFigure> figures;
+    for (const std::string& name : files_)
+      if (name.size() > 4 && name.substr(name.size() - 4) == ".svg")
+        figures.push_back({name, read_text_file(directory_ + "/" + name)});
+    write_text_file_atomically(directory_ + "/report.html",
+                               html_report(summary, figures, {files_.begin(), files_.end()}));
+  }
   // The manifest last: it lists what is there.
   files_.insert("manifest.txt");
   std::string manifest;

@@ -598,9 +598,11 @@ Scene parse_scene(const std::string& text, const std::string& source,
   }
   if (root.contains("output")) {
     const Json& o = root["output"];
-    json::expect_keys(o, top["output"], {}, {"vtu", "every"});
+    json::expect_keys(o, top["output"], {}, {"vtu", "every", "report"});
     if (o.contains("vtu"))
       scene.output.vtu = json::boolean_at(o["vtu"], top["output"]["vtu"]);
+    if (o.contains("report"))
+      scene.output.report = json::boolean_at(o["report"], top["output"]["report"]);
     if (o.contains("every")) {
       scene.output.every = json::integer_at(o["every"], top["output"]["every"]);
       if (scene.output.every < 1)

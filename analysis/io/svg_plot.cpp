@@ -105,7 +105,10 @@ void chart(std::ostringstream& svg, const Plot& plot, int width, int height, int
   for (std::size_t k = 0; k < plot.series.size(); ++k) {
     const PlotSeries& s = plot.series[k];
     const char* colour = colours[k % 8];
-    if (s.line) {
+    const long finite = std::count_if(s.points.begin(), s.points.end(), [](const auto& p) {
+      return std::isfinite(p.first) && std::isfinite(p.second);
+    });
+    if (s.line && finite > 1) { // (a line of one point would not show: a dot instead)
       svg << " <polyline fill=\"none\" stroke=\"" << colour << "\" stroke-width=\"1.5\" points=\"";
       for (const auto& [x, y] : s.points)
         if (std::isfinite(x) && std::isfinite(y))
@@ -114,8 +117,8 @@ void chart(std::ostringstream& svg, const Plot& plot, int width, int height, int
     } else {
       for (const auto& [x, y] : s.points)
         if (std::isfinite(x) && std::isfinite(y))
-          svg << " <circle cx=\"" << px(x) << "\" cy=\"" << py(y) << "\" r=\"1.5\" fill=\""
-              << colour << "\"/>\n";
+          svg << " <circle cx=\"" << px(x) << "\" cy=\"" << py(y) << "\" r=\"" << (s.line ? 3 : 1.5)
+              << "\" fill=\"" << colour << "\"/>\n";
     }
     const double ly = top + head + 14 + 16 * static_cast<double>(k);
     svg << " <line x1=\"" << left + plot_w - 150 << "\" y1=\"" << ly - 4 << "\" x2=\""

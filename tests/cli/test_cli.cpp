@@ -8,7 +8,9 @@
 #include <nlohmann/json.hpp>
 #include <vtkDataArray.h>
 #include <vtkFieldData.h>
+#include <vtkImageData.h>
 #include <vtkNew.h>
+#include <vtkPNGReader.h>
 #include <vtkPointData.h>
 #include <vtkSmartPointer.h>
 #include <vtkUnstructuredGrid.h>
@@ -350,6 +352,100 @@ TEST_F(Cli, AClosedLeftHandedPatchConvertsWithoutSeamOrInversion) {
             {std::abs(r_xy - 1.0), std::abs(r_xy - 1.25), std::abs(x.z()), std::abs(x.z() - 1.0)});
         EXPECT_LT(off, 1e-9) << x.transpose();
       }
+}
+
+TEST_F(Cli, TheHertzReportIsSelfContainedAndRendersInABrowser) {
+  // The Hertz sample on a coarser mesh (the same outputs, in a second): report.html with the
+  // Newton charts, the reactions, the contact force and the pressure profile beside Hertz's,
+  // all inline.
+  const Result r = run(std::string("analyze ") + MORTISE_SAMPLES_DIR +
+                       "/hertz/hertz.json -q --set "
+                       "'bodies[0].refine.grade=[\"u=max:20:0.75:0.1\", \"w=max:6:0.75:0.1\"]' "
+                       "--set 'bodies[0].refine.h=[\"v=3\"]' -o " +
+                       path("hertz"));
+  ASSERT_EQ(r.status, 0) << r.output;
+  std::ifstream in(path("hertz/report.html"));
+  const std::string html((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  auto count = [&](const std::string& text, const std::string& what) {
+    int n = 0;
+    for (std::size_t k = text.find(what); k != std::string::npos; k = text.find(what, k + 1))
+      ++n;
+    return n;
+  };
+  EXPECT_EQ(count(html, "<svg"), 2); // one step: the residual history and the profile
+  for (const char* expected :
+       {"id=\"newton\"", "id=\"profile\"", "residual history", "Hertz", "peak error",
+        "numeric_factorization", "sphere.pvd", "Status: <b class=\"converged\">converged</b>"})
+    EXPECT_NE(html.find(expected), std::string::npos) << expected;
+  // nothing fetched from elsewhere (the SVG namespace is a name, not a fetch)
+  for (const char* outside : {"<script", "<link", "src=", "url(", "https://"})
+    EXPECT_EQ(html.find(outside), std::string::npos) << outside;
+
+  // A real browser: Debian's chromium (scripts/setup.sh) renders it to a PNG.
+  if (std::system("command -v chromium > /dev/null 2>&1") != 0)
+    GTEST_SKIP() << "chromium is not installed (scripts/setup.sh installs it)";
+  const std::string png = path("report.png");
+  const std::string browser = "chromium --headless --no-sandbox --disable-gpu "
+                              "--hide-scrollbars --window-size=1000,4000 ";
+  ASSERT_EQ(std::system((browser + "--screenshot=" + png + " file://" + path("hertz/report.html") +
+                         " > " + path("chromium.log") + " 2>&1")
+                            .c_str()),
+            0);
+  vtkNew<vtkPNGReader> reader;
+  ASSERT_TRUE(reader->CanReadFile(png.c_str())) << png;
+  reader->SetFileName(png.c_str());
+  reader->Update();
+  vtkImageData* image = reader->GetOutput();
+  int size[3];
+  image->GetDimensions(size);
+  EXPECT_EQ(size[0], 1000);
+  EXPECT_EQ(size[1], 4000);
+  vtkDataArray* pixels = image->GetPointData()->GetScalars();
+  ASSERT_NE(pixels, nullptr);
+  long ink = 0;
+  std::set<int> colours;
+  for (vtkIdType i = 0; i < pixels->GetNumberOfTuples(); ++i) {
+    double c[4] = {255, 255, 255, 255};
+    for (int k = 0; k < std::min(pixels->GetNumberOfComponents(), 3); ++k)
+      c[k] = pixels->GetComponent(i, k);
+    if (c[0] + c[1] + c[2] < 3 * 250)
+      ++ink;
+    colours.insert((int(c[0]) / 32) * 64 + (int(c[1]) / 32) * 8 + int(c[2]) / 32);
+  }
+  const double fraction = double(ink) / double(pixels->GetNumberOfTuples());
+  EXPECT_GT(fraction, 0.01) << "the rendered report is (nearly) blank";
+  EXPECT_GT(colours.size(), 6u) << "the charts' colours are missing";
+  // the browser's DOM holds the inline SVG charts
+  const std::string dom = path("dom.html");
+  ASSERT_EQ(std::system((browser + "--dump-dom file://" + path("hertz/report.html") + " > " + dom +
+                         " 2> " + path("chromium.log"))
+                            .c_str()),
+            0);
+  std::ifstream dom_in(dom);
+  const std::string rendered((std::istreambuf_iterator<char>(dom_in)),
+                             std::istreambuf_iterator<char>());
+  EXPECT_EQ(count(rendered, "<svg"), 2);
+  EXPECT_NE(rendered.find("polyline"), std::string::npos);
+}
+
+TEST_F(Cli, AReportOfSeveralStepsChartsTheirHistories) {
+  // the neo-Hookean stretch in 5 steps: iterations per step, residuals, the reaction history
+  ASSERT_EQ(run(std::string("analyze ") + MORTISE_SAMPLES_DIR + "/stretch/stretch.json -q -o " +
+                path("stretch"))
+                .status,
+            0);
+  std::ifstream in(path("stretch/report.html"));
+  const std::string html((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  for (const char* expected : {"Newton iterations per step", "residual history", "step 5",
+                               "id=\"reactions\"", "cube/xmax", "0.37828"})
+    EXPECT_NE(html.find(expected), std::string::npos) << expected;
+  // and a scene that asks for no report gets none
+  ASSERT_EQ(run(std::string("analyze ") + MORTISE_SAMPLES_DIR +
+                "/stretch/stretch.json -q --set 'output={\"report\": false}' -o " + path("quiet"))
+                .status,
+            0);
+  EXPECT_FALSE(fs::exists(path("quiet/report.html")));
+  EXPECT_TRUE(fs::exists(path("quiet/summary.json")));
 }
 
 TEST_F(Cli, MeshioReadsTheLagrangeOutputs) {

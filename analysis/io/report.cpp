@@ -1,0 +1,289 @@
+#include "analysis/io/report.hpp"
+
+#include "analysis/io/svg_plot.hpp"
+#include "analysis/phase_times.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <iomanip>
+#include <sstream>
+
+namespace mortise {
+namespace {
+
+using Json = nlohmann::ordered_json;
+
+std::string escaped(const std::string& text) {
+  std::string out;
+  for (const char c : text)
+    switch (c) {
+    case '&':
+      out += "&amp;";
+      break;
+    case '<':
+      out += "&lt;";
+      break;
+    case '>':
+      out += "&gt;";
+      break;
+    case '"':
+      out += "&quot;";
+      break;
+    default:
+      out += c;
+    }
+  return out;
+}
+
+std::string number(const Json& value, int digits = 4) {
+  if (!value.is_number())
+    return "-";
+  std::ostringstream s;
+  s << std::setprecision(digits) << value.get<double>();
+  return s.str();
+}
+
+std::string percent(const Json& value, bool sign = true) {
+  if (!value.is_number())
+    return "-";
+  std::ostringstream s;
+  if (sign)
+    s << std::showpos;
+  s << std::setprecision(3) << 100 * value.get<double>() << "%";
+  return s.str();
+}
+
+/// BODY_NNNN.vtu: one frame of a series (the .pvd links them all).
+bool is_step_file(const std::string& file) {
+  const std::size_t n = file.size();
+  return n > 9 && file.substr(n - 4) == ".vtu" && file[n - 9] == '_' &&
+         std::all_of(file.begin() + static_cast<long>(n) - 8, file.end() - 4,
+                     [](char c) { return c >= '0' && c <= '9'; });
+}
+
+/// The residual histories worth drawing: every step for up to 8, else the first, the last and
+/// the 6 with the most iterations (in step order).
+std::vector<std::size_t> drawn_steps(const Json& steps) {
+  std::vector<std::size_t> all(steps.size());
+  for (std::size_t s = 0; s < all.size(); ++s)
+    all[s] = s;
+  if (all.size() <= 8)
+    return all;
+  std::vector<std::size_t> inner(all.begin() + 1, all.end() - 1);
+  std::stable_sort(inner.begin(), inner.end(), [&](std::size_t a, std::size_t b) {
+    return steps[a]["iterations"].get<int>() > steps[b]["iterations"].get<int>();
+  });
+  std::vector<std::size_t> chosen{0, all.size() - 1};
+  chosen.insert(chosen.end(), inner.begin(), inner.begin() + 6);
+  std::sort(chosen.begin(), chosen.end());
+  return chosen;
+}
+
+std::string newton_charts(const Json& steps) {
+  Plot iterations{"Newton iterations per step", "step", "iterations", {}};
+  PlotSeries counts{"iterations", {}, true};
+  for (const Json& s : steps)
+    counts.points.emplace_back(s["step"].get<double>(), s["iterations"].get<double>());
+  iterations.series.push_back(std::move(counts));
+  Plot residuals{"residual history", "Newton iteration", "log10 |r|", {}};
+  for (const std::size_t s : drawn_steps(steps)) {
+    PlotSeries history{"step " + std::to_string(steps[s]["step"].get<int>()), {}, true};
+    const Json& r = steps[s]["residuals"];
+    for (std::size_t i = 0; i < r.size(); ++i)
+      if (r[i].is_number() && r[i].get<double>() > 0)
+        history.points.emplace_back(static_cast<double>(i), std::log10(r[i].get<double>()));
+    residuals.series.push_back(std::move(history));
+  }
+  return (steps.size() > 1 ? svg_chart(iterations, 640, 300) + "\n" : std::string()) +
+         svg_chart(residuals, 640, 400);
+}
+
+std::string contact_charts(const Json& pair) {
+  Plot force{"contact force of " + pair["name"].get<std::string>(), "load factor t", "force", {}};
+  Plot active{
+      "active control points of " + pair["name"].get<std::string>(), "load factor t", "active", {}};
+  for (int i = 0; i < 3; ++i) {
+    PlotSeries component{std::string("F") + "xyz" [i], {}, true};
+    for (const Json& s : pair["steps"])
+      component.points.emplace_back(s["time"].get<double>(), s["force"][i].get<double>());
+    force.series.push_back(std::move(component));
+  }
+  PlotSeries count{"active", {}, true};
+  for (const Json& s : pair["steps"])
+    count.points.emplace_back(s["time"].get<double>(), s["active"].get<double>());
+  active.series.push_back(std::move(count));
+  return svg_chart(force, 640, 300) + "\n" + svg_chart(active, 640, 250);
+}
+
+std::string without_declaration(const std::string& svg) {
+  const std::size_t start = svg.find("<svg");
+  return start == std::string::npos ? std::string() : svg.substr(start);
+}
+
+} // namespace
+
+std::string html_report(const Json& summary, const std::vector<ReportFigure>& figures,
+                        const std::vector<std::string>& files) {
+  std::ostringstream h;
+  const std::string scene = summary.value("scene", std::string("(scene)"));
+  const std::string status = summary.value("status", std::string("unknown"));
+  const Json& steps = summary.contains("steps") ? summary["steps"] : Json::array();
+  h << "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n"
+    << "<title>mortise: " << escaped(scene) << "</title>\n"
+    << "<style>body{font-family:sans-serif;max-width:60em;margin:1em auto;padding:0 1em}"
+       "table{border-collapse:collapse;margin:0.5em 0}td,th{border:1px solid #bbb;"
+       "padding:0.2em 0.6em;text-align:right}th{background:#eee}td:first-child,"
+       "th:first-child{text-align:left}.converged{color:#176117}.failed,.interrupted"
+       "{color:#a31515}figure{margin:1em 0}figcaption{font-size:90%;color:#555}</style>\n"
+    << "</head>\n<body>\n";
+  h << "<h1>" << escaped(scene) << "</h1>\n<p>Status: <b class=\"" << escaped(status) << "\">"
+    << escaped(status) << "</b>; " << steps.size() << " converged step"
+    << (steps.size() == 1 ? "" : "s") << ", " << summary.value("dofs", 0) << " dofs, "
+    << escaped(summary.value("linear_solver", std::string())) << ", "
+    << summary.value("linear_solves", 0) << " linear solves";
+  if (summary.contains("seconds"))
+    h << ", " << readable_seconds(summary["seconds"].get<double>());
+  h << ".</p>\n";
+  if (summary.contains("failure")) {
+    const Json& f = summary["failure"];
+    h << "<p class=\"failed\">Step " << f.value("step", 0)
+      << " stopped at t = " << number(f["time"]) << " after " << f.value("cutbacks", 0)
+      << " cutbacks: " << escaped(f.value("reason", std::string())) << "</p>\n";
+  }
+
+  h << "<h2>Bodies</h2>\n<table><tr><th>body</th><th>discretization</th><th>material</th>"
+       "<th>nodes</th><th>elements</th></tr>\n";
+  for (const Json& b : summary.value("bodies", Json::array()))
+    h << "<tr><td>" << escaped(b.value("name", std::string())) << "</td><td>"
+      << escaped(b.value("discretization", std::string())) << "</td><td>"
+      << escaped(b.value("material", std::string())) << "</td><td>" << b.value("nodes", 0)
+      << "</td><td>" << b.value("elements", 0) << "</td></tr>\n";
+  h << "</table>\n";
+
+  if (!steps.empty()) {
+    h << "<h2>Newton</h2>\n<figure id=\"newton\">\n" << newton_charts(steps) << "\n</figure>\n";
+    int most = 0, cutbacks = 0;
+    for (const Json& s : steps) {
+      most = std::max(most, s["iterations"].get<int>());
+      cutbacks += s["cutbacks"].get<int>();
+    }
+    h << "<p>At most " << most << " iterations in a step; " << cutbacks << " cutbacks.</p>\n";
+  }
+
+  if (!steps.empty() && !steps.back()["reactions"].empty()) {
+    const Json& last = steps.back();
+    h << "<h2>Reactions</h2>\n<table><tr><th>reaction at t = " << number(last["time"])
+      << "</th><th>Rx</th><th>Ry</th><th>Rz</th><th>moment</th></tr>\n";
+    for (const auto& [group, r] : last["reactions"].items()) {
+      h << "<tr><td>" << escaped(group) << "</td>";
+      for (int i = 0; i < 3; ++i)
+        h << "<td>" << number(r["force"][i], 6) << "</td>";
+      h << "<td>";
+      if (r.contains("moment"))
+        h << "[" << number(r["moment"][0], 6) << ", " << number(r["moment"][1], 6) << ", "
+          << number(r["moment"][2], 6) << "]";
+      else
+        h << "-";
+      h << "</td></tr>\n";
+    }
+    h << "</table>\n<p>(- : a component that no condition of the group constrains.)</p>\n";
+    if (steps.size() > 1)
+      for (const ReportFigure& figure : figures)
+        if (figure.file == "reactions.svg")
+          h << "<figure id=\"reactions\">\n"
+            << without_declaration(figure.svg) << "\n<figcaption>" << escaped(figure.file)
+            << "</figcaption>\n</figure>\n";
+  }
+  if (summary.contains("oscillation")) {
+    h << "<p>Oscillation of the sliding part of the reaction histories (RMS about the moving "
+         "average over 5 steps, over the mean):</p>\n<table><tr><th>group</th><th>component</th>"
+         "<th>oscillation</th></tr>\n";
+    for (const auto& [group, components] : summary["oscillation"].items())
+      for (const auto& [name, value] : components.items())
+        h << "<tr><td>" << escaped(group) << "</td><td>" << escaped(name) << "</td><td>"
+          << percent(value, false) << "</td></tr>\n";
+    h << "</table>\n";
+  }
+
+  for (const Json& pair : summary.value("contact", Json::array())) {
+    const std::string name = pair.value("name", std::string());
+    h << "<h2>Contact " << escaped(name) << "</h2>\n<p>" << escaped(pair.value("method", ""))
+      << ", eps_N " << number(pair["eps_N"]) << ", " << pair.value("slave_points", 0)
+      << " slave control points.</p>\n";
+    if (pair.contains("steps") && !pair["steps"].empty()) {
+      const Json& last = pair["steps"].back();
+      h << "<table><tr><th>at t = " << number(last["time"]) << "</th><th>value</th></tr>\n"
+        << "<tr><td>force</td><td>[" << number(last["force"][0], 6) << ", "
+        << number(last["force"][1], 6) << ", " << number(last["force"][2], 6)
+        << "]</td></tr>\n<tr><td>active control points</td><td>" << last.value("active", 0)
+        << "</td></tr>\n";
+      if (last.contains("pressure"))
+        h << "<tr><td>pressure min, max</td><td>" << number(last["pressure"]["min"], 6) << ", "
+          << number(last["pressure"]["max"], 6) << "</td></tr>\n";
+      h << "</table>\n";
+      if (pair["steps"].size() > 1)
+        h << "<figure>\n" << contact_charts(pair) << "\n</figure>\n";
+    }
+    for (const ReportFigure& figure : figures)
+      if (figure.file.find(name + "_profile") == 0)
+        h << "<figure id=\"profile\">\n"
+          << without_declaration(figure.svg) << "\n<figcaption>" << escaped(figure.file)
+          << "</figcaption>\n</figure>\n";
+    if (pair.contains("profile")) {
+      const Json& p = pair["profile"];
+      h << "<table><tr><th>profile</th><th>value</th></tr>\n<tr><td>peak pressure</td><td>"
+        << number(p["peak_pressure"], 6) << "</td></tr>\n<tr><td>contact radius</td><td>"
+        << number(p["contact_radius"], 6) << "</td></tr>\n<tr><td>min pressure</td><td>"
+        << number(p["min_pressure"], 6) << "</td></tr>\n";
+      if (p.contains("hertz")) {
+        const Json& e = p["hertz"];
+        h << "<tr><td>Hertz a, p0</td><td>" << number(e["a"], 6) << ", " << number(e["p0"], 6)
+          << "</td></tr>\n<tr><td>peak error</td><td>" << percent(e["peak_error"])
+          << "</td></tr>\n<tr><td>contact radius error</td><td>" << percent(e["radius_error"])
+          << "</td></tr>\n<tr><td>L2 error of p</td><td>" << percent(e["l2_error"], false)
+          << "</td></tr>\n<tr><td>min p / p0</td><td>" << number(e["min_pressure_over_p0"])
+          << "</td></tr>\n";
+      }
+      h << "</table>\n";
+    }
+  }
+
+  if (summary.contains("timing")) {
+    const Json& t = summary["timing"];
+    const double total = t.contains("total") ? t["total"].value("wall", 0.0) : 0.0;
+    h << "<h2>Time per phase</h2>\n<table><tr><th>phase</th><th>calls</th><th>wall s</th>"
+         "<th>CPU s</th><th>% of the wall time</th></tr>\n";
+    for (const auto& [phase, entry] : t.items()) {
+      if (!entry.is_object() || phase == "total")
+        continue;
+      const double wall = entry.value("wall", 0.0);
+      h << "<tr><td>" << escaped(phase) << "</td><td>" << entry.value("calls", 0) << "</td><td>"
+        << number(entry["wall"], 3) << "</td><td>" << number(entry["cpu"], 3) << "</td><td>"
+        << (total > 0 ? number(Json(100 * wall / total), 3) : "-") << "</td></tr>\n";
+    }
+    if (t.contains("total"))
+      h << "<tr><th>total</th><th></th><th>" << number(t["total"]["wall"], 3) << "</th><th>"
+        << number(t["total"]["cpu"], 3) << "</th><th></th></tr>\n";
+    h << "</table>\n<p>Peak resident memory: " << number(t["peak_resident_mib"], 4)
+      << " MiB.</p>\n";
+  }
+
+  h << "<h2>Files</h2>\n<ul>\n";
+  int frames = 0;
+  for (const std::string& file : files) {
+    if (is_step_file(file)) {
+      ++frames;
+      continue;
+    }
+    h << "<li><a href=\"" << escaped(file) << "\">" << escaped(file) << "</a>"
+      << (file.size() > 4 && file.substr(file.size() - 4) == ".pvd"
+              ? " (a time series: open it in ParaView)"
+              : "")
+      << "</li>\n";
+  }
+  h << "</ul>\n<p>and " << frames << " step files (BODY_NNNN.vtu) of the series.</p>\n"
+    << "</body>\n</html>\n";
+  return h.str();
+}
+
+} // namespace mortise
