@@ -179,9 +179,13 @@ void ResultWriter::write_step(const StepRecord& record, const StaticSolver& solv
     written_.push_back(written);
   };
   if (vtu) {
-    // The series starts with the undeformed state at t = 0 (BODY_0000.vtu).
-    if (written_.empty())
+    // The series starts with the undeformed state at t = 0 (BODY_0000.vtu); open_in_paraview.py
+    // once, with the first frames.
+    if (written_.empty()) {
       write_frame(0, 0.0, Eigen::VectorXd::Zero(solver.displacement().size()));
+      write_paraview_script();
+      files_.insert("open_in_paraview.py");
+    }
     write_frame(record.step, record.time, solver.displacement());
     // one .pvd time series per body
     for (std::size_t b = 0; b < scene_.bodies.size(); ++b) {
@@ -226,6 +230,77 @@ std::string ResultWriter::reaction_plots() const {
     plots.push_back(std::move(plot));
   }
   return svg_charts(plots);
+}
+
+void ResultWriter::add_series(const std::string& pvd, const std::string& field, int body) {
+  for (const Series& s : other_series_)
+    if (s.pvd == pvd)
+      return;
+  other_series_.push_back({pvd, field, body});
+}
+
+namespace {
+
+/// The text between the quotes of a Python string literal.
+std::string python_string(const std::string& text) {
+  std::string out;
+  for (const char c : text)
+    out += c == '\\' || c == '"' ? std::string("\\") + c : std::string(1, c);
+  return out;
+}
+
+} // namespace
+
+void ResultWriter::write_paraview_script() const {
+  // ParaView draws a curved (Bezier or Lagrange) cell as linear pieces, 2^level per edge: its
+  // default level 1 shows a coarse NURBS shell faceted; 3 for degree 2, 4 from degree 3 on.
+  auto level = [&](int b) {
+    int degree = 1;
+    for (const ElementGeometry& e : scene_.bodies[b].mesh.elements)
+      degree = std::max({degree, e.basis.degree[0], e.basis.degree[1], e.basis.degree[2]});
+    return degree <= 1 ? 1 : degree == 2 ? 3 : 4;
+  };
+  std::ostringstream py;
+  py << "# open_in_paraview.py, written by mortise: opens the results of this run in ParaView.\n"
+        "#   paraview --script=open_in_paraview.py    the ParaView window with every series\n"
+        "#   pvpython open_in_paraview.py --screenshot    writes open_in_paraview.png here\n"
+        "# (not paraview.py: that name would hide ParaView's own module from the import)\n"
+        "# (or View > Python Shell > Run Script). Curved cells are drawn with a nonlinear\n"
+        "# subdivision level from their degree; ParaView's default, 1, shows them faceted.\n"
+        "import os\nimport sys\n\nfrom paraview.simple import *\n\n"
+        "try:\n"
+        "    here = os.path.dirname(os.path.abspath(__file__))\n"
+        "except NameError:  # run from ParaView's Python shell\n"
+        "    here = \""
+     << python_string(std::filesystem::absolute(directory_).string())
+     << "\"\n"
+        "# (series, point array to colour by, nonlinear subdivision level, opacity)\n"
+        "series = [\n";
+  const double opacity = other_series_.empty() ? 1.0 : 0.5; // the contact surfaces show through
+  for (std::size_t b = 0; b < scene_.bodies.size(); ++b)
+    py << "    (\"" << scene_.bodies[b].name << ".pvd\", \"von_mises\", "
+       << level(static_cast<int>(b)) << ", " << opacity << "),\n";
+  for (const Series& s : other_series_)
+    py << "    (\"" << s.pvd << "\", \"" << s.field << "\", " << level(s.body) << ", 1.0),\n";
+  py << "]\n"
+        "view = GetActiveViewOrCreate(\"RenderView\")\n"
+        "for name, array, level, opacity in series:\n"
+        "    reader = PVDReader(registrationName=name, FileName=os.path.join(here, name))\n"
+        "    display = Show(reader, view)\n"
+        "    display.NonlinearSubdivisionLevel = level\n"
+        "    display.Opacity = opacity\n"
+        "    ColorBy(display, (\"POINTS\", array))\n"
+        "    display.RescaleTransferFunctionToDataRange(True, False)\n"
+        "    display.SetScalarBarVisibility(view, True)\n"
+        "scene = GetAnimationScene()\n"
+        "scene.UpdateAnimationUsingDataTimeSteps()\n"
+        "scene.GoToLast()\n"
+        "ResetCamera(view)\n"
+        "Render(view)\n"
+        "if \"--screenshot\" in sys.argv:\n"
+        "    SaveScreenshot(os.path.join(here, \"open_in_paraview.png\"), view, "
+        "ImageResolution=[1200, 800])\n";
+  write_text_file_atomically(directory_ + "/open_in_paraview.py", py.str());
 }
 
 void ResultWriter::set_summary_section(const std::string& key, const std::string& json) {

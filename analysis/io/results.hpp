@@ -5,7 +5,9 @@
 //                  cells for Lagrange bodies) with displacement, cauchy_stress, von_mises and J;
 //   BODY.pvd       the time series of a body for ParaView;
 //   reactions.csv  reaction force per face with prescribed displacements and step;
-//   summary.json   steps, iterations, residuals, reactions, timings, the run's status.
+//   summary.json   steps, iterations, residuals, reactions, timings, the run's status;
+//   open_in_paraview.py  a ParaView (pvpython) script: every series with curved cells;
+//   report.html    the run for a browser (report.hpp).
 
 #include "analysis/scene.hpp"
 
@@ -37,11 +39,16 @@ public:
   /// Lists a file (a name in the directory) that another stage wrote into it in the manifest.
   void add_file(const std::string& name) { files_.insert(name); }
 
+  /// A time series (a .pvd of the directory) that another stage wrote, for open_in_paraview.py:
+  /// shown coloured by the point array `field`, with cells curved like those of body `body`.
+  void add_series(const std::string& pvd, const std::string& field, int body);
+
   /// A section that a later stage adds to summary.json (JSON text, replaced on every call).
   void set_summary_section(const std::string& key, const std::string& json);
 
 private:
   void write_summary(const StaticSolver& solver, const StepRecord* failed, double seconds);
+  void write_paraview_script() const;
 
   const Scene& scene_;
   std::string directory_;
@@ -58,6 +65,11 @@ private:
   std::string reaction_plots() const;
   std::vector<std::pair<std::string, std::string>> sections_;
   std::set<std::string> files_; ///< written by this run (the manifest)
+  struct Series {
+    std::string pvd, field;
+    int body;
+  };
+  std::vector<Series> other_series_; ///< add_series
 };
 
 } // namespace mortise

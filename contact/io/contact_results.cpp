@@ -265,6 +265,7 @@ void ContactResultWriter::write_step(const StepRecord& record, const StaticSolve
         series.emplace_back(time, names[k]);
       write_pvd(directory_ + "/" + file_name(pairs[k].name) + ".pvd", series);
       writer.add_file(file_name(pairs[k].name) + ".pvd");
+      writer.add_series(file_name(pairs[k].name) + ".pvd", "contact_pressure", pairs[k].slave.body);
     }
   }
 

@@ -428,6 +428,60 @@ TEST_F(Cli, TheHertzReportIsSelfContainedAndRendersInABrowser) {
   EXPECT_NE(rendered.find("polyline"), std::string::npos);
 }
 
+TEST_F(Cli, TheParaViewScriptOpensEverySeriesWithCurvedCells) {
+  // open_in_paraview.py run by python3 against a stand-in for paraview.simple that checks what the
+  // script asks of it: every series exists, is coloured by a point array its files have, and is
+  // drawn with curved cells (level 3 for the quadratic Hertz shell and its contact surface).
+  ASSERT_EQ(run(std::string("analyze ") + MORTISE_SAMPLES_DIR +
+                "/hertz/hertz.json -q --set "
+                "'bodies[0].refine.grade=[\"u=max:20:0.75:0.1\", \"w=max:6:0.75:0.1\"]' "
+                "--set 'bodies[0].refine.h=[\"v=3\"]' -o " +
+                path("hertz"))
+                .status,
+            0);
+  fs::create_directories(path("stub/paraview"));
+  write("stub/paraview/__init__.py", "");
+  write("stub/paraview/simple.py", R"PY(import os, re
+class Display:
+    def __init__(self, arrays): self.arrays = arrays
+    def RescaleTransferFunctionToDataRange(self, *args): pass
+    def SetScalarBarVisibility(self, view, on): pass
+class Reader:
+    def __init__(self, registrationName, FileName):
+        assert os.path.isfile(FileName), FileName
+        self.name = registrationName
+        first = re.search(r'file="([^"]+)"', open(FileName).read()).group(1)
+        vtu = open(os.path.join(os.path.dirname(FileName), first)).read()
+        point_data = vtu[vtu.index("<PointData"):vtu.index("</PointData>")]
+        self.arrays = re.findall(r'Name="([^"]+)"', point_data)
+class Scene:
+    def UpdateAnimationUsingDataTimeSteps(self): pass
+    def GoToLast(self): pass
+def PVDReader(registrationName, FileName): return Reader(registrationName, FileName)
+def GetActiveViewOrCreate(kind): return "view"
+def Show(reader, view):
+    d = Display(reader.arrays); d.name = reader.name; return d
+def ColorBy(display, field):
+    assert field[0] == "POINTS" and field[1] in display.arrays, (field, display.arrays)
+    print("series", display.name, "by", field[1], "level", display.NonlinearSubdivisionLevel)
+def GetAnimationScene(): return Scene()
+def ResetCamera(view): pass
+def Render(view): pass
+def SaveScreenshot(path, view, ImageResolution): open(path, "w").write("png")
+)PY");
+  const std::string command = "cd " + path("hertz") + " && PYTHONPATH=" + path("stub") +
+                              " /usr/bin/python3 open_in_paraview.py --screenshot > " +
+                              path("py.log") + " 2>&1";
+  const int status = std::system(command.c_str());
+  std::ifstream in(path("py.log"));
+  const std::string log((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  ASSERT_EQ(status, 0) << log;
+  EXPECT_NE(log.find("series sphere.pvd by von_mises level 3"), std::string::npos) << log;
+  EXPECT_NE(log.find("series sphere-plane.pvd by contact_pressure level 3"), std::string::npos)
+      << log;
+  EXPECT_TRUE(fs::exists(path("hertz/open_in_paraview.png")));
+}
+
 TEST_F(Cli, AReportOfSeveralStepsChartsTheirHistories) {
   // the neo-Hookean stretch in 5 steps: iterations per step, residuals, the reaction history
   ASSERT_EQ(run(std::string("analyze ") + MORTISE_SAMPLES_DIR + "/stretch/stretch.json -q -o " +
