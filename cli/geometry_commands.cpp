@@ -5,6 +5,7 @@
 #include "geometry/io/file_utilities.hpp"
 #include "geometry/io/geometry_file.hpp"
 #include "geometry/io/gmsh_mesh.hpp"
+#include "geometry/io/vtk_reader.hpp"
 #include "geometry/lagrange_mesh.hpp"
 #include "geometry/quadrature.hpp"
 #include "geometry/refinement_options.hpp"
@@ -73,6 +74,61 @@ void print_mesh_info(const LagrangeMesh& mesh, const std::string& file, std::ost
   if (stats.inverted_elements > 0)
     out << "warning: " << count(stats.inverted_elements, "element")
         << " with det J <= 0 (inverted or degenerate): the mesh cannot be analysed\n";
+}
+
+/// `mortise info FILE.vtu`: points, cells by type, arrays, time; its hexahedra measured (as
+/// print_mesh_info for Lagrange cells; Bezier cells as single-element NURBS patches).
+void print_vtu_info(const std::string& file, std::ostream& out) {
+  const VtuContents c = read_vtu_contents(file);
+  int n_cells = 0;
+  for (const auto& [type, n] : c.cells)
+    n_cells += n;
+  out << file << ": " << count(c.n_points, "point") << ", " << count(n_cells, "cell") << "\n";
+  for (const auto& [type, n] : c.cells)
+    out << "  " << type << ": " << n << "\n";
+  auto list = [&](const char* what, const std::vector<std::string>& names) {
+    if (names.empty())
+      return;
+    out << what << ":";
+    for (std::size_t i = 0; i < names.size(); ++i)
+      out << (i ? ", " : " ") << names[i];
+    out << "\n";
+  };
+  list("point arrays", c.point_arrays);
+  list("cell arrays", c.cell_arrays);
+  list("field arrays", c.field_arrays);
+  if (c.time)
+    out << "time value " << *c.time << "\n";
+  if (c.lagrange) {
+    print_mesh_info(*c.lagrange, file, out);
+    return;
+  }
+  out << std::setprecision(6) << "bounding box [" << c.low.x() << ", " << c.low.y() << ", "
+      << c.low.z() << "] to [" << c.high.x() << ", " << c.high.y() << ", " << c.high.z() << "]\n";
+  if (c.bezier.empty())
+    return;
+  // det J over the unit cube of each Bezier cell at (p + 1)^3 Gauss points
+  double volume = 0.0, low = 1e300, high = -1e300;
+  int inverted = 0;
+  for (const NurbsPatch& cell : c.bezier) {
+    const int n = std::max({cell.degree(0), cell.degree(1), cell.degree(2)}) + 1;
+    volume += measure(cell, n);
+    const QuadratureRule rule = gauss_legendre(n);
+    bool bad = false;
+    for (const double x : rule.points)
+      for (const double y : rule.points)
+        for (const double z : rule.points) {
+          const double det = jacobian(cell, {x, y, z}).determinant();
+          low = std::min(low, det);
+          high = std::max(high, det);
+          bad = bad || det <= 0;
+        }
+    inverted += bad;
+  }
+  out << "volume " << volume << "\ndet J from " << low << " to " << high
+      << " (over the unit cube of every cell)\n";
+  if (inverted > 0)
+    out << "warning: " << count(inverted, "cell") << " with det J <= 0 (inverted or degenerate)\n";
 }
 
 void print_info(const MultiPatch& model, const std::string& file, std::ostream& out) {
@@ -214,15 +270,22 @@ void add_geometry_commands(CLI::App& app, std::function<int()>& run) {
         "info", "Describe a geometry file: patches, degrees, knot vectors, control point and "
                 "element counts, continuity, boundaries, interfaces, seams and poles, bounding "
                 "box, volume, and the repairs made on reading (notes); of a gmsh .msh mesh its "
-                "nodes, elements, regions, boundaries, bounding box, volume and det J range. "
+                "nodes, elements, regions, boundaries, bounding box, volume and det J range; of "
+                "a VTK .vtu its points, cells by type, arrays, time value and, for hexahedra "
+                "(Lagrange or Bezier), the same measures. "
                 "Example: mortise info "
                 "samples/geometry/hertz_shell.json");
-    info->add_option("file", *file, "Geometry file (.json or G+Smo .xml) or a gmsh .msh mesh")
+    info->add_option("file", *file,
+                     "Geometry file (.json or G+Smo .xml), a gmsh .msh mesh or a VTK .vtu")
         ->required();
     info->callback([&run, file] {
       run = [file] {
         if (file_extension(*file) == ".msh") {
           print_mesh_info(read_msh(*file), *file, std::cout);
+          return 0;
+        }
+        if (file_extension(*file) == ".vtu") {
+          print_vtu_info(*file, std::cout);
           return 0;
         }
         std::vector<std::string> notes;

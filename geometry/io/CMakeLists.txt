@@ -10,6 +10,7 @@ add_library(mortise_geometry_io
   gismo_xml.cpp
   vtk_bezier.cpp
   vtk_lagrange.cpp
+  vtk_reader.cpp
   brep_surfaces.cpp
   geometry_file.cpp
 )

@@ -502,6 +502,41 @@ TEST_F(Cli, AReportOfSeveralStepsChartsTheirHistories) {
   EXPECT_TRUE(fs::exists(path("quiet/summary.json")));
 }
 
+TEST_F(Cli, InfoDescribesAVtu) {
+  // Bezier cells: the undeformed shell octant r 0.8 .. 1 (the t = 0 frame of the stretch-free
+  // Lame sample), its volume pi / 6 (1 - 0.8^3) from the rational Bezier cells
+  ASSERT_EQ(
+      run(std::string("analyze ") + MORTISE_SAMPLES_DIR + "/lame/lame.json -q -o " + path("lame"))
+          .status,
+      0);
+  Result r = run("info " + path("lame/sphere_0000.vtu"));
+  ASSERT_EQ(r.status, 0) << r.output;
+  for (const char* expected : {"VTK_BEZIER_HEXAHEDRON: 216", "RationalWeights (1 component)",
+                               "von_mises (1 component)", "time value 0", "volume 0.255516"})
+    EXPECT_NE(r.output.find(expected), std::string::npos) << expected << "\n" << r.output;
+  EXPECT_EQ(r.output.find("warning"), std::string::npos) << r.output;
+  // Lagrange cells: the closed cylinder in 4 quadratic hexahedra, the seam's nodes once
+  ASSERT_EQ(run("convert " + std::string(MORTISE_TEST_DATA_DIR) +
+                "/closed_cylinder.xml --to lagrange --order 2 -o " + path("c.vtu"))
+                .status,
+            0);
+  r = run("info " + path("c.vtu"));
+  ASSERT_EQ(r.status, 0) << r.output;
+  for (const char* expected : {"VTK_LAGRANGE_HEXAHEDRON: 4", "72 nodes, 4 hexahedra of order 2",
+                               "bounding box [-1.25, -1.25, 0] to [1.25, 1.25, 1]"})
+    EXPECT_NE(r.output.find(expected), std::string::npos) << expected << "\n" << r.output;
+  const std::size_t at = r.output.find("det J from ");
+  ASSERT_NE(at, std::string::npos);
+  EXPECT_GT(std::stod(r.output.substr(at + 11)), 0.0) << r.output;
+  // not a .vtu, and a .vtu cut short: one error line naming the file
+  expect_failure("info " + write("bad.vtu", "garbage"), "bad.vtu: not a VTK unstructured grid",
+                 path("none"));
+  std::ifstream whole(path("c.vtu"));
+  const std::string text((std::istreambuf_iterator<char>(whole)), std::istreambuf_iterator<char>());
+  expect_failure("info " + write("cut.vtu", text.substr(0, text.size() / 2)),
+                 "cut.vtu: ", path("none"));
+}
+
 TEST_F(Cli, MeshioReadsTheLagrangeOutputs) {
   // Debian's meshio (scripts/setup.sh) reads what convert and analyze write for Lagrange
   // meshes: .vtu (file version 1.0, no string arrays), .boundary.vtu and .msh.
