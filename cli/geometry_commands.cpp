@@ -307,7 +307,9 @@ void add_geometry_commands(CLI::App& app, std::function<int()>& run) {
     CLI::App* refine = app.add_subcommand(
         "refine", "Refine a geometry exactly (the geometry does not change, only its basis) and "
                   "write it. In every direction: order elevation first, then graded knots, then "
-                  "explicit knots, then the uniform split of every span: k-refinement.");
+                  "explicit knots, then the uniform split of every span: k-refinement. Example: "
+                  "mortise refine samples/geometry/hertz_shell.json --grade u=max:20:0.75:0.1 "
+                  "--h v=3 --elevate u=1 -o shell.json");
     refine->add_option("file", o->file, "Geometry file (.json or G+Smo .xml)")->required();
     refine
         ->add_option("-o,--output", o->output,
@@ -368,16 +370,23 @@ void add_geometry_commands(CLI::App& app, std::function<int()>& run) {
     };
     auto o = std::make_shared<Options>();
     CLI::App* create = app.add_subcommand(
-        "create", "Build one of the bodies of the paper's examples as exact NURBS and write it.");
+        "create", "Build one of the bodies of the paper's examples as exact NURBS and write it: "
+                  "box, sphere-shell or cylinder-shell (each has its --help). Lengths are "
+                  "--size, --inner-radius, --outer-radius, --width, --layers; points --origin "
+                  "and --center. Example: mortise create sphere-shell -o shell.json");
     create->require_subcommand(1);
     auto output_option = [&](CLI::App* command) {
       command->add_option("-o,--output", o->output, "Output file: .json, .xml or .vtu")->required();
     };
-    CLI::App* box_command = create->add_subcommand("box", "Axis-parallel box (a slab or a block)");
-    box_command->add_option("--origin", o->origin, "Lowest corner x,y,z")
+    CLI::App* box_command = create->add_subcommand(
+        "box", "Axis-parallel box (a slab or a block), one trilinear patch with the faces xmin "
+               "... zmax. Example: mortise create box --origin 0,0,0 --size 20,10,5 -o slab.json");
+    box_command->add_option("--origin", o->origin, "Lowest corner x,y,z (default 0,0,0)")
         ->delimiter(',')
         ->expected(3);
-    box_command->add_option("--size", o->size, "Edge lengths x,y,z")->delimiter(',')->expected(3);
+    box_command->add_option("--size", o->size, "Edge lengths x,y,z (default 1,1,1)")
+        ->delimiter(',')
+        ->expected(3);
     output_option(box_command);
     box_command->callback([&run, o] {
       run = [o] {
@@ -389,8 +398,11 @@ void add_geometry_commands(CLI::App& app, std::function<int()>& run) {
     });
     CLI::App* shell = create->add_subcommand(
         "sphere-shell", "One eighth of a spherical shell: the lower hemisphere cut by x = 0 and "
-                        "y = 0 about the centre (the Hertz body)");
-    shell->add_option("--center", o->center, "Centre x,y,z")->delimiter(',')->expected(3);
+                        "y = 0 about the centre (the Hertz body). Example: mortise create "
+                        "sphere-shell --inner-radius 0.8 --outer-radius 1 -o shell.json");
+    shell->add_option("--center", o->center, "Centre x,y,z (default 0,0,0)")
+        ->delimiter(',')
+        ->expected(3);
     // (--inner-radius as for cylinder-shell; --r-inner and --r-outer are the older names)
     shell->add_option("--inner-radius,--r-inner", o->r_inner, "Inner radius (default 0.8)");
     shell->add_option("--outer-radius,--r-outer", o->r_outer, "Outer radius (default 1)");
@@ -406,15 +418,20 @@ void add_geometry_commands(CLI::App& app, std::function<int()>& run) {
     });
     CLI::App* cylinder = create->add_subcommand(
         "cylinder-shell", "Sector of a cylindrical shell about an axis along y, convex side down, "
-                          "one patch per layer (the elastic ring, the cylinder die)");
-    cylinder->add_option("--center", o->center, "A point of the axis, mid-width: x,y,z")
+                          "one patch per layer (the elastic ring, the cylinder die). Example: "
+                          "mortise create cylinder-shell --inner-radius 0.475 --layers "
+                          "0.025,0.025 --angle 160 --width 0.8 -o ring.json");
+    cylinder
+        ->add_option("--center", o->center, "A point of the axis, mid-width: x,y,z (default 0,0,0)")
         ->delimiter(',')
         ->expected(3);
-    cylinder->add_option("--inner-radius", o->inner_radius, "Inner radius");
-    cylinder->add_option("--layers", o->layers, "Layer thicknesses, inside out: t1,t2,...")
+    cylinder->add_option("--inner-radius", o->inner_radius, "Inner radius (default 0.5)");
+    cylinder
+        ->add_option("--layers", o->layers,
+                     "Layer thicknesses, inside out: t1,t2,... (default 0.1)")
         ->delimiter(',');
     cylinder->add_option("--angle", o->angle, "Enclosed angle in degrees (default 180)");
-    cylinder->add_option("--width", o->width, "Width along the axis");
+    cylinder->add_option("--width", o->width, "Width along the axis (default 1)");
     output_option(cylinder);
     cylinder->callback([&run, o] {
       run = [o] {

@@ -140,6 +140,16 @@ TEST_F(Cli, HelpExplainsEveryOption) {
   EXPECT_EQ(r.status, 0);
   for (const char* option : {"--elevate", "--h", "--insert", "--grade", "--order", "Example"})
     EXPECT_NE(r.output.find(option), std::string::npos) << option;
+  // an example in every command's help
+  for (const char* command : {"info", "refine", "create", "create box", "create sphere-shell",
+                              "create cylinder-shell", "convert", "import", "analyze"}) {
+    const Result help = run(std::string(command) + " --help");
+    EXPECT_EQ(help.status, 0) << command;
+    EXPECT_NE(help.output.find("Example: mortise "), std::string::npos) << command;
+  }
+  // the same quantity has the same name in every create command
+  EXPECT_NE(run("create sphere-shell --help").output.find("--inner-radius"), std::string::npos);
+  EXPECT_NE(run("create cylinder-shell --help").output.find("--inner-radius"), std::string::npos);
 }
 
 TEST_F(Cli, BadInput) {
