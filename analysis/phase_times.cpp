@@ -1,5 +1,6 @@
 #include "analysis/phase_times.hpp"
 
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -118,15 +119,26 @@ double peak_resident_mebibytes() {
   return static_cast<double>(usage.ru_maxrss) / 1024.0; // (Linux: kibibytes)
 }
 
+namespace {
+std::atomic<int> innermost_phase{-1}; ///< for current_phase(), read by other threads
+}
+
 PhaseTimer::PhaseTimer(Phase phase) {
   credit_innermost(); // pauses the enclosing phase
   running().open.push_back(phase);
   ++table().calls[static_cast<int>(phase)];
+  innermost_phase = static_cast<int>(phase);
 }
 
 PhaseTimer::~PhaseTimer() {
   credit_innermost();
   running().open.pop_back(); // the enclosing phase resumes from now
+  innermost_phase = running().open.empty() ? -1 : static_cast<int>(running().open.back());
+}
+
+const char* current_phase() {
+  const int p = innermost_phase;
+  return p < 0 ? nullptr : phase_name(static_cast<Phase>(p));
 }
 
 std::string readable_seconds(double seconds) {

@@ -54,6 +54,10 @@ public:
   PhaseTimer& operator=(const PhaseTimer&) = delete;
 };
 
+/// The name of the phase being timed now (the innermost PhaseTimer), or nullptr; safe to call
+/// from another thread (a progress display).
+const char* current_phase();
+
 /// The table printed at the end of a run: per phase its calls, wall and CPU seconds and share of
 /// the wall time `total_wall` (the rest is "other"), then the peak memory.
 std::string phase_table(const PhaseTimes& times, double total_wall, double total_cpu);

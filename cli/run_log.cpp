@@ -3,11 +3,15 @@
 #include "analysis/phase_times.hpp"
 #include "geometry/error.hpp"
 
+#include <atomic>
 #include <chrono>
+#include <condition_variable>
 #include <fstream>
 #include <iostream>
+#include <mutex>
 #include <streambuf>
 #include <sys/ioctl.h>
+#include <thread>
 #include <unistd.h>
 
 namespace mortise {
@@ -38,13 +42,33 @@ private:
   std::streambuf* second_;
 };
 
-/// Whole lines to the log file; on a terminal each line also replaces the live line.
+/// Whole lines to the log file; on a terminal each line also replaces the live line, and a
+/// heartbeat (RunLog) redraws that line every second with the phase being timed, so that a long
+/// factorization still shows the run alive.
 class IterationBuffer final : public std::streambuf {
 public:
   IterationBuffer(std::streambuf* file, std::streambuf* terminal)
       : file_(file), terminal_(terminal) {}
-  bool live = false;
-  bool shown = false; ///< a live line is on the terminal
+  std::atomic<bool> live = false;
+
+  /// Redraws the live line with the time and the current phase (the heartbeat's call).
+  void refresh() {
+    const std::lock_guard<std::mutex> lock(mutex_);
+    if (shown_ && std::chrono::steady_clock::now() - drawn_ >= std::chrono::milliseconds(900)) {
+      const char* phase = current_phase();
+      draw(phase ? std::string("  (") + phase + ")" : std::string());
+    }
+  }
+  /// Clears the live line; true if there was one.
+  bool clear() {
+    const std::lock_guard<std::mutex> lock(mutex_);
+    if (!shown_)
+      return false;
+    terminal_->sputn("\r\033[K", 4);
+    terminal_->pubsync();
+    shown_ = false;
+    return true;
+  }
 
 protected:
   int overflow(int c) override {
@@ -57,23 +81,13 @@ protected:
       file_->pubsync();
       const std::size_t first = line_.find_first_not_of(' ');
       const std::string text = line_.substr(first, line_.size() - first - 1);
+      const std::lock_guard<std::mutex> lock(mutex_);
       if (first == 0) // a step's first line ("step 3/12  t = 0.25"): the live line's prefix
         step_ = text;
+      last_ = first == 0 ? "" : "  " + text;
       if (live) {
-        // "\r" and "erase to the end of the line" (ANSI), then the step, the line and the time.
-        const double elapsed =
-            std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
-        std::string shown_text = step_ + (first == 0 ? "" : "  " + text);
-        const std::string time = "  [" + readable_seconds(elapsed) + "]";
-        // (cut to the terminal's width: a line that wraps cannot be replaced)
-        winsize size{};
-        if (ioctl(STDOUT_FILENO, TIOCGWINSZ, &size) == 0 && size.ws_col > time.size() + 1 &&
-            shown_text.size() + time.size() + 1 > size.ws_col)
-          shown_text.resize(size.ws_col - time.size() - 1);
-        shown_text = "\r\033[K" + shown_text + time;
-        terminal_->sputn(shown_text.data(), static_cast<std::streamsize>(shown_text.size()));
-        terminal_->pubsync();
-        shown = true;
+        draw("");
+        shown_ = true;
       }
       line_.clear();
     }
@@ -81,10 +95,30 @@ protected:
   }
 
 private:
+  /// "\r" and "erase to the end of the line" (ANSI), then the step, its last line, `extra` and
+  /// the time; cut to the terminal's width (a line that wraps cannot be replaced).
+  void draw(const std::string& extra) {
+    const double elapsed =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+    std::string shown_text = step_ + last_ + extra;
+    const std::string time = "  [" + readable_seconds(elapsed) + "]";
+    winsize size{};
+    if (ioctl(STDOUT_FILENO, TIOCGWINSZ, &size) == 0 && size.ws_col > time.size() + 1 &&
+        shown_text.size() + time.size() + 1 > size.ws_col)
+      shown_text.resize(size.ws_col - time.size() - 1);
+    shown_text = "\r\033[K" + shown_text + time;
+    terminal_->sputn(shown_text.data(), static_cast<std::streamsize>(shown_text.size()));
+    terminal_->pubsync();
+    drawn_ = std::chrono::steady_clock::now();
+  }
+
   std::streambuf* file_;
   std::streambuf* terminal_;
-  std::string line_, step_;
-  std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now();
+  std::string line_; ///< (the writing thread's only)
+  std::mutex mutex_; ///< guards what follows and the terminal writes
+  std::string step_, last_;
+  bool shown_ = false; ///< a live line is on the terminal
+  std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now(), drawn_;
 };
 
 } // namespace
@@ -96,6 +130,11 @@ struct RunLog::Buffers {
   std::unique_ptr<TeeBuffer> out, err;
   std::unique_ptr<IterationBuffer> iterations;
   std::unique_ptr<std::ostream> iteration_stream;
+  // the heartbeat: once a second while a live line is shown
+  std::thread heartbeat;
+  std::mutex stop_mutex;
+  std::condition_variable stop_signal;
+  bool stop = false;
 };
 
 RunLog::RunLog(const std::string& path, const std::string& header)
@@ -117,6 +156,14 @@ RunLog::RunLog(const std::string& path, const std::string& header)
 }
 
 RunLog::~RunLog() {
+  if (buffers_->heartbeat.joinable()) {
+    {
+      const std::lock_guard<std::mutex> lock(buffers_->stop_mutex);
+      buffers_->stop = true;
+    }
+    buffers_->stop_signal.notify_one();
+    buffers_->heartbeat.join();
+  }
   end_live_line();
   std::cout.flush();
   std::cerr.flush();
@@ -125,17 +172,19 @@ RunLog::~RunLog() {
 }
 
 std::ostream& RunLog::iterations(bool live) {
-  buffers_->iterations->live = live;
-  return *buffers_->iteration_stream;
+  Buffers& b = *buffers_;
+  b.iterations->live = live;
+  if (live && !b.heartbeat.joinable())
+    b.heartbeat = std::thread([&b] {
+      std::unique_lock<std::mutex> lock(b.stop_mutex);
+      while (!b.stop_signal.wait_for(lock, std::chrono::seconds(1), [&b] { return b.stop; }))
+        b.iterations->refresh();
+    });
+  return *b.iteration_stream;
 }
 
 void RunLog::end_live_line() {
-  IterationBuffer& b = *buffers_->iterations;
-  if (!b.shown)
-    return;
-  buffers_->cout_buffer->sputn("\r\033[K", 4);
-  buffers_->cout_buffer->pubsync();
-  b.shown = false;
+  buffers_->iterations->clear();
 }
 
 bool stdout_is_terminal() {

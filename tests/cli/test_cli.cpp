@@ -492,6 +492,42 @@ def SaveScreenshot(path, view, ImageResolution): open(path, "w").write("png")
   EXPECT_TRUE(fs::exists(path("hertz/open_in_paraview.png")));
 }
 
+TEST_F(Cli, OnATerminalTheLiveLineShowsTheRunAliveEverySecond) {
+  // The Hertz sample under a pseudo-terminal (util-linux `script`): between Newton iterations
+  // the live line is redrawn every second with the phase being timed, so no gap between two
+  // drawings is much longer than a second, however long one factorization takes.
+  if (std::system("command -v script > /dev/null 2>&1") != 0)
+    GTEST_SKIP() << "util-linux script is not installed";
+  const std::string command = std::string("script -qec \"") + MORTISE_BINARY + " analyze " +
+                              MORTISE_SAMPLES_DIR + "/hertz/hertz.json -o " + path("hertz") +
+                              "\" /dev/null > " + path("terminal.txt") + " 2>&1";
+  ASSERT_EQ(std::system(command.c_str()), 0);
+  std::ifstream in(path("terminal.txt"));
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  std::vector<double> drawn; // the time at the end of every drawing of the live line
+  int heartbeats = 0;        // drawings between iterations, with the phase being timed
+  for (std::size_t k = text.find("\r\033[K"); k != std::string::npos;
+       k = text.find("\r\033[K", k + 1)) {
+    const std::size_t end = text.find_first_of("\r\n", k + 1);
+    const std::string line = text.substr(k + 4, end == std::string::npos ? end : end - k - 4);
+    const std::size_t open = line.rfind("  ["), close = line.rfind(" s]");
+    if (open != std::string::npos && close != std::string::npos && close > open)
+      drawn.push_back(std::stod(line.substr(open + 3, close - open - 3)));
+    for (const char* phase : {"factorization)", "assembly)", "solve)", "projection)", "search)",
+                              "output)", "pattern)", "discretize)"})
+      if (line.find(phase) != std::string::npos && line.find(phase) < open) {
+        ++heartbeats;
+        break;
+      }
+  }
+  EXPECT_GE(heartbeats, 2) << text;
+  ASSERT_GE(drawn.size(), 4u) << text;
+  EXPECT_GT(drawn.back(), 2.0) << "the run was too short to show the heartbeat";
+  for (std::size_t i = 1; i < drawn.size(); ++i)
+    EXPECT_LT(drawn[i] - drawn[i - 1], 2.0)
+        << "no drawing between " << drawn[i - 1] << " s and " << drawn[i] << " s";
+}
+
 TEST_F(Cli, AReportOfSeveralStepsChartsTheirHistories) {
   // the neo-Hookean stretch in 5 steps: iterations per step, residuals, the reaction history
   ASSERT_EQ(run(std::string("analyze ") + MORTISE_SAMPLES_DIR + "/stretch/stretch.json -q -o " +
