@@ -1,5 +1,7 @@
 #include "analysis/static_solver.hpp"
 
+#include "analysis/phase_times.hpp"
+
 #include "geometry/error.hpp"
 
 #include <algorithm>
@@ -203,6 +205,8 @@ StepRecord StaticSolver::solve_to(double t, Verbosity verbosity, std::ostream& l
   // the constant K of the first assembly: the residuals after it are one product, no assembly.
   const bool linear = contributions_.empty() && !follower && all_linear_elastic(bodies_);
   SparseMatrix K_linear;
+  PhaseTimes times_before = phase_times();
+  auto clock_before = std::chrono::steady_clock::now();
   for (int iteration = 0; iteration <= settings_.max_iterations;) {
     if (stop_requested_ && stop_requested_()) {
       record.interrupted = true;
@@ -308,7 +312,20 @@ StepRecord StaticSolver::solve_to(double t, Verbosity verbosity, std::ostream& l
         if (on || off)
           log << " (+" << on << " -" << off << ")";
       }
-      log << "\n" << std::defaultfloat;
+      // the iteration's time, and where it went (the phase timers since the last line)
+      const PhaseTimes spent = phase_times() - times_before;
+      const auto now = std::chrono::steady_clock::now();
+      log << std::fixed << std::setprecision(3) << "  ["
+          << std::chrono::duration<double>(now - clock_before).count() << " s: assembly "
+          << spent.wall_of(Phase::bulk_assembly) + spent.wall_of(Phase::contact_assembly) +
+                 spent.wall_of(Phase::contact_search) + spent.wall_of(Phase::projection)
+          << ", factorization "
+          << spent.wall_of(Phase::symbolic_factorization) +
+                 spent.wall_of(Phase::numeric_factorization)
+          << ", solve " << spent.wall_of(Phase::solve) << "]\n"
+          << std::defaultfloat;
+      times_before = phase_times();
+      clock_before = now;
     };
     if (iteration > 0)
       print(norm);

@@ -740,9 +740,10 @@ TEST_F(Cli, AnalyzeFailureKeepsTheConvergedSteps) {
   // The log holds what was printed, the Newton iterations (not printed without -v) and the error.
   std::ifstream in(path("fails/mortise.log"));
   const std::string log((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  for (const char* expected : {"mortise analyze ", "Eigen 3.", "\"max_cutbacks\": 1", "1 body, ",
-                               "    iteration  1  |r| = ", "step 1/2  t = ", "time per phase:",
-                               "mortise: error: ", "step 2/2 did not converge"})
+  for (const char* expected :
+       {"mortise analyze ", "Eigen 3.", "\"max_cutbacks\": 1", "1 body, ",
+        "    iteration  1  |r| = ", " s: assembly ", ", factorization ",
+        "step 1/2  t = ", "time per phase:", "mortise: error: ", "step 2/2 did not converge"})
     EXPECT_NE(log.find(expected), std::string::npos) << expected << "\n" << log;
   EXPECT_EQ(r.output.find("    iteration"), std::string::npos) << r.output;
   EXPECT_EQ(r.output.find('\r'), std::string::npos); // (not a terminal: no live line)
