@@ -3,9 +3,11 @@
 #include "analysis/phase_times.hpp"
 #include "geometry/error.hpp"
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <condition_variable>
+#include <cstdio>
 #include <fstream>
 #include <iostream>
 #include <mutex>
@@ -82,8 +84,18 @@ protected:
       const std::size_t first = line_.find_first_not_of(' ');
       const std::string text = line_.substr(first, line_.size() - first - 1);
       const std::lock_guard<std::mutex> lock(mutex_);
-      if (first == 0) // a step's first line ("step 3/12  t = 0.25"): the live line's prefix
+      if (first == 0) { // a step's first line ("step 3/12  t = 0.25"): the live line's prefix
         step_ = text;
+        int step = 0, steps = 0;
+        if (std::sscanf(text.c_str(), "step %d/%d", &step, &steps) == 2 && step > 1 &&
+            steps >= step) {
+          // what is left, at the mean time of the steps done
+          step_start_ = seconds_since_start();
+          left_ = step_start_ / (step - 1) * (steps - step + 1);
+        } else {
+          left_ = -1.0;
+        }
+      }
       last_ = first == 0 ? "" : "  " + text;
       if (live) {
         draw("");
@@ -98,10 +110,15 @@ private:
   /// "\r" and "erase to the end of the line" (ANSI), then the step, its last line, `extra` and
   /// the time; cut to the terminal's width (a line that wraps cannot be replaced).
   void draw(const std::string& extra) {
-    const double elapsed =
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
     std::string shown_text = step_ + last_ + extra;
-    const std::string time = "  [" + readable_seconds(elapsed) + "]";
+    const std::string time =
+        "  [" + readable_seconds(seconds_since_start()) +
+        (left_ >= 0
+             ? ", about " +
+                   readable_seconds(std::max(0.0, left_ - (seconds_since_start() - step_start_))) +
+                   " left"
+             : "") +
+        "]";
     winsize size{};
     if (ioctl(STDOUT_FILENO, TIOCGWINSZ, &size) == 0 && size.ws_col > time.size() + 1 &&
         shown_text.size() + time.size() + 1 > size.ws_col)
@@ -112,9 +129,15 @@ private:
     drawn_ = std::chrono::steady_clock::now();
   }
 
+  double seconds_since_start() const {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+  }
+
   std::streambuf* file_;
   std::streambuf* terminal_;
-  std::string line_; ///< (the writing thread's only)
+  std::string line_;   ///< (the writing thread's only)
+  double left_ = -1.0; ///< the estimate of the time left at the step's start (-1: none yet)
+  double step_start_ = 0.0;
   std::mutex mutex_; ///< guards what follows and the terminal writes
   std::string step_, last_;
   bool shown_ = false; ///< a live line is on the terminal

@@ -521,6 +521,16 @@ TEST_F(Cli, OnATerminalTheLiveLineShowsTheRunAliveEverySecond) {
       }
   }
   EXPECT_GE(heartbeats, 2) << text;
+  // from the second step on, an estimate of what is left (the stretch sample's 5 steps)
+  const std::string stretch = std::string("script -qec \"") + MORTISE_BINARY + " analyze " +
+                              MORTISE_SAMPLES_DIR + "/stretch/stretch.json -o " + path("stretch") +
+                              "\" /dev/null > " + path("stretch.txt") + " 2>&1";
+  ASSERT_EQ(std::system(stretch.c_str()), 0);
+  std::ifstream stretch_in(path("stretch.txt"));
+  const std::string lines((std::istreambuf_iterator<char>(stretch_in)),
+                          std::istreambuf_iterator<char>());
+  EXPECT_NE(lines.find("step 2/5  t = 0.4  ["), std::string::npos) << lines;
+  EXPECT_NE(lines.find(" left]"), std::string::npos) << lines;
   ASSERT_GE(drawn.size(), 4u) << text;
   EXPECT_GT(drawn.back(), 2.0) << "the run was too short to show the heartbeat";
   for (std::size_t i = 1; i < drawn.size(); ++i)
