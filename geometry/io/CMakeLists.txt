@@ -22,7 +22,7 @@ target_link_libraries(mortise_geometry_io
 # gmsh adapter (.msh, STEP, BREP): Debian's libgmsh-dev has no CMake package.
 find_path(GMSH_INCLUDE_DIR gmsh.h REQUIRED)
 find_library(GMSH_LIBRARY gmsh REQUIRED)
-add_library(mortise_geometry_gmsh gmsh_session.cpp gmsh_mesh.cpp gmsh_cad.cpp)
+add_library(mortise_geometry_gmsh gmsh_session.cpp gmsh_mesh.cpp gmsh_cad.cpp isolated_reader.cpp)
 target_include_directories(mortise_geometry_gmsh SYSTEM PRIVATE ${GMSH_INCLUDE_DIR})
 target_link_libraries(mortise_geometry_gmsh
   PUBLIC mortise_geometry

@@ -4,12 +4,17 @@
 #include "geometry/io/brep_surfaces.hpp"
 #include "geometry/io/file_utilities.hpp"
 #include "geometry/io/gmsh_session.hpp"
+#include "geometry/io/isolated_reader.hpp"
 #include "geometry/quadrature.hpp"
 
 #include <gmsh.h>
 
+#include <cerrno>
 #include <cstdio>
+#include <cstdlib>
+#include <cstring>
 #include <filesystem>
+#include <unistd.h>
 
 namespace mortise {
 namespace {
@@ -66,13 +71,9 @@ int export_cad(const MultiPatch& multipatch, const std::string& path) {
   return static_cast<int>(surfaces.size());
 }
 
-ImportedSurfaces import_cad(const std::string& path) {
-  const std::string extension = file_extension(path);
-  MORTISE_CHECK(extension == ".step" || extension == ".stp" || extension == ".iges" ||
-                    extension == ".igs" || extension == ".brep",
-                path << ": CAD import reads .step, .stp, .iges, .igs or .brep, not \"" << extension
-                     << "\"");
-  MORTISE_CHECK(std::filesystem::exists(path), path << ": no such file");
+namespace {
+
+ImportedSurfaces import_cad_here(const std::string& path) {
   const GmshSession session;
   gmsh::model::add("import");
   gmsh::vectorpair entities;
@@ -86,9 +87,12 @@ ImportedSurfaces import_cad(const std::string& path) {
   }
   MORTISE_CHECK(!entities.empty(), path << ": the file holds no shapes");
   gmsh::model::occ::synchronize();
-  const std::string brep = temporary_beside(
-      (std::filesystem::temp_directory_path() / std::filesystem::path(path).filename()).string(),
-      ".brep");
+  // a private temporary file (mkstemps: a fresh name, mode 0600), .brep for gmsh's writer
+  std::string brep = (std::filesystem::temp_directory_path() / "mortise-XXXXXX.brep").string();
+  const int fd = ::mkstemps(brep.data(), 5);
+  MORTISE_CHECK(fd >= 0,
+                path << ": cannot create a temporary file (" << std::strerror(errno) << ")");
+  ::close(fd);
   {
     const QuietStdout quiet;
     gmsh::write(brep);
@@ -103,6 +107,25 @@ ImportedSurfaces import_cad(const std::string& path) {
   std::remove(brep.c_str());
   BrepSurfaces parsed = parse_brep_surfaces(text, path);
   return {std::move(parsed.surfaces), std::move(parsed.skipped)};
+}
+
+} // namespace
+
+ImportedSurfaces import_cad(const std::string& path) {
+  const std::string extension = file_extension(path);
+  MORTISE_CHECK(extension == ".step" || extension == ".stp" || extension == ".iges" ||
+                    extension == ".igs" || extension == ".brep",
+                path << ": CAD import reads .step, .stp, .iges, .igs or .brep, not \"" << extension
+                     << "\"");
+  MORTISE_CHECK(std::filesystem::exists(path), path << ": no such file");
+  // OpenCASCADE's readers in a child process: a damaged file cannot crash or hang mortise
+  const std::string bytes = run_isolated(path, "OpenCASCADE", [&path] {
+    const ImportedSurfaces read = import_cad_here(path);
+    return serialize(read.surfaces, read.skipped);
+  });
+  ImportedSurfaces result;
+  deserialize_patches(bytes, result.surfaces, result.skipped);
+  return result;
 }
 
 } // namespace mortise

@@ -3,6 +3,7 @@
 #include "geometry/error.hpp"
 #include "geometry/io/file_utilities.hpp"
 #include "geometry/io/gmsh_session.hpp"
+#include "geometry/io/isolated_reader.hpp"
 
 #include <gmsh.h>
 
@@ -123,8 +124,9 @@ std::vector<std::pair<Side, std::vector<int>>> hexahedron_faces(int p) {
 
 } // namespace
 
-LagrangeMesh read_msh(const std::string& path) {
-  MORTISE_CHECK(std::filesystem::exists(path), path << ": no such file");
+namespace {
+
+LagrangeMesh read_msh_here(const std::string& path) {
   const GmshSession session;
   try {
     gmsh::open(path);
@@ -259,6 +261,15 @@ LagrangeMesh read_msh(const std::string& path) {
     }
   }
   return mesh;
+}
+
+} // namespace
+
+LagrangeMesh read_msh(const std::string& path) {
+  MORTISE_CHECK(std::filesystem::exists(path), path << ": no such file");
+  // gmsh's reader in a child process: a damaged file cannot crash or exhaust mortise
+  return deserialize_lagrange_mesh(
+      run_isolated(path, "gmsh", [&path] { return serialize(read_msh_here(path)); }));
 }
 
 } // namespace mortise

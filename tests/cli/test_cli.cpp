@@ -300,6 +300,25 @@ TEST_F(Cli, ConvertAndImport) {
   EXPECT_EQ(read_geometry_json(path("t.json")).parametric_dimension(), 3);
 }
 
+TEST_F(Cli, DamagedFilesThatCrashGmshOrOpenCascadeAreOneErrorLine) {
+  // A STEP file with one dangling '#' reference (OpenCASCADE's STEP translation dereferences a
+  // null handle) and a .msh with a damaged node count (gmsh 4.8 segfaults): the readers run in
+  // a child process, so each is an error naming the file, exit status 1, no output.
+  const std::string data = MORTISE_TEST_DATA_DIR;
+  expect_failure("import " + data + "/dangling_reference.step -o " + path("s.json"),
+                 "dangling_reference.step: OpenCASCADE crashed reading the file", path("s.json"));
+  expect_failure("info " + data + "/damaged.msh", "damaged.msh: gmsh crashed reading the file",
+                 path("none"));
+  expect_failure("convert " + data + "/damaged.msh -o " + path("m.vtu"),
+                 "damaged.msh: gmsh crashed reading the file", path("m.vtu"));
+  // and the good files still read (through the same child process)
+  ASSERT_EQ(
+      run("convert " + data + "/closed_cylinder.xml --to lagrange -o " + path("c.msh")).status, 0);
+  const Result r = run("info " + path("c.msh"));
+  EXPECT_EQ(r.status, 0) << r.output;
+  EXPECT_NE(r.output.find("72 nodes"), std::string::npos) << r.output;
+}
+
 TEST_F(Cli, InfoDescribesAMshMesh) {
   // The side-4 cube in 2 x 2 x 2 quadratic elements: 125 nodes, volume 64 exactly, det J = 8
   // everywhere (each element is 2 x 2 x 2 over the unit cube); its faces as physical groups.
