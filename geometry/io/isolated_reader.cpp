@@ -2,7 +2,9 @@
 
 #include "geometry/error.hpp"
 
+#include <algorithm>
 #include <cerrno>
+#include <cmath>
 #include <csignal>
 #include <cstdio>
 #include <cstring>
@@ -148,7 +150,11 @@ std::string run_isolated(const std::string& file, const std::string& reader,
   std::cerr.flush();
   std::fflush(nullptr);
   const std::size_t bytes = limits.bytes > 0 ? limits.bytes : default_memory_limit();
-  const unsigned seconds = static_cast<unsigned>(std::max(1.0, limits.seconds));
+  std::error_code error;
+  const auto size = std::filesystem::file_size(file, error);
+  const double megabytes = error ? 0.0 : static_cast<double>(size) / 1e6;
+  const unsigned seconds = static_cast<unsigned>(
+      std::ceil(limits.seconds > 0 ? std::max(1.0, limits.seconds) : 10.0 + 10.0 * megabytes));
   const pid_t child = ::fork();
   if (child < 0) {
     ::close(fd);

@@ -20,7 +20,9 @@
 namespace mortise {
 
 struct IsolationLimits {
-  double seconds = 600.0; ///< wall clock and CPU seconds
+  /// Wall clock and CPU seconds; 0: 10 s plus 10 s per MB of the file (a damaged file that
+  /// hangs its reader is stopped within seconds, a large sound one has its time).
+  double seconds = 0.0;
   /// Address space of the child in bytes; 0: half the machine's physical memory. (Not applied
   /// in a build with AddressSanitizer, whose shadow memory needs terabytes of address space.)
   std::size_t bytes = 0;
