@@ -170,41 +170,57 @@ void add_analysis_command(CLI::App& app, std::function<int()>& run) {
           verbosity == Verbosity::verbose
               ? std::cout
               : run_log->iterations(verbosity == Verbosity::normal && stdout_is_terminal());
-      const StepRecord last = solver.run(
-          scene.steps,
-          [&](const StepRecord& step) {
-            const bool vtu = scene.output.vtu &&
-                             (step.step % scene.output.every == 0 || step.step == scene.steps);
-            if (contact)
-              contact_writer->write_step(step, solver, *contact, vtu, writer);
-            writer.write_step(step, solver, vtu);
-            run_log->end_live_line();
-            if (verbosity != Verbosity::quiet) {
-              const double elapsed =
-                  std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-              std::cout << "step " << step.step << "/" << scene.steps << "  t = " << step.time
-                        << "  " << step.iterations.size() - 1 << " iterations, |r| "
-                        << std::scientific << std::setprecision(2)
-                        << step.iterations.front().residual << " -> "
-                        << step.iterations.back().residual << std::defaultfloat
-                        << (step.cutbacks ? "  (" + std::to_string(step.cutbacks) + " cutbacks)"
-                                          : "")
-                        << "  " << readable_seconds(elapsed) << "\n";
+      StepRecord writing; // the step whose results are being written
+      StepRecord last;
+      try {
+        last = solver.run(
+            scene.steps,
+            [&](const StepRecord& step) {
+              writing = step;
+              const bool vtu = scene.output.vtu &&
+                               (step.step % scene.output.every == 0 || step.step == scene.steps);
               if (contact)
-                for (std::size_t k = 0; k < contact->pairs().size(); ++k) {
-                  const ContactState& c = contact->states()[k];
-                  std::cout << "  " << contact->pairs()[k].name << ": " << c.n_active
-                            << " active, force [" << std::setprecision(6) << c.force.x() << ", "
-                            << c.force.y() << ", " << c.force.z() << "]"
-                            << (c.n_failed
-                                    ? ", " + std::to_string(c.n_failed) + " projections failed"
-                                    : "")
-                            << "\n";
-                }
-              std::cout.flush(); // a step's lines as soon as it is done, also into a file
-            }
-          },
-          Verbosity::verbose, log);
+                contact_writer->write_step(step, solver, *contact, vtu, writer);
+              writer.write_step(step, solver, vtu);
+              run_log->end_live_line();
+              if (verbosity != Verbosity::quiet) {
+                const double elapsed =
+                    std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+                std::cout << "step " << step.step << "/" << scene.steps << "  t = " << step.time
+                          << "  " << step.iterations.size() - 1 << " iterations, |r| "
+                          << std::scientific << std::setprecision(2)
+                          << step.iterations.front().residual << " -> "
+                          << step.iterations.back().residual << std::defaultfloat
+                          << (step.cutbacks ? "  (" + std::to_string(step.cutbacks) + " cutbacks)"
+                                            : "")
+                          << "  " << readable_seconds(elapsed) << "\n";
+                if (contact)
+                  for (std::size_t k = 0; k < contact->pairs().size(); ++k) {
+                    const ContactState& c = contact->states()[k];
+                    std::cout << "  " << contact->pairs()[k].name << ": " << c.n_active
+                              << " active, force [" << std::setprecision(6) << c.force.x() << ", "
+                              << c.force.y() << ", " << c.force.z() << "]"
+                              << (c.n_failed
+                                      ? ", " + std::to_string(c.n_failed) + " projections failed"
+                                      : "")
+                              << "\n";
+                  }
+                std::cout.flush(); // a step's lines as soon as it is done, also into a file
+              }
+            },
+            Verbosity::verbose, log);
+      } catch (const Error& e) {
+        // An output that cannot be written (a full disk): summary.json says so, if it still can.
+        writing.failure = e.what();
+        writing.converged = false;
+        try {
+          writer.finish(
+              solver, &writing,
+              std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
+        } catch (const Error&) {
+        }
+        throw;
+      }
       double seconds =
           std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
       // Where the time went: the phase table (wall seconds from the start, CPU of the process).

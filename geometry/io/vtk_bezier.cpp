@@ -13,7 +13,9 @@
 #include <vtkHigherOrderHexahedron.h>
 #include <vtkHigherOrderQuadrilateral.h>
 #include <vtkIntArray.h>
+#include <vtkLogger.h>
 #include <vtkNew.h>
+#include <vtkObject.h>
 #include <vtkObjectFactory.h>
 #include <vtkPointData.h>
 #include <vtkPoints.h>
@@ -38,6 +40,17 @@ int vtk_point_index(int dim, const std::array<int, 3>& ijk, const std::array<int
 }
 
 } // namespace
+
+void silence_vtk() {
+  // A failed write or read is reported by mortise, naming the file: not by VTK's own error
+  // output (vtkErrorMacro) and log (vtkLogger's coloured lines on stderr) as well.
+  static const bool silenced = [] {
+    vtkObject::GlobalWarningDisplayOff();
+    vtkLogger::SetStderrVerbosity(vtkLogger::VERBOSITY_OFF);
+    return true;
+  }();
+  (void)silenced;
+}
 
 std::string vtk_version() {
   return vtkVersion::GetVTKVersion();
@@ -66,6 +79,7 @@ void write_vtu_atomically(vtkUnstructuredGrid* grid, const std::string& path,
     value->InsertNextValue(*time);
     grid->GetFieldData()->AddArray(value);
   }
+  silence_vtk();
   const std::string temporary = temporary_beside(path, ".vtu");
   vtkSmartPointer<vtkXMLUnstructuredGridWriter> writer =
       version == VtuFileVersion::v1_0

@@ -1,6 +1,7 @@
 #include "geometry/io/vtk_reader.hpp"
 
 #include "geometry/error.hpp"
+#include "geometry/io/vtk_writer.hpp"
 
 #include <vtkCellData.h>
 #include <vtkCellType.h>
@@ -96,10 +97,8 @@ VtuContents read_vtu_contents(const std::string& path) {
   MORTISE_CHECK(reader->CanReadFile(path.c_str()),
                 path << ": not a VTK unstructured grid file (.vtu)");
   reader->SetFileName(path.c_str());
-  const int warnings = vtkObject::GetGlobalWarningDisplay();
-  vtkObject::GlobalWarningDisplayOff(); // a broken file: one error line of ours, not VTK's log
+  silence_vtk(); // a broken file: one error line of ours, not VTK's log
   reader->Update();
-  vtkObject::SetGlobalWarningDisplay(warnings);
   vtkUnstructuredGrid* grid = reader->GetOutput();
   MORTISE_CHECK(!reader->failed() && grid,
                 path << ": VTK cannot read the file (truncated or not valid XML)");

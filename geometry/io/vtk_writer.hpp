@@ -20,6 +20,9 @@ void write_vtu_atomically(vtkUnstructuredGrid* grid, const std::string& path,
                           std::optional<double> time = std::nullopt,
                           VtuFileVersion version = VtuFileVersion::vtk);
 
+/// Turns VTK's own error output and log off (once per process): mortise reports what failed.
+void silence_vtk();
+
 /// The VTK library's version (for --version).
 std::string vtk_version();
 

@@ -23,6 +23,7 @@
 #include <fstream>
 #include <numbers>
 #include <set>
+#include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -776,6 +777,57 @@ TEST_F(Cli, AnalyzeFailureKeepsTheConvergedSteps) {
     EXPECT_NE(log.find(expected), std::string::npos) << expected << "\n" << log;
   EXPECT_EQ(r.output.find("    iteration"), std::string::npos) << r.output;
   EXPECT_EQ(r.output.find('\r'), std::string::npos); // (not a terminal: no live line)
+}
+
+TEST_F(Cli, ARunOntoAFullDiskStopsNamingTheFileAndLeavesNoTruncatedFile) {
+  // A full disk, as a write sees it: RLIMIT_FSIZE 30 KB (with SIGXFSZ ignored, a write past it
+  // fails with EFBIG). The stretch sample in 40 steps: summary.json outgrows the limit at step
+  // 30, every .vtu stays under it.
+  const std::string scene = std::string(MORTISE_SAMPLES_DIR) + "/stretch/stretch.json";
+  const std::string out = path("full");
+  const pid_t child = fork();
+  ASSERT_GE(child, 0);
+  if (child == 0) {
+    const int log = ::open(path("full.log").c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    dup2(log, STDOUT_FILENO);
+    dup2(log, STDERR_FILENO);
+    std::signal(SIGXFSZ, SIG_IGN);
+    const rlimit size{30 * 1024, 30 * 1024};
+    setrlimit(RLIMIT_FSIZE, &size);
+    execl(MORTISE_BINARY, MORTISE_BINARY, "analyze", scene.c_str(), "-q", "--set", "steps=40", "-o",
+          out.c_str(), static_cast<char*>(nullptr));
+    _exit(127);
+  }
+  int status = 0;
+  ASSERT_EQ(waitpid(child, &status, 0), child);
+  std::ifstream in(path("full.log"));
+  const std::string printed((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  ASSERT_TRUE(WIFEXITED(status));
+  EXPECT_EQ(WEXITSTATUS(status), 1) << printed;
+  EXPECT_NE(printed.find("mortise: error: " + out + "/summary.json: writing failed"),
+            std::string::npos)
+      << printed;
+  EXPECT_EQ(printed.find("vtk"), std::string::npos) << printed; // no VTK log before it
+  // every file under its final name is whole; no temporary is left
+  int frames = 0;
+  for (const auto& entry : fs::directory_iterator(out)) {
+    const std::string name = entry.path().filename().string();
+    EXPECT_EQ(name.find(".tmp-"), std::string::npos) << name;
+    std::ifstream file(entry.path());
+    const std::string text((std::istreambuf_iterator<char>(file)),
+                           std::istreambuf_iterator<char>());
+    if (name.ends_with(".vtu")) {
+      ++frames;
+      EXPECT_TRUE(text.ends_with("</VTKFile>\n")) << name;
+    }
+    if (name.ends_with(".json")) {
+      EXPECT_TRUE(nlohmann::json::accept(text)) << name;
+    }
+  }
+  EXPECT_GT(frames, 10);
+  const nlohmann::json summary = read_json(out + "/summary.json"); // the last whole version
+  EXPECT_EQ(summary["status"], "running");
+  EXPECT_GT(summary["steps"].size(), 10u);
 }
 
 TEST_F(Cli, AnalyzeInterruptedBySigintKeepsTheConvergedSteps) {
