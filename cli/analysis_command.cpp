@@ -9,6 +9,7 @@
 #include "contact/io/contact_scene.hpp"
 #include "geometry/error.hpp"
 #include "geometry/io/file_utilities.hpp"
+#include "geometry/refinement_options.hpp"
 
 #include <chrono>
 #include <csignal>
@@ -90,6 +91,12 @@ void add_analysis_command(CLI::App& app, std::function<int()>& run) {
                       "Output directory (default: out/ and the scene file's stem)");
   analyze->add_option("--threads", o->threads, "OpenMP threads for the assembly (default: all)")
       ->check(CLI::Range(1, 4096));
+  analyze
+      ->add_option("--max-control-points", refinement_limit(),
+                   "The most control points a body's refinement may make (default 1e8: about "
+                   "3 GiB of coordinates alone); past it the scene is refused before anything "
+                   "is allocated")
+      ->check(CLI::PositiveNumber);
   analyze->add_flag("-q,--quiet", o->quiet, "Print only the summary");
   analyze->add_flag("-v,--verbose", o->verbose, "Print every Newton iteration");
   analyze->add_option("--set", o->overrides,

@@ -338,6 +338,11 @@ void add_geometry_commands(CLI::App& app, std::function<int()>& run) {
             "DIR=SIDE:N:geometric:R grows element lengths by R away from SIDE. The paper's Hertz "
             "mesh: --grade u=max:20:0.75:0.1")
         ->take_all();
+    refine
+        ->add_option("--max-control-points", refinement_limit(),
+                     "The most control points the refinement may make (default 1e8: about 3 GiB "
+                     "of coordinates alone); past it the command is refused before it allocates")
+        ->check(CLI::PositiveNumber);
     refine->add_option("--order", o->order,
                        "elevate-first (default: k-refinement, new knots get continuity C^{p-1} of "
                        "the raised degree) or insert-first (h- then p-refinement)");

@@ -138,11 +138,12 @@ MultiPatch apply_refinement(const MultiPatch& multipatch, const RefinementOption
     }
     at_least += points;
   }
-  MORTISE_CHECK(at_least <= max_refined_control_points,
+  const double limit = refinement_limit();
+  MORTISE_CHECK(at_least <= limit,
                 "the refinement would make at least "
-                    << at_least << " control points, more than the " << max_refined_control_points
-                    << " mortise refines to (about " << max_refined_control_points * 32 / (1 << 30)
-                    << " GiB of coordinates and weights)");
+                    << at_least << " control points, more than the " << limit
+                    << " mortise refines to (about " << limit * 32 / (1 << 30)
+                    << " GiB of coordinates and weights; --max-control-points raises it)");
   for (NurbsPatch& patch : refined.patches)
     for (int d = 0; d < dim; ++d) {
       const DirectionRefinement& r = options.directions[d];
@@ -164,6 +165,11 @@ MultiPatch apply_refinement(const MultiPatch& multipatch, const RefinementOption
                       << ": the patches' directions there do not line up the same way, so "
                          "refine the matching directions alike");
   return refined;
+}
+
+double& refinement_limit() {
+  static double limit = 1e8;
+  return limit;
 }
 
 } // namespace mortise

@@ -33,9 +33,12 @@ RefinementOptions parse_refinement_options(const std::vector<std::string>& eleva
 /// Applies the refinement to every patch, direction by direction: elevation, then grading, then
 /// the explicit knots, then the uniform split of every span (elevation last with
 /// insert_then_elevate). Throws if the result breaks a conforming interface.
-/// Throws before it starts if the result would have more than max_refined_control_points.
+/// Throws before it starts if the result would have more than refinement_limit() control points.
 MultiPatch apply_refinement(const MultiPatch& multipatch, const RefinementOptions& options);
 
-constexpr double max_refined_control_points = 1e8;
+/// The most control points a refinement may make (default 1e8, about 3 GiB of coordinates and
+/// weights): the process-wide bound that `refine --max-control-points` and `analyze
+/// --max-control-points` change (and the fuzz targets lower).
+double& refinement_limit();
 
 } // namespace mortise

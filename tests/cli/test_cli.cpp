@@ -163,6 +163,12 @@ TEST_F(Cli, BadInput) {
   expect_failure("refine " + write("box.json", good_box) + " --h u=5000 --h v=5000 --h w=5000 -o " +
                      out,
                  "the refinement would make at least 1.25", out);
+  // the bound is an option: lowered here (refine, and a scene's refinement in analyze)
+  expect_failure("refine " + path("box.json") + " --h 5 --max-control-points 100 -o " + out,
+                 "at least 216 control points, more than the 100", out);
+  expect_failure(std::string("analyze ") + MORTISE_SAMPLES_DIR +
+                     "/stretch/stretch.json --max-control-points 10 -o " + path("capped"),
+                 "control points, more than the 10 ", path("capped"));
   fs::create_symlink("/dev/zero", path("zero.json"));
   expect_failure("info " + path("zero.json"), "zero.json: is not a regular file", out);
   expect_failure("refine " + write("malformed.json", "{\"patches\": [") + " -o " + out,
