@@ -13,6 +13,7 @@ option(MORTISE_WERROR "Treat warnings as errors (CI)" OFF)
 option(MORTISE_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(MORTISE_BUILD_TESTS "Build the tests" ON)
 option(MORTISE_BUILD_BENCH "Build the benchmarks in bench/" ON)
+option(MORTISE_FUZZ "Build the libFuzzer targets in fuzz/ (clang; scripts/fuzz.sh)" OFF)
 
 add_library(mortise_warnings INTERFACE)
 # (-Wno-missing-field-initializers: the value types have default member initializers and are
@@ -21,6 +22,15 @@ target_compile_options(mortise_warnings INTERFACE -Wall -Wextra -Wpedantic
                        -Wno-missing-field-initializers $<$<BOOL:${MORTISE_WERROR}>:-Werror>)
 if(MORTISE_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer
+                      -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+if(MORTISE_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "MORTISE_FUZZ needs clang (libFuzzer): CXX=clang++")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer
                       -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
 endif()
@@ -39,4 +49,7 @@ if(MORTISE_BUILD_TESTS)
 endif()
 if(MORTISE_BUILD_BENCH)
   add_subdirectory(bench)
+endif()
+if(MORTISE_FUZZ)
+  add_subdirectory(fuzz)
 endif()

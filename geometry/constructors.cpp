@@ -170,7 +170,8 @@ std::pair<NurbsPatch, NurbsPatch> make_compatible(const NurbsPatch& a, const Nur
 }
 
 NurbsPatch ruled(const NurbsPatch& a, const NurbsPatch& b) {
-  const auto [pa, pb] = make_compatible(a, b);
+  const auto compatible = make_compatible(a, b); // (named: clang 14 captures no bindings)
+  const NurbsPatch &pa = compatible.first, &pb = compatible.second;
   return add_direction(pa, KnotVector::uniform(1, 1), [&](int k) {
     return k == 0 ? std::make_pair(pa.control_points(), pa.weights())
                   : std::make_pair(pb.control_points(), pb.weights());

@@ -18,6 +18,7 @@ packages=(
   libbenchmark-dev         # bench/
   python3-meshio           # tests only: the Lagrange .vtu and .msh outputs read by meshio
   chromium                 # tests only: report.html rendered by a real browser (headless)
+  clang libclang-rt-14-dev libomp-14-dev  # fuzz/: libFuzzer targets (scripts/fuzz.sh)
 )
 
 missing=()

@@ -26,6 +26,11 @@ MultiPatch read_as_written(const std::string& path) {
 
 MultiPatch read_geometry(const std::string& path, std::vector<std::string>* notes) {
   MultiPatch model = read_as_written(path);
+  repair_geometry(model, path, notes);
+  return model;
+}
+
+void repair_geometry(MultiPatch& model, const std::string& path, std::vector<std::string>* notes) {
   std::vector<std::string> said;
   for (const int p : reorient_left_handed(model))
     said.push_back(path + ": patch " + std::to_string(p) +
@@ -39,7 +44,6 @@ MultiPatch read_geometry(const std::string& path, std::vector<std::string>* note
   model.interfaces.insert(model.interfaces.end(), seams.begin(), seams.end());
   if (notes)
     notes->insert(notes->end(), said.begin(), said.end());
-  return model;
 }
 
 void write_geometry(const MultiPatch& multipatch, const std::string& path) {

@@ -14,6 +14,9 @@ namespace mortise {
 /// seam of a patch closed on itself, or two patches that meet) are tied (detect_interfaces).
 /// Each repair is said in `notes`, one line each, naming the file.
 MultiPatch read_geometry(const std::string& path, std::vector<std::string>* notes = nullptr);
+/// The repairs of read_geometry on a model read from `source` (for models parsed from text).
+void repair_geometry(MultiPatch& model, const std::string& source,
+                     std::vector<std::string>* notes = nullptr);
 void write_geometry(const MultiPatch& multipatch, const std::string& path);
 
 } // namespace mortise
