@@ -16,6 +16,7 @@
 #include <vtkUnstructuredGrid.h>
 #include <vtkXMLUnstructuredGridReader.h>
 
+#include <chrono>
 #include <csignal>
 #include <cstdio>
 #include <fcntl.h>
@@ -316,6 +317,13 @@ TEST_F(Cli, DamagedFilesThatCrashGmshOrOpenCascadeAreOneErrorLine) {
                  "dangling_reference.step: OpenCASCADE crashed reading the file", path("s.json"));
   expect_failure("info " + data + "/damaged.msh", "damaged.msh: gmsh crashed reading the file",
                  path("none"));
+  // a BREP on which OpenCASCADE does not return (one number changed to 1e-300): stopped at the
+  // time limit of a small file (10 s), well within 20 s
+  const auto start = std::chrono::steady_clock::now();
+  expect_failure("import " + data + "/hangs_opencascade.brep -o " + path("h.json"),
+                 "hangs_opencascade.brep: OpenCASCADE took longer than 11 s reading the file",
+                 path("h.json"));
+  EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(), 20.0);
   expect_failure("convert " + data + "/damaged.msh -o " + path("m.vtu"),
                  "damaged.msh: gmsh crashed reading the file", path("m.vtu"));
   // and the good files still read (through the same child process)
