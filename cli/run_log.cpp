@@ -135,11 +135,11 @@ private:
 
   std::streambuf* file_;
   std::streambuf* terminal_;
-  std::string line_;   ///< (the writing thread's only)
-  double left_ = -1.0; ///< the estimate of the time left at the step's start (-1: none yet)
-  double step_start_ = 0.0;
+  std::string line_; ///< (the writing thread's only)
   std::mutex mutex_; ///< guards what follows and the terminal writes
   std::string step_, last_;
+  double left_ = -1.0; ///< the estimate of the time left at the step's start (-1: none yet)
+  double step_start_ = 0.0;
   bool shown_ = false; ///< a live line is on the terminal
   std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now(), drawn_;
 };
