@@ -1,5 +1,5 @@
 #pragma once
-// Shared by the libFuzzer targets (fuzz/README.md): bad input must end in a mortise::Error,
+// Shared by the libFuzzer targets (docs/fuzzing.md): bad input must end in a mortise::Error,
 // the error every command turns into one line and exit status 1. Any other exception escapes
 // the target and libFuzzer reports it (mortise would print "internal error", exit status 2),
 // as it reports a crash, a leak, undefined behaviour, a hang (-timeout) or a memory blow-up
