@@ -13,7 +13,29 @@ Json parse(const std::string& text, const std::string& source) {
   } catch (const Json::parse_error& e) {
     throw Error(source + ": malformed JSON at " +
                 line_and_column(text, e.byte == 0 ? 0 : e.byte - 1) + ": " + e.what());
-  } catch (const Json::exception& e) { // e.g. a number beyond the range of a double: 1e309
+  } catch (const Json::out_of_range& e) { // a number beyond the range of a double: 1e309
+    // nlohmann says "number overflow parsing '1e309'": find it, and the key before it
+    const std::string what = e.what(), mark = "parsing '";
+    const std::size_t from = what.find(mark), to = what.rfind('\'');
+    const std::string number = from != std::string::npos && to > from
+                                   ? what.substr(from + mark.size(), to - from - mark.size())
+                                   : std::string();
+    const std::size_t at = number.empty() ? std::string::npos : text.find(number);
+    if (at == std::string::npos)
+      throw Error(source + ": a number beyond the range of a double (" + what + ")");
+    std::string key;
+    const std::size_t colon = text.rfind(':', at);
+    if (colon != std::string::npos) {
+      const std::size_t close = text.rfind('"', colon),
+                        open = close == std::string::npos || close == 0
+                                   ? std::string::npos
+                                   : text.rfind('"', close - 1);
+      if (open != std::string::npos)
+        key = " (key \"" + text.substr(open + 1, close - open - 1) + "\")";
+    }
+    throw Error(source + ": the number " + number + " at " + line_and_column(text, at) + key +
+                " is beyond the range of a double");
+  } catch (const Json::exception& e) {
     throw Error(source + ": " + e.what());
   }
 }

@@ -170,6 +170,12 @@ TEST_F(Cli, BadInput) {
   expect_failure(std::string("analyze ") + MORTISE_SAMPLES_DIR +
                      "/stretch/stretch.json --max-control-points 10 -o " + path("capped"),
                  "control points, more than the 10 ", path("capped"));
+  // a number beyond a double: the file, where and the key, exit status 1 (not an internal error)
+  std::string huge = good_box;
+  huge.replace(huge.find("[1,1,1]]"), 7, "[1,1,1e309]");
+  expect_failure("info " + write("huge.json", huge),
+                 "huge.json: the number 1e309 at line 4, column ", out);
+  expect_failure("info " + path("huge.json"), "(key \"control_points\") is beyond the range", out);
   fs::create_symlink("/dev/zero", path("zero.json"));
   expect_failure("info " + path("zero.json"), "zero.json: is not a regular file", out);
   expect_failure("refine " + write("malformed.json", "{\"patches\": [") + " -o " + out,
@@ -211,7 +217,7 @@ TEST_F(Cli, BadInput) {
   expect_failure("info " + write("geometry.iges", "x"), "unknown geometry file type \".iges\"",
                  out);
   expect_failure("refine " + write("huge.json", "{\"mortise_geometry\": 1e309}") + " -o " + out,
-                 "huge.json: [json.exception.out_of_range.406] number overflow parsing '1e309'",
+                 "huge.json: the number 1e309 at line 1, column 22 (key \"mortise_geometry\")",
                  out);
   // CLI11's own errors: status 1, with a message
   const Result r = run("refine " + good);
