@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <charconv>
 #include <cstring>
+#include <limits>
 #include <iomanip>
 #include <map>
 #include <sstream>
@@ -54,7 +55,9 @@ std::vector<double> numbers_in(const pugi::xml_node& node, const XmlContext& at)
 std::vector<int> integers_in(const pugi::xml_node& node, const XmlContext& at) {
   std::vector<int> result;
   for (const double v : numbers_in(node, at)) {
-    if (v != static_cast<int>(v))
+    // (the range first: casting a double beyond int is undefined; found by fuzz_gismo_xml)
+    if (!(v >= std::numeric_limits<int>::min() && v <= std::numeric_limits<int>::max()) ||
+        v != static_cast<int>(v))
       at.fail(node, "expected an integer, got " + std::to_string(v));
     result.push_back(static_cast<int>(v));
   }

@@ -12,6 +12,8 @@
 
 #include <gtest/gtest.h>
 
+#include <fstream>
+
 #include <filesystem>
 #include <numbers>
 
@@ -183,6 +185,15 @@ TEST(GismoXml, ErrorsNameTheFileAndElement) {
   t = good;
   t.replace(t.find("   1 1 1\n"), 9, "");
   EXPECT_NE(parse(t).find("calls for 8 control points"), std::string::npos) << parse(t);
+  // an integer beyond int in an interface list (fuzz_gismo_xml's finding: the cast was
+  // undefined behaviour, UBSan stopped it) is an input error
+  std::ifstream in(std::string(MORTISE_GISMO_DATA_DIR) + "/fuzz_gismo_int_overflow.xml");
+  const std::string overflow((std::istreambuf_iterator<char>(in)),
+                             std::istreambuf_iterator<char>());
+  ASSERT_FALSE(overflow.empty());
+  EXPECT_NE(parse(overflow).find("expected an integer, got 32222222222222221312"),
+            std::string::npos)
+      << parse(overflow);
 }
 
 TEST(GismoXml, ClosedRingWithRepeatedKnots) {
