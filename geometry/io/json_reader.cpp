@@ -4,6 +4,8 @@
 
 #include <algorithm>
 #include <cctype>
+#include <cstdint>
+#include <limits>
 
 namespace mortise::json {
 
@@ -80,6 +82,13 @@ double positive_number_at(const Json& j, const Context& at) {
 int integer_at(const Json& j, const Context& at) {
   if (!j.is_number_integer())
     at.fail(std::string("expected an integer, got ") + j.type_name());
+  // (nlohmann's get<int> would cut an integer beyond int to another value)
+  const bool fits = j.is_number_unsigned()
+                        ? j.get<std::uint64_t>() <= std::uint64_t(std::numeric_limits<int>::max())
+                        : j.get<std::int64_t>() >= std::numeric_limits<int>::min() &&
+                              j.get<std::int64_t>() <= std::numeric_limits<int>::max();
+  if (!fits)
+    at.fail("the integer " + j.dump() + " is beyond the range of an int");
   return j.get<int>();
 }
 

@@ -176,6 +176,12 @@ TEST_F(Cli, BadInput) {
   expect_failure("info " + write("huge.json", huge),
                  "huge.json: the number 1e309 at line 4, column ", out);
   expect_failure("info " + path("huge.json"), "(key \"control_points\") is beyond the range", out);
+  std::string wide = good_box;
+  wide.replace(wide.find("[1,1,1]"), 7, "[4294967297,1,1]");
+  expect_failure("info " + write("wide.json", wide),
+                 "wide.json: patches[0].degrees[0]: the integer 4294967297 is beyond the range of "
+                 "an int",
+                 out);
   fs::create_symlink("/dev/zero", path("zero.json"));
   expect_failure("info " + path("zero.json"), "zero.json: is not a regular file", out);
   expect_failure("refine " + write("malformed.json", "{\"patches\": [") + " -o " + out,
