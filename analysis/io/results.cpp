@@ -83,10 +83,10 @@ ResultWriter::ResultWriter(const Scene& scene, std::string directory)
     : scene_(scene), directory_(std::move(directory)) {
   std::error_code error;
   std::filesystem::create_directories(directory_, error);
-  MORTISE_CHECK(!error && std::filesystem::is_directory(directory_),
+  MORTISE_CHECK(!error && std::filesystem::is_directory(directory_, error),
                 directory_ << ": cannot create the output directory (" << error.message() << ")");
   const std::filesystem::path manifest = std::filesystem::path(directory_) / "manifest.txt";
-  if (std::filesystem::is_regular_file(manifest)) {
+  if (std::filesystem::is_regular_file(manifest, error)) {
     std::istringstream listed(read_text_file(manifest.string()));
     for (std::string name; std::getline(listed, name);)
       if (!name.empty() && name.find('/') == std::string::npos && name != "." && name != "..")

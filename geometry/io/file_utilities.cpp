@@ -13,13 +13,26 @@
 
 namespace mortise {
 
-std::string read_text_file(const std::string& path) {
-  MORTISE_CHECK(std::filesystem::exists(path), path << ": no such file");
-  MORTISE_CHECK(!std::filesystem::is_directory(path), path << ": is a directory, expected a file");
-  // A regular file of bounded size (not a device such as /dev/zero, read without end).
-  MORTISE_CHECK(std::filesystem::is_regular_file(path),
+void check_input_file(const std::string& path) {
+  // (the error_code overloads: a name too long for the file system is an input error, not a
+  // std::filesystem exception; found by fuzz_scene)
+  std::error_code error;
+  const std::filesystem::file_status status = std::filesystem::status(path, error);
+  MORTISE_CHECK(!error || error == std::errc::no_such_file_or_directory,
+                path << ": cannot be read (" << error.message() << ")");
+  MORTISE_CHECK(std::filesystem::exists(status), path << ": no such file");
+  MORTISE_CHECK(!std::filesystem::is_directory(status),
+                path << ": is a directory, expected a file");
+  // A regular file (not a device such as /dev/zero, read without end).
+  MORTISE_CHECK(std::filesystem::is_regular_file(status),
                 path << ": is not a regular file (a device, a pipe or a socket)");
-  const std::uintmax_t size = std::filesystem::file_size(path);
+}
+
+std::string read_text_file(const std::string& path) {
+  check_input_file(path);
+  std::error_code error;
+  const std::uintmax_t size = std::filesystem::file_size(path, error);
+  MORTISE_CHECK(!error, path << ": cannot be read (" << error.message() << ")");
   MORTISE_CHECK(size <= max_text_file_bytes, path << ": " << size << " bytes, more than the "
                                                   << max_text_file_bytes
                                                   << " a geometry or scene file may have");

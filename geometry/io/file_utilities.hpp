@@ -9,6 +9,9 @@ namespace mortise {
 
 /// The whole file as a string; throws mortise::Error naming the file if it cannot be read.
 std::string read_text_file(const std::string& path);
+/// Throws an Error naming the file unless `path` is an existing regular file (never a
+/// std::filesystem exception: a name too long, a loop of links and the like are input errors).
+void check_input_file(const std::string& path);
 /// The largest text file read_text_file accepts (1 GiB).
 constexpr std::uintmax_t max_text_file_bytes = std::uintmax_t{1} << 30;
 

@@ -8,8 +8,8 @@
 #include <algorithm>
 #include <charconv>
 #include <cstring>
-#include <limits>
 #include <iomanip>
+#include <limits>
 #include <map>
 #include <sstream>
 

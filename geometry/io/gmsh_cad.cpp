@@ -117,7 +117,7 @@ ImportedSurfaces import_cad(const std::string& path) {
                     extension == ".igs" || extension == ".brep",
                 path << ": CAD import reads .step, .stp, .iges, .igs or .brep, not \"" << extension
                      << "\"");
-  MORTISE_CHECK(std::filesystem::exists(path), path << ": no such file");
+  check_input_file(path);
   // OpenCASCADE's readers in a child process: a damaged file cannot crash or hang mortise
   const std::string bytes = run_isolated(path, "OpenCASCADE", [&path] {
     const ImportedSurfaces read = import_cad_here(path);

@@ -266,7 +266,7 @@ LagrangeMesh read_msh_here(const std::string& path) {
 } // namespace
 
 LagrangeMesh read_msh(const std::string& path) {
-  MORTISE_CHECK(std::filesystem::exists(path), path << ": no such file");
+  check_input_file(path);
   // gmsh's reader in a child process: a damaged file cannot crash or exhaust mortise
   return deserialize_lagrange_mesh(
       run_isolated(path, "gmsh", [&path] { return serialize(read_msh_here(path)); }));

@@ -1,6 +1,7 @@
 #include "geometry/io/vtk_reader.hpp"
 
 #include "geometry/error.hpp"
+#include "geometry/io/file_utilities.hpp"
 #include "geometry/io/vtk_writer.hpp"
 
 #include <vtkCellData.h>
@@ -92,7 +93,7 @@ vtkStandardNewMacro(CheckedReader);
 } // namespace
 
 VtuContents read_vtu_contents(const std::string& path) {
-  MORTISE_CHECK(std::filesystem::is_regular_file(path), path << ": no such file");
+  check_input_file(path);
   vtkNew<CheckedReader> reader;
   MORTISE_CHECK(reader->CanReadFile(path.c_str()),
                 path << ": not a VTK unstructured grid file (.vtu)");

@@ -182,6 +182,14 @@ TEST_F(Cli, BadInput) {
                  "wide.json: patches[0].degrees[0]: the integer 4294967297 is beyond the range of "
                  "an int",
                  out);
+  // a file name too long for the file system (fuzz_scene's finding: std::filesystem threw, the
+  // CLI said "internal error"): an input error, from a command and from a scene
+  const std::string long_name = path(std::string(300, 'g') + ".json");
+  expect_failure("info " + long_name, "cannot be read (File name too long)", out);
+  expect_failure(std::string("analyze ") + MORTISE_SAMPLES_DIR +
+                     "/stretch/stretch.json --set 'bodies[0].geometry=\"" + std::string(300, 'g') +
+                     ".json\"' -o " + path("long"),
+                 "cannot be read (File name too long)", path("long"));
   fs::create_symlink("/dev/zero", path("zero.json"));
   expect_failure("info " + path("zero.json"), "zero.json: is not a regular file", out);
   expect_failure("refine " + write("malformed.json", "{\"patches\": [") + " -o " + out,
