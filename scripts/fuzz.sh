@@ -3,10 +3,13 @@
 # SECONDS (default 60) on a seed corpus from samples/ and tests/data/. New inputs and any crash
 # go to out/fuzz/TARGET/; the script fails if a target finds anything.
 # Usage: scripts/fuzz.sh [SECONDS] [TARGET ...]   (TARGET: geometry_json gismo_xml scene msh)
+#        scripts/fuzz.sh ci   (CI: a fixed seed and a fixed number of inputs per target, about a
+#                              minute each, so that a CI run repeats a run that passed here)
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 seconds=${1:-60}
 shift || true
+declare -A ci_runs=([geometry_json]=150000 [gismo_xml]=150000 [scene]=40000 [msh]=2000)
 targets=("$@")
 ((${#targets[@]})) || targets=(geometry_json gismo_xml scene msh)
 build="$root/build-fuzz"
@@ -49,8 +52,14 @@ cp "$root/tests/data/damaged.msh" "$work/msh/seeds/"
 status=0
 for t in "${targets[@]}"; do
   mkdir -p "$work/$t/corpus"
-  echo "fuzz_$t: $seconds s"
-  if ! "$build/fuzz/fuzz_$t" -max_total_time="$seconds" -timeout=25 -rss_limit_mb=4096 \
+  if [[ $seconds == ci ]]; then
+    budget=(-seed=1 -runs="${ci_runs[$t]}")
+    echo "fuzz_$t: ${ci_runs[$t]} inputs, seed 1"
+  else
+    budget=(-max_total_time="$seconds")
+    echo "fuzz_$t: $seconds s"
+  fi
+  if ! "$build/fuzz/fuzz_$t" "${budget[@]}" -timeout=25 -rss_limit_mb=4096 \
     -max_len=16384 -print_final_stats=1 -artifact_prefix="$work/$t/" \
     "$work/$t/corpus" "$work/$t/seeds" > "$work/$t/log.txt" 2>&1; then
     echo "fuzz_$t FOUND A PROBLEM: see $work/$t/log.txt and the input beside it"
