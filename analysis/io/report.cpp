@@ -13,28 +13,6 @@ namespace {
 
 using Json = nlohmann::ordered_json;
 
-std::string escaped(const std::string& text) {
-  std::string out;
-  for (const char c : text)
-    switch (c) {
-    case '&':
-      out += "&amp;";
-      break;
-    case '<':
-      out += "&lt;";
-      break;
-    case '>':
-      out += "&gt;";
-      break;
-    case '"':
-      out += "&quot;";
-      break;
-    default:
-      out += c;
-    }
-  return out;
-}
-
 std::string number(const Json& value, int digits = 4) {
   if (!value.is_number())
     return "-";
@@ -129,17 +107,17 @@ std::string html_report(const Json& summary, const std::vector<ReportFigure>& fi
   const std::string status = summary.value("status", std::string("unknown"));
   const Json& steps = summary.contains("steps") ? summary["steps"] : Json::array();
   h << "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n"
-    << "<title>mortise: " << escaped(scene) << "</title>\n"
+    << "<title>mortise: " << xml_escaped(scene) << "</title>\n"
     << "<style>body{font-family:sans-serif;max-width:60em;margin:1em auto;padding:0 1em}"
        "table{border-collapse:collapse;margin:0.5em 0}td,th{border:1px solid #bbb;"
        "padding:0.2em 0.6em;text-align:right}th{background:#eee}td:first-child,"
        "th:first-child{text-align:left}.converged{color:#176117}.failed,.interrupted"
        "{color:#a31515}figure{margin:1em 0}figcaption{font-size:90%;color:#555}</style>\n"
     << "</head>\n<body>\n";
-  h << "<h1>" << escaped(scene) << "</h1>\n<p>Status: <b class=\"" << escaped(status) << "\">"
-    << escaped(status) << "</b>; " << steps.size() << " converged step"
+  h << "<h1>" << xml_escaped(scene) << "</h1>\n<p>Status: <b class=\"" << xml_escaped(status)
+    << "\">" << xml_escaped(status) << "</b>; " << steps.size() << " converged step"
     << (steps.size() == 1 ? "" : "s") << ", " << summary.value("dofs", 0) << " dofs, "
-    << escaped(summary.value("linear_solver", std::string())) << ", "
+    << xml_escaped(summary.value("linear_solver", std::string())) << ", "
     << summary.value("linear_solves", 0) << " linear solves";
   if (summary.contains("seconds"))
     h << ", " << readable_seconds(summary["seconds"].get<double>());
@@ -148,15 +126,15 @@ std::string html_report(const Json& summary, const std::vector<ReportFigure>& fi
     const Json& f = summary["failure"];
     h << "<p class=\"failed\">Step " << f.value("step", 0)
       << " stopped at t = " << number(f["time"]) << " after " << f.value("cutbacks", 0)
-      << " cutbacks: " << escaped(f.value("reason", std::string())) << "</p>\n";
+      << " cutbacks: " << xml_escaped(f.value("reason", std::string())) << "</p>\n";
   }
 
   h << "<h2>Bodies</h2>\n<table><tr><th>body</th><th>discretization</th><th>material</th>"
        "<th>nodes</th><th>elements</th></tr>\n";
   for (const Json& b : summary.value("bodies", Json::array()))
-    h << "<tr><td>" << escaped(b.value("name", std::string())) << "</td><td>"
-      << escaped(b.value("discretization", std::string())) << "</td><td>"
-      << escaped(b.value("material", std::string())) << "</td><td>" << b.value("nodes", 0)
+    h << "<tr><td>" << xml_escaped(b.value("name", std::string())) << "</td><td>"
+      << xml_escaped(b.value("discretization", std::string())) << "</td><td>"
+      << xml_escaped(b.value("material", std::string())) << "</td><td>" << b.value("nodes", 0)
       << "</td><td>" << b.value("elements", 0) << "</td></tr>\n";
   h << "</table>\n";
 
@@ -175,7 +153,7 @@ std::string html_report(const Json& summary, const std::vector<ReportFigure>& fi
     h << "<h2>Reactions</h2>\n<table><tr><th>reaction at t = " << number(last["time"])
       << "</th><th>Rx</th><th>Ry</th><th>Rz</th><th>moment</th></tr>\n";
     for (const auto& [group, r] : last["reactions"].items()) {
-      h << "<tr><td>" << escaped(group) << "</td>";
+      h << "<tr><td>" << xml_escaped(group) << "</td>";
       for (int i = 0; i < 3; ++i)
         h << "<td>" << number(r["force"][i], 6) << "</td>";
       h << "<td>";
@@ -191,7 +169,7 @@ std::string html_report(const Json& summary, const std::vector<ReportFigure>& fi
       for (const ReportFigure& figure : figures)
         if (figure.file == "reactions.svg")
           h << "<figure id=\"reactions\">\n"
-            << without_declaration(figure.svg) << "\n<figcaption>" << escaped(figure.file)
+            << without_declaration(figure.svg) << "\n<figcaption>" << xml_escaped(figure.file)
             << "</figcaption>\n</figure>\n";
   }
   if (summary.contains("oscillation")) {
@@ -200,16 +178,16 @@ std::string html_report(const Json& summary, const std::vector<ReportFigure>& fi
          "<th>oscillation</th></tr>\n";
     for (const auto& [group, components] : summary["oscillation"].items())
       for (const auto& [name, value] : components.items())
-        h << "<tr><td>" << escaped(group) << "</td><td>" << escaped(name) << "</td><td>"
+        h << "<tr><td>" << xml_escaped(group) << "</td><td>" << xml_escaped(name) << "</td><td>"
           << percent(value, false) << "</td></tr>\n";
     h << "</table>\n";
   }
 
   for (const Json& pair : summary.value("contact", Json::array())) {
     const std::string name = pair.value("name", std::string());
-    h << "<h2>Contact " << escaped(name) << "</h2>\n<p>" << escaped(pair.value("method", ""))
-      << ", eps_N " << number(pair["eps_N"]) << ", " << pair.value("slave_points", 0)
-      << " slave control points.</p>\n";
+    h << "<h2>Contact " << xml_escaped(name) << "</h2>\n<p>"
+      << xml_escaped(pair.value("method", "")) << ", eps_N " << number(pair["eps_N"]) << ", "
+      << pair.value("slave_points", 0) << " slave control points.</p>\n";
     if (pair.contains("steps") && !pair["steps"].empty()) {
       const Json& last = pair["steps"].back();
       h << "<table><tr><th>at t = " << number(last["time"]) << "</th><th>value</th></tr>\n"
@@ -227,7 +205,7 @@ std::string html_report(const Json& summary, const std::vector<ReportFigure>& fi
     for (const ReportFigure& figure : figures)
       if (figure.file.find(name + "_profile") == 0)
         h << "<figure id=\"profile\">\n"
-          << without_declaration(figure.svg) << "\n<figcaption>" << escaped(figure.file)
+          << without_declaration(figure.svg) << "\n<figcaption>" << xml_escaped(figure.file)
           << "</figcaption>\n</figure>\n";
     if (pair.contains("profile")) {
       const Json& p = pair["profile"];
@@ -257,7 +235,7 @@ std::string html_report(const Json& summary, const std::vector<ReportFigure>& fi
       if (!entry.is_object() || phase == "total")
         continue;
       const double wall = entry.value("wall", 0.0);
-      h << "<tr><td>" << escaped(phase) << "</td><td>" << entry.value("calls", 0) << "</td><td>"
+      h << "<tr><td>" << xml_escaped(phase) << "</td><td>" << entry.value("calls", 0) << "</td><td>"
         << number(entry["wall"], 3) << "</td><td>" << number(entry["cpu"], 3) << "</td><td>"
         << (total > 0 ? number(Json(100 * wall / total), 3) : "-") << "</td></tr>\n";
     }
@@ -275,7 +253,7 @@ std::string html_report(const Json& summary, const std::vector<ReportFigure>& fi
       ++frames;
       continue;
     }
-    h << "<li><a href=\"" << escaped(file) << "\">" << escaped(file) << "</a>"
+    h << "<li><a href=\"" << xml_escaped(file) << "\">" << xml_escaped(file) << "</a>"
       << (file.size() > 4 && file.substr(file.size() - 4) == ".pvd"
               ? " (a time series: open it in ParaView)"
               : "")

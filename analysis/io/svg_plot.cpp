@@ -7,9 +7,8 @@
 #include <sstream>
 
 namespace mortise {
-namespace {
 
-std::string escaped(const std::string& text) {
+std::string xml_escaped(const std::string& text) {
   std::string out;
   for (const char c : text)
     switch (c) {
@@ -30,6 +29,8 @@ std::string escaped(const std::string& text) {
     }
   return out;
 }
+
+namespace {
 
 /// Tick positions at 1, 2 or 5 times a power of ten covering [lo, hi].
 std::vector<double> ticks(double lo, double hi) {
@@ -83,7 +84,7 @@ void chart(std::ostringstream& svg, const Plot& plot, int width, int height, int
   auto py = [&](double y) { return top + head + (y1 - y) / (y1 - y0) * plot_h; };
   svg << "<g font-family=\"sans-serif\" font-size=\"12\">\n";
   svg << " <text x=\"" << width / 2 << "\" y=\"" << top + 18
-      << "\" text-anchor=\"middle\" font-size=\"14\">" << escaped(plot.title) << "</text>\n";
+      << "\" text-anchor=\"middle\" font-size=\"14\">" << xml_escaped(plot.title) << "</text>\n";
   svg << " <rect x=\"" << left << "\" y=\"" << top + head << "\" width=\"" << plot_w
       << "\" height=\"" << plot_h << "\" fill=\"none\" stroke=\"black\"/>\n";
   for (const double t : ticks(x0, x1)) {
@@ -99,9 +100,9 @@ void chart(std::ostringstream& svg, const Plot& plot, int width, int height, int
         << number(t) << "</text>\n";
   }
   svg << " <text x=\"" << left + plot_w / 2 << "\" y=\"" << top + height - 12
-      << "\" text-anchor=\"middle\">" << escaped(plot.x_label) << "</text>\n";
+      << "\" text-anchor=\"middle\">" << xml_escaped(plot.x_label) << "</text>\n";
   svg << " <text transform=\"translate(16," << top + head + plot_h / 2
-      << ") rotate(-90)\" text-anchor=\"middle\">" << escaped(plot.y_label) << "</text>\n";
+      << ") rotate(-90)\" text-anchor=\"middle\">" << xml_escaped(plot.y_label) << "</text>\n";
   for (std::size_t k = 0; k < plot.series.size(); ++k) {
     const PlotSeries& s = plot.series[k];
     const char* colour = colours[k % 8];
@@ -124,7 +125,7 @@ void chart(std::ostringstream& svg, const Plot& plot, int width, int height, int
     svg << " <line x1=\"" << left + plot_w - 150 << "\" y1=\"" << ly - 4 << "\" x2=\""
         << left + plot_w - 130 << "\" y2=\"" << ly - 4 << "\" stroke=\"" << colour
         << "\" stroke-width=\"3\"/>\n";
-    svg << " <text x=\"" << left + plot_w - 125 << "\" y=\"" << ly << "\">" << escaped(s.name)
+    svg << " <text x=\"" << left + plot_w - 125 << "\" y=\"" << ly << "\">" << xml_escaped(s.name)
         << "</text>\n";
   }
   svg << "</g>\n";

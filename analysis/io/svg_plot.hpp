@@ -19,6 +19,9 @@ struct Plot {
   std::vector<PlotSeries> series;
 };
 
+/// Text for XML and HTML: & < > " as entities.
+std::string xml_escaped(const std::string& text);
+
 /// One chart of `width` x `height` pixels with axes, ticks at round numbers, a legend and the
 /// series in distinct colours. Non-finite points are skipped. Text is XML-escaped.
 std::string svg_chart(const Plot& plot, int width = 640, int height = 400);
