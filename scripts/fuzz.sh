@@ -9,7 +9,7 @@ set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 seconds=${1:-60}
 shift || true
-declare -A ci_runs=([geometry_json]=150000 [gismo_xml]=150000 [scene]=40000 [msh]=2000)
+declare -A ci_runs=([geometry_json]=150000 [gismo_xml]=150000 [scene]=40000 [msh]=20000)
 targets=("$@")
 ((${#targets[@]})) || targets=(geometry_json gismo_xml scene msh)
 build="$root/build-fuzz"

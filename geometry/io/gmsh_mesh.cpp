@@ -1,6 +1,7 @@
 #include "geometry/io/gmsh_mesh.hpp"
 
 #include "geometry/error.hpp"
+#include "geometry/io/byte_stream.hpp"
 #include "geometry/io/file_utilities.hpp"
 #include "geometry/io/gmsh_session.hpp"
 #include "geometry/io/isolated_reader.hpp"
@@ -10,8 +11,10 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <limits>
 #include <map>
 #include <set>
+#include <unordered_map>
 
 namespace mortise {
 
@@ -124,9 +127,7 @@ std::vector<std::pair<Side, std::vector<int>>> hexahedron_faces(int p) {
 
 } // namespace
 
-namespace {
-
-LagrangeMesh read_msh_here(const std::string& path) {
+MshContent read_msh_content(const std::string& path) {
   const GmshSession session;
   try {
     gmsh::open(path);
@@ -135,42 +136,108 @@ LagrangeMesh read_msh_here(const std::string& path) {
   } catch (...) {
     throw Error(path + ": gmsh cannot read the file");
   }
-  LagrangeMesh mesh;
-  std::vector<std::size_t> node_tags;
-  std::vector<double> coordinates, parametric;
-  gmsh::model::mesh::getNodes(node_tags, coordinates, parametric, -1, -1, false, false);
-  std::map<std::size_t, int> node_index;
-  mesh.nodes.resize(static_cast<int>(node_tags.size()), 3);
-  for (std::size_t a = 0; a < node_tags.size(); ++a) {
-    node_index[node_tags[a]] = static_cast<int>(a);
-    for (int c = 0; c < 3; ++c)
-      mesh.nodes(static_cast<int>(a), c) = coordinates[3 * a + c];
-  }
-
-  // Every element type of the file must be a supported hexahedron or quadrilateral.
-  // Volumes first, so that a tetrahedral mesh is reported for its tetrahedra.
+  MshContent content;
+  std::vector<double> parametric;
+  gmsh::model::mesh::getNodes(content.node_tags, content.coordinates, parametric, -1, -1, false,
+                              false);
   std::vector<int> types, surface_types;
   gmsh::model::mesh::getElementTypes(types, 3, -1);
   gmsh::model::mesh::getElementTypes(surface_types, 2, -1);
   types.insert(types.end(), surface_types.begin(), surface_types.end());
-  int order = 0;
   for (const int type : types) {
-    std::string name;
-    int dim = 0, type_order = 0, n_nodes = 0, n_primary = 0;
+    MshContent::ElementType t;
+    t.type = type;
+    int n_nodes = 0, n_primary = 0;
     std::vector<double> local;
-    gmsh::model::mesh::getElementProperties(type, name, dim, type_order, n_nodes, local, n_primary);
-    if (dim == 3) {
-      MORTISE_CHECK(type == 5 || type == 12,
-                    path << ": element type " << type << " (" << name
+    gmsh::model::mesh::getElementProperties(type, t.name, t.dim, t.order, n_nodes, local,
+                                            n_primary);
+    content.element_types.push_back(t);
+  }
+  gmsh::vectorpair volumes;
+  gmsh::model::getEntities(volumes, 3);
+  for (const auto& [dim, tag] : volumes) {
+    MshContent::Block block;
+    block.tag = tag;
+    std::vector<int> groups;
+    gmsh::model::getPhysicalGroupsForEntity(dim, tag, groups);
+    if (!groups.empty())
+      gmsh::model::getPhysicalName(dim, groups.front(), block.name);
+    gmsh::model::mesh::getElements(block.types, block.element_tags, block.element_nodes, dim, tag);
+    content.volumes.push_back(std::move(block));
+  }
+  gmsh::vectorpair groups;
+  gmsh::model::getPhysicalGroups(groups, 2);
+  for (const auto& [dim, group] : groups) {
+    std::string name;
+    gmsh::model::getPhysicalName(dim, group, name);
+    std::vector<int> entities;
+    gmsh::model::getEntitiesForPhysicalGroup(dim, group, entities);
+    for (const int entity : entities) {
+      MshContent::Block block;
+      block.name = name;
+      block.tag = group;
+      gmsh::model::mesh::getElements(block.types, block.element_tags, block.element_nodes, dim,
+                                     entity);
+      content.surfaces.push_back(std::move(block));
+    }
+  }
+  return content;
+}
+
+namespace {
+
+/// gmsh's node order of the hexahedra mortise reads (types 5 and 12) as tensor indices, asked of
+/// gmsh once per process (a known element type, no file involved).
+const std::vector<int>& hexahedron_node_order(int order) {
+  static const std::vector<std::vector<int>> orders = [] {
+    const GmshSession session;
+    return std::vector<std::vector<int>>{gmsh_to_tensor_order(5), gmsh_to_tensor_order(12)};
+  }();
+  return orders.at(static_cast<std::size_t>(order - 1));
+}
+
+} // namespace
+
+LagrangeMesh lagrange_mesh_from_msh(const MshContent& content, const std::string& path) {
+  constexpr std::size_t most = std::numeric_limits<int>::max() / 27;
+  const std::size_t n_nodes = content.node_tags.size();
+  MORTISE_CHECK(content.coordinates.size() == 3 * n_nodes,
+                path << ": gmsh read " << content.coordinates.size() << " coordinates for "
+                     << n_nodes << " nodes");
+  MORTISE_CHECK(n_nodes <= most, path << ": " << n_nodes << " nodes, more than mortise reads");
+  LagrangeMesh mesh;
+  std::unordered_map<std::size_t, int> node_index;
+  mesh.nodes.resize(static_cast<Eigen::Index>(n_nodes), 3);
+  for (std::size_t a = 0; a < n_nodes; ++a) {
+    MORTISE_CHECK(node_index.emplace(content.node_tags[a], static_cast<int>(a)).second,
+                  path << ": node " << content.node_tags[a] << " is defined twice");
+    for (int c = 0; c < 3; ++c)
+      mesh.nodes(static_cast<Eigen::Index>(a), c) = content.coordinates[3 * a + c];
+  }
+  const auto node = [&](std::size_t tag, std::size_t element) {
+    const auto found = node_index.find(tag);
+    MORTISE_CHECK(found != node_index.end(), path << ": element " << element << " refers to node "
+                                                  << tag << ", which the file does not define");
+    return found->second;
+  };
+
+  // Every element type of the file must be a supported hexahedron or quadrilateral (volumes
+  // come first, so that a tetrahedral mesh is reported for its tetrahedra).
+  int order = 0;
+  for (const MshContent::ElementType& t : content.element_types) {
+    if (t.dim == 3) {
+      MORTISE_CHECK(t.type == 5 || t.type == 12,
+                    path << ": element type " << t.type << " (" << t.name
                          << ") is not supported; mortise reads linear (type 5) and 27-node "
                             "quadratic (type 12) hexahedra");
+      const int type_order = t.type == 5 ? 1 : 2;
       MORTISE_CHECK(order == 0 || order == type_order, path << ": hexahedra of orders " << order
                                                             << " and " << type_order
                                                             << " in one file");
       order = type_order;
-    } else if (dim == 2) {
-      MORTISE_CHECK(type == 3 || type == 10,
-                    path << ": element type " << type << " (" << name
+    } else if (t.dim == 2) {
+      MORTISE_CHECK(t.type == 3 || t.type == 10,
+                    path << ": element type " << t.type << " (" << t.name
                          << ") is not supported on surfaces; expected quadrilaterals (type 3 or "
                             "10)");
     }
@@ -178,33 +245,41 @@ LagrangeMesh read_msh_here(const std::string& path) {
   MORTISE_CHECK(order > 0, path << ": no hexahedra in the file");
   mesh.order = order;
   const int hex_type = gmsh_hexahedron_type(order);
-  const std::vector<int> hex_order = gmsh_to_tensor_order(hex_type);
+  const std::vector<int>& hex_order = hexahedron_node_order(order);
+  const std::size_t n = hex_order.size();
+  // the elements of `type` in a block, their node lists checked against their number
+  const auto elements_of = [&](const MshContent::Block& block, int type, std::size_t per_element)
+      -> std::pair<const std::vector<std::size_t>*, const std::vector<std::size_t>*> {
+    MORTISE_CHECK(block.element_tags.size() == block.types.size() &&
+                      block.element_nodes.size() == block.types.size(),
+                  path << ": gmsh's element lists of entity " << block.tag << " do not match");
+    for (std::size_t t = 0; t < block.types.size(); ++t)
+      if (block.types[t] == type) {
+        const auto& tags = block.element_tags[t];
+        const auto& nodes = block.element_nodes[t];
+        MORTISE_CHECK(nodes.size() == tags.size() * per_element,
+                      path << ": " << tags.size() << " elements of type " << type << " with "
+                           << nodes.size() << " node numbers, expected " << per_element << " each");
+        return {&tags, &nodes};
+      }
+    return {nullptr, nullptr};
+  };
 
   // Hexahedra per volume entity; each entity is a region named after its physical group.
-  std::map<std::size_t, int> element_index; // gmsh tag -> hexahedron
-  gmsh::vectorpair volumes;
-  gmsh::model::getEntities(volumes, 3);
-  for (const auto& [dim, tag] : volumes) {
-    std::vector<std::size_t> tags, nodes;
-    gmsh::model::mesh::getElementsByType(hex_type, tags, nodes, tag);
-    if (tags.empty())
+  for (const MshContent::Block& block : content.volumes) {
+    const auto [tags, nodes] = elements_of(block, hex_type, n);
+    if (!tags || tags->empty())
       continue;
-    std::vector<int> groups;
-    gmsh::model::getPhysicalGroupsForEntity(dim, tag, groups);
-    std::string region;
-    if (!groups.empty())
-      gmsh::model::getPhysicalName(dim, groups.front(), region);
-    if (region.empty())
-      region = "volume" + std::to_string(tag);
+    MORTISE_CHECK(static_cast<std::size_t>(mesh.n_elements()) + tags->size() <= most,
+                  path << ": more hexahedra than mortise reads");
     const int region_index = static_cast<int>(mesh.region_names.size());
-    mesh.region_names.push_back(region);
-    const std::size_t n = hex_order.size();
-    for (std::size_t e = 0; e < tags.size(); ++e) {
+    mesh.region_names.push_back(block.name.empty() ? "volume" + std::to_string(block.tag)
+                                                   : block.name);
+    for (std::size_t e = 0; e < tags->size(); ++e) {
       const std::size_t first = mesh.connectivity.size();
       mesh.connectivity.resize(first + n);
       for (std::size_t k = 0; k < n; ++k)
-        mesh.connectivity[first + hex_order[k]] = node_index.at(nodes[e * n + k]);
-      element_index[tags[e]] = mesh.n_elements();
+        mesh.connectivity[first + hex_order[k]] = node((*nodes)[e * n + k], (*tags)[e]);
       mesh.element_patch.push_back(region_index);
     }
   }
@@ -217,59 +292,104 @@ LagrangeMesh read_msh_here(const std::string& path) {
       hexes_of_node[mesh.element_nodes(e)[a]].push_back(e);
   const auto faces = hexahedron_faces(order);
   const int quad_type = gmsh_quadrilateral_type(order);
-  gmsh::vectorpair groups;
-  gmsh::model::getPhysicalGroups(groups, 2);
-  for (const auto& [dim, group] : groups) {
-    std::string name;
-    gmsh::model::getPhysicalName(dim, group, name);
-    if (name.empty())
-      name = "surface" + std::to_string(group);
+  const std::size_t per_quad = static_cast<std::size_t>((order + 1) * (order + 1));
+  for (const MshContent::Block& block : content.surfaces) {
+    const std::string name =
+        block.name.empty() ? "surface" + std::to_string(block.tag) : block.name;
     BoundaryQuads& quads = mesh.boundaries[name];
-    std::vector<int> entities;
-    gmsh::model::getEntitiesForPhysicalGroup(dim, group, entities);
-    for (const int entity : entities) {
-      std::vector<std::size_t> tags, nodes;
-      gmsh::model::mesh::getElementsByType(quad_type, tags, nodes, entity);
-      const std::size_t n = nodes.size() / std::max<std::size_t>(tags.size(), 1);
-      for (std::size_t q = 0; q < tags.size(); ++q) {
-        std::set<int> corners;
-        for (std::size_t k = 0; k < 4; ++k) // the four primary nodes come first in gmsh's order
-          corners.insert(node_index.at(nodes[q * n + k]));
-        bool found = false;
-        for (const int e : hexes_of_node[*corners.begin()]) {
-          for (const auto& [side, local] : faces) {
-            const int p1 = order;
-            const std::set<int> face_corners{mesh.element_nodes(e)[local[0]],
-                                             mesh.element_nodes(e)[local[p1]],
-                                             mesh.element_nodes(e)[local[p1 * (p1 + 1)]],
-                                             mesh.element_nodes(e)[local[(p1 + 1) * (p1 + 1) - 1]]};
-            if (face_corners != corners)
-              continue;
-            for (const int a : local)
-              quads.connectivity.push_back(mesh.element_nodes(e)[a]);
-            quads.element.push_back(e);
-            quads.side.push_back(side);
-            found = true;
-            break;
-          }
-          if (found)
-            break;
+    const auto [tags, nodes] = elements_of(block, quad_type, per_quad);
+    for (std::size_t q = 0; tags && q < tags->size(); ++q) {
+      std::set<int> corners;
+      for (std::size_t k = 0; k < 4; ++k) // the four primary nodes come first in gmsh's order
+        corners.insert(node((*nodes)[q * per_quad + k], (*tags)[q]));
+      bool found = false;
+      for (const int e : hexes_of_node[*corners.begin()]) {
+        for (const auto& [side, local] : faces) {
+          const int p1 = order;
+          const std::set<int> face_corners{mesh.element_nodes(e)[local[0]],
+                                           mesh.element_nodes(e)[local[p1]],
+                                           mesh.element_nodes(e)[local[p1 * (p1 + 1)]],
+                                           mesh.element_nodes(e)[local[(p1 + 1) * (p1 + 1) - 1]]};
+          if (face_corners != corners)
+            continue;
+          for (const int a : local)
+            quads.connectivity.push_back(mesh.element_nodes(e)[a]);
+          quads.element.push_back(e);
+          quads.side.push_back(side);
+          found = true;
+          break;
         }
-        MORTISE_CHECK(found, path << ": quadrilateral " << tags[q] << " of physical surface \""
-                                  << name << "\" is not a face of any hexahedron");
+        if (found)
+          break;
       }
+      MORTISE_CHECK(found, path << ": quadrilateral " << (*tags)[q] << " of physical surface \""
+                                << name << "\" is not a face of any hexahedron");
     }
   }
   return mesh;
 }
 
-} // namespace
+std::string serialize(const MshContent& content) {
+  ByteWriter w;
+  w.values(content.node_tags);
+  w.values(content.coordinates);
+  w.integer(static_cast<long long>(content.element_types.size()));
+  for (const MshContent::ElementType& t : content.element_types) {
+    w.integer(t.type);
+    w.integer(t.dim);
+    w.integer(t.order);
+    w.text(t.name);
+  }
+  for (const auto* blocks : {&content.volumes, &content.surfaces}) {
+    w.integer(static_cast<long long>(blocks->size()));
+    for (const MshContent::Block& b : *blocks) {
+      w.text(b.name);
+      w.integer(b.tag);
+      w.values(b.types);
+      for (std::size_t t = 0; t < b.types.size(); ++t) {
+        w.values(b.element_tags.at(t));
+        w.values(b.element_nodes.at(t));
+      }
+    }
+  }
+  return w.take();
+}
+
+MshContent deserialize_msh_content(const std::string& bytes) {
+  ByteReader r(bytes);
+  MshContent content;
+  content.node_tags = r.values<std::size_t>();
+  content.coordinates = r.values<double>();
+  content.element_types.resize(r.count(4 * sizeof(long long)));
+  for (MshContent::ElementType& t : content.element_types) {
+    t.type = static_cast<int>(r.integer());
+    t.dim = static_cast<int>(r.integer());
+    t.order = static_cast<int>(r.integer());
+    t.name = r.text();
+  }
+  for (auto* blocks : {&content.volumes, &content.surfaces}) {
+    blocks->resize(r.count(3 * sizeof(long long)));
+    for (MshContent::Block& b : *blocks) {
+      b.name = r.text();
+      b.tag = static_cast<int>(r.integer());
+      b.types = r.values<int>();
+      for (std::size_t t = 0; t < b.types.size(); ++t) {
+        b.element_tags.push_back(r.values<std::size_t>());
+        b.element_nodes.push_back(r.values<std::size_t>());
+      }
+    }
+  }
+  MORTISE_CHECK(r.at_end(), "a reader's result is damaged (bytes left over)");
+  return content;
+}
 
 LagrangeMesh read_msh(const std::string& path) {
   check_input_file(path);
   // gmsh's reader in a child process: a damaged file cannot crash or exhaust mortise
-  return deserialize_lagrange_mesh(
-      run_isolated(path, "gmsh", [&path] { return serialize(read_msh_here(path)); }));
+  return lagrange_mesh_from_msh(
+      deserialize_msh_content(
+          run_isolated(path, "gmsh", [&path] { return serialize(read_msh_content(path)); })),
+      path);
 }
 
 } // namespace mortise

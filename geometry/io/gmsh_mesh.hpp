@@ -11,7 +11,9 @@
 
 #include "geometry/lagrange_mesh.hpp"
 
+#include <cstddef>
 #include <string>
+#include <vector>
 
 namespace mortise {
 
@@ -21,6 +23,32 @@ void write_msh(const LagrangeMesh& mesh, const std::string& path, const std::str
                MshVersion version = MshVersion::v41);
 
 LagrangeMesh read_msh(const std::string& path);
+
+/// The two halves of read_msh. What gmsh reads of a file, as plain data: read_msh_content runs
+/// gmsh in the calling process (read_msh runs it in a child, see isolated_reader.hpp), and
+/// lagrange_mesh_from_msh checks and converts it in mortise's own process, where a damaged file
+/// can only make it throw an Error naming `path`.
+struct MshContent {
+  struct ElementType {
+    int type = 0, dim = 0, order = 0;
+    std::string name;
+  };
+  struct Block {      // the elements of one entity (a volume, or a surface of a physical group)
+    std::string name; // the physical group's name ("" for none)
+    int tag = 0;      // the entity's or the physical group's tag
+    std::vector<int> types;
+    std::vector<std::vector<std::size_t>> element_tags, element_nodes; // per type
+  };
+  std::vector<std::size_t> node_tags;
+  std::vector<double> coordinates; // 3 per node
+  std::vector<ElementType> element_types;
+  std::vector<Block> volumes, surfaces;
+};
+
+MshContent read_msh_content(const std::string& path);
+LagrangeMesh lagrange_mesh_from_msh(const MshContent& content, const std::string& path);
+std::string serialize(const MshContent& content);
+MshContent deserialize_msh_content(const std::string& bytes);
 
 /// gmsh's element type of a hexahedron / quadrilateral of the given order (1..4).
 int gmsh_hexahedron_type(int order);

@@ -1,6 +1,7 @@
 #include "geometry/io/isolated_reader.hpp"
 
 #include "geometry/error.hpp"
+#include "geometry/io/byte_stream.hpp"
 
 #include <algorithm>
 #include <cerrno>
@@ -70,72 +71,6 @@ std::string gibibytes(std::size_t bytes) {
   char text[32];
   std::snprintf(text, sizeof text, "%.1f GiB", static_cast<double>(bytes) / (1 << 30));
   return text;
-}
-
-/// Appends and reads back plain values (the same binary on both sides of the fork).
-class ByteWriter {
-public:
-  void integer(long long v) { raw(&v, sizeof v); }
-  void real(double v) { raw(&v, sizeof v); }
-  void text(const std::string& s) {
-    integer(static_cast<long long>(s.size()));
-    bytes_ += s;
-  }
-  std::string take() { return std::move(bytes_); }
-
-private:
-  void raw(const void* p, std::size_t n) { bytes_.append(static_cast<const char*>(p), n); }
-  std::string bytes_;
-};
-
-class ByteReader {
-public:
-  explicit ByteReader(const std::string& bytes) : bytes_(bytes) {}
-  long long integer() {
-    long long v = 0;
-    raw(&v, sizeof v);
-    return v;
-  }
-  /// A count that the remaining bytes can hold at `each` bytes per item.
-  std::size_t count(std::size_t each) {
-    const long long n = integer();
-    MORTISE_CHECK(n >= 0 && static_cast<std::size_t>(n) <= (bytes_.size() - at_) / each,
-                  "a reader's result is damaged (a count of " << n << ")");
-    return static_cast<std::size_t>(n);
-  }
-  double real() {
-    double v = 0;
-    raw(&v, sizeof v);
-    return v;
-  }
-  std::string text() {
-    const std::size_t n = count(1);
-    std::string s = bytes_.substr(at_, n);
-    at_ += n;
-    return s;
-  }
-
-private:
-  void raw(void* p, std::size_t n) {
-    MORTISE_CHECK(at_ + n <= bytes_.size(), "a reader's result is damaged (too short)");
-    std::memcpy(p, bytes_.data() + at_, n);
-    at_ += n;
-  }
-  const std::string& bytes_;
-  std::size_t at_ = 0;
-};
-
-void put_ints(ByteWriter& w, const std::vector<int>& v) {
-  w.integer(static_cast<long long>(v.size()));
-  for (const int x : v)
-    w.integer(x);
-}
-
-std::vector<int> get_ints(ByteReader& r) {
-  std::vector<int> v(r.count(sizeof(long long)));
-  for (int& x : v)
-    x = static_cast<int>(r.integer());
-  return v;
 }
 
 } // namespace
@@ -225,59 +160,6 @@ std::string run_isolated(const std::string& file, const std::string& reader,
   throw Error(file + ": " + reader + " crashed reading the file (" +
               (signal ? std::string(strsignal(signal)) : std::string("unknown status")) +
               "); the file is probably damaged");
-}
-
-std::string serialize(const LagrangeMesh& mesh) {
-  ByteWriter w;
-  w.integer(mesh.order);
-  w.integer(mesh.placement == NodePlacement::equispaced ? 0 : 1);
-  w.integer(mesh.nodes.rows());
-  for (Eigen::Index a = 0; a < mesh.nodes.rows(); ++a)
-    for (int c = 0; c < 3; ++c)
-      w.real(mesh.nodes(a, c));
-  put_ints(w, mesh.connectivity);
-  put_ints(w, mesh.element_patch);
-  w.integer(static_cast<long long>(mesh.region_names.size()));
-  for (const std::string& name : mesh.region_names)
-    w.text(name);
-  w.integer(static_cast<long long>(mesh.boundaries.size()));
-  for (const auto& [name, quads] : mesh.boundaries) {
-    w.text(name);
-    put_ints(w, quads.connectivity);
-    put_ints(w, quads.element);
-    std::vector<int> sides;
-    for (const Side s : quads.side)
-      sides.push_back(static_cast<int>(s));
-    put_ints(w, sides);
-  }
-  return w.take();
-}
-
-LagrangeMesh deserialize_lagrange_mesh(const std::string& bytes) {
-  ByteReader r(bytes);
-  LagrangeMesh mesh;
-  mesh.order = static_cast<int>(r.integer());
-  mesh.placement = r.integer() == 0 ? NodePlacement::equispaced : NodePlacement::gauss_lobatto;
-  const std::size_t n = r.count(3 * sizeof(double));
-  mesh.nodes.resize(static_cast<Eigen::Index>(n), 3);
-  for (std::size_t a = 0; a < n; ++a)
-    for (int c = 0; c < 3; ++c)
-      mesh.nodes(static_cast<Eigen::Index>(a), c) = r.real();
-  mesh.connectivity = get_ints(r);
-  mesh.element_patch = get_ints(r);
-  mesh.region_names.resize(r.count(sizeof(long long)));
-  for (std::string& name : mesh.region_names)
-    name = r.text();
-  const std::size_t n_boundaries = r.count(sizeof(long long));
-  for (std::size_t b = 0; b < n_boundaries; ++b) {
-    const std::string name = r.text();
-    BoundaryQuads& quads = mesh.boundaries[name];
-    quads.connectivity = get_ints(r);
-    quads.element = get_ints(r);
-    for (const int s : get_ints(r))
-      quads.side.push_back(static_cast<Side>(s));
-  }
-  return mesh;
 }
 
 std::string serialize(const std::vector<NurbsPatch>& patches,

@@ -7,10 +7,10 @@
 // mkstemp. A crash, a hang, an exhausted limit or an exception of any type in the child becomes
 // one Error naming the file; the parent's state is never touched by the reader.
 //
-// The results cross the process boundary as bytes: serialize / deserialize below, for the two
-// kinds that the readers return (a Lagrange mesh, NURBS surfaces with notes).
+// The results cross the process boundary as bytes (byte_stream.hpp): serialize / deserialize
+// below for the NURBS surfaces of the CAD readers, gmsh_mesh.hpp's for what gmsh reads of a .msh.
 
-#include "geometry/lagrange_mesh.hpp"
+#include "geometry/nurbs_patch.hpp"
 
 #include <cstddef>
 #include <functional>
@@ -35,8 +35,6 @@ std::string run_isolated(const std::string& file, const std::string& reader,
                          const std::function<std::string()>& work,
                          const IsolationLimits& limits = {});
 
-std::string serialize(const LagrangeMesh& mesh);
-LagrangeMesh deserialize_lagrange_mesh(const std::string& bytes);
 std::string serialize(const std::vector<NurbsPatch>& patches,
                       const std::vector<std::string>& notes);
 void deserialize_patches(const std::string& bytes, std::vector<NurbsPatch>& patches,

@@ -160,3 +160,65 @@ TEST(GmshMesh, RejectsOtherElementTypes) {
   std::filesystem::remove(path);
   EXPECT_THROW(read_msh(temporary("missing.msh")), Error);
 }
+
+TEST(GmshMesh, WhatGmshReadCrossesTheProcessBoundaryExactly) {
+  const std::string path = temporary("content.msh");
+  const LagrangeMesh mesh = shell_mesh(2);
+  write_msh(mesh, path, "shell");
+  const MshContent content = read_msh_content(path);
+  const MshContent back = deserialize_msh_content(serialize(content));
+  EXPECT_EQ(back.node_tags, content.node_tags);
+  EXPECT_EQ(back.coordinates, content.coordinates);
+  ASSERT_EQ(back.element_types.size(), content.element_types.size());
+  ASSERT_EQ(back.volumes.size(), 1u);
+  EXPECT_EQ(back.volumes[0].name, "shell");
+  EXPECT_EQ(back.volumes[0].element_nodes, content.volumes[0].element_nodes);
+  ASSERT_EQ(back.surfaces.size(), content.surfaces.size());
+  EXPECT_EQ(back.surfaces.back().element_tags, content.surfaces.back().element_tags);
+  const LagrangeMesh read = lagrange_mesh_from_msh(back, path);
+  ASSERT_EQ(read.n_nodes(), mesh.n_nodes());
+  EXPECT_LT((read.nodes - mesh.nodes).cwiseAbs().maxCoeff(), test::round_off); // written as text
+  EXPECT_EQ(read.connectivity, mesh.connectivity);
+  EXPECT_EQ(read.boundaries.size(), mesh.boundaries.size());
+  std::filesystem::remove(path);
+  // damaged bytes are an error, not a crash
+  const std::string bytes = serialize(content);
+  for (const std::size_t keep :
+       {std::size_t(0), std::size_t(5), bytes.size() / 2, bytes.size() - 1})
+    EXPECT_THROW(deserialize_msh_content(bytes.substr(0, keep)), Error) << keep;
+}
+
+TEST(GmshMesh, DamagedContentIsAnErrorNamingTheFile) {
+  const std::string path = temporary("damaged_content.msh");
+  write_msh(shell_mesh(1), path, "shell");
+  const MshContent sound = read_msh_content(path);
+  std::filesystem::remove(path);
+  const auto message = [&](const MshContent& content) {
+    try {
+      lagrange_mesh_from_msh(content, "d.msh");
+    } catch (const Error& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  MshContent content = sound;
+  content.volumes[0].element_nodes[0][7] = 999999; // a node the file does not define
+  EXPECT_NE(message(content).find("d.msh: element 1 refers to node 999999, which the file does "
+                                  "not define"),
+            std::string::npos)
+      << message(content);
+  content = sound;
+  content.node_tags[1] = content.node_tags[0];
+  EXPECT_NE(message(content).find("d.msh: node 1 is defined twice"), std::string::npos)
+      << message(content);
+  content = sound;
+  content.volumes[0].element_nodes[0].pop_back();
+  EXPECT_NE(message(content).find("expected 8 each"), std::string::npos) << message(content);
+  content = sound;
+  content.coordinates.pop_back();
+  EXPECT_NE(message(content).find("coordinates for"), std::string::npos) << message(content);
+  content = sound;
+  content.surfaces[0].element_nodes[0][0] = content.volumes[0].element_nodes[0][7];
+  EXPECT_NE(message(content).find("is not a face of any hexahedron"), std::string::npos)
+      << message(content);
+}

@@ -80,22 +80,8 @@ TEST(IsolatedReader, AMemoryLimitStopsAReaderThatWillNotStop) {
 }
 #endif
 
-TEST(IsolatedReader, MeshesAndPatchesCrossTheProcessBoundaryExactly) {
+TEST(IsolatedReader, PatchesCrossTheProcessBoundaryExactly) {
   const MultiPatch shell = spherical_shell_octant({0, 0, 0}, 0.8, 1.0);
-  const LagrangeMesh mesh = to_lagrange(shell, {2, NodePlacement::gauss_lobatto, false, ""});
-  const LagrangeMesh back =
-      deserialize_lagrange_mesh(run_isolated("m.msh", "gmsh", [&] { return serialize(mesh); }));
-  EXPECT_EQ(back.order, 2);
-  EXPECT_EQ(back.placement, NodePlacement::gauss_lobatto);
-  EXPECT_EQ(back.nodes, mesh.nodes);
-  EXPECT_EQ(back.connectivity, mesh.connectivity);
-  EXPECT_EQ(back.element_patch, mesh.element_patch);
-  EXPECT_EQ(back.region_names, mesh.region_names);
-  ASSERT_EQ(back.boundaries.size(), mesh.boundaries.size());
-  for (const auto& [name, quads] : mesh.boundaries) {
-    EXPECT_EQ(back.boundaries.at(name).connectivity, quads.connectivity) << name;
-    EXPECT_EQ(back.boundaries.at(name).side, quads.side) << name;
-  }
   std::vector<NurbsPatch> patches;
   std::vector<std::string> notes;
   deserialize_patches(
@@ -107,5 +93,5 @@ TEST(IsolatedReader, MeshesAndPatchesCrossTheProcessBoundaryExactly) {
   EXPECT_EQ(patches[0].knot_vector(2), shell.patches[0].knot_vector(2));
   EXPECT_EQ(notes, std::vector<std::string>{"a note"});
   // damaged bytes are an error, not a crash
-  EXPECT_THROW(deserialize_lagrange_mesh(std::string("\x05\x00", 2)), Error);
+  EXPECT_THROW(deserialize_patches(std::string("\x05\x00", 2), patches, notes), Error);
 }
