@@ -6,11 +6,66 @@
 #include "geometry/quadrature.hpp"
 
 #include <algorithm>
+#include <array>
+#include <unistd.h>
 
 namespace mortise {
 
 int quadrature_points(QuadratureChoice choice, int degree) {
   return choice == QuadratureChoice::p_plus_1 ? degree + 1 : std::max(2 * degree, 2);
+}
+
+namespace {
+
+/// estimated_bytes for `elements` elements of degrees `degree` in each direction.
+double element_bytes(double elements, std::array<int, 3> degree, QuadratureChoice choice) {
+  double local = 1.0, points = 1.0;
+  for (const int p : degree) {
+    local *= p + 1;
+    points *= quadrature_points(choice, p);
+  }
+  // per point: values, gradients (3 per function), the weight and X; per element: the place of
+  // each pair of its nodes in the tangent (SystemAssembler's ranks, 2 bytes)
+  return elements * (points * (4.0 * local + 4.0) * 8.0 + 2.0 * local * local);
+}
+
+double tangent_bytes(double nodes, std::array<int, 3> degree) {
+  double reach = 1.0;
+  for (const int p : degree)
+    reach *= 2 * p + 1;
+  return nodes * 9.0 * reach * 12.0;
+}
+
+} // namespace
+
+double estimated_bytes(const MultiPatch& model, QuadratureChoice choice, int lagrange_order) {
+  double bytes = 0.0;
+  for (const NurbsPatch& patch : model.patches) {
+    std::array<int, 3> degree{1, 1, 1};
+    double elements = 1.0, nodes = 1.0;
+    for (int d = 0; d < patch.parametric_dimension(); ++d) {
+      const KnotVector& knots = patch.knot_vector(d);
+      degree[d] = lagrange_order > 0 ? lagrange_order : knots.degree();
+      elements *= knots.n_elements();
+      nodes *= lagrange_order > 0 ? knots.n_elements() * lagrange_order + 1 : knots.n_basis();
+    }
+    bytes += element_bytes(elements, degree, choice) + tangent_bytes(nodes, degree);
+  }
+  return bytes;
+}
+
+double estimated_bytes(const LagrangeMesh& mesh, QuadratureChoice choice) {
+  const std::array<int, 3> degree{mesh.order, mesh.order, mesh.order};
+  return element_bytes(mesh.n_elements(), degree, choice) + tangent_bytes(mesh.n_nodes(), degree);
+}
+
+double& memory_limit() {
+  static double limit = [] {
+    const long pages = sysconf(_SC_PHYS_PAGES), size = sysconf(_SC_PAGE_SIZE);
+    return pages > 0 && size > 0 ? static_cast<double>(pages) * static_cast<double>(size)
+                                 : 8.0 * (1 << 30);
+  }();
+  return limit;
 }
 
 int LocalBasis::n_local() const {

@@ -75,6 +75,18 @@ struct BodyDiscretization {
   std::vector<int> boundary_nodes(const std::string& name) const;
 };
 
+/// The bytes that discretize() and the assembly of the body's tangent will take, estimated from
+/// the model before anything is allocated: the quadrature data of every element (values and
+/// gradients of its local functions, weights, points), the tangent's nonzeros (at most
+/// 9 prod(2 p_d + 1) per node, 12 bytes each) and the place of every pair of an element's nodes
+/// in it (2 bytes). `lagrange_order` > 0: the model converted to Lagrange elements of that order.
+double estimated_bytes(const MultiPatch& model, QuadratureChoice choice, int lagrange_order = 0);
+double estimated_bytes(const LagrangeMesh& mesh, QuadratureChoice choice);
+
+/// The most bytes a body's estimate may reach (default: the machine's physical memory); the
+/// scene reader refuses a body past it before discretizing.
+double& memory_limit();
+
 /// NURBS body: control points shared across conforming interfaces (global_control_points).
 /// Throws if a quadrature point has det(dX/dt) <= 0 (an inverted or left-handed patch).
 BodyDiscretization discretize(const MultiPatch& multipatch, QuadratureChoice choice);

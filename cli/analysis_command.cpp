@@ -3,6 +3,7 @@
 #include "cli/run_log.hpp"
 #include "cli/version.hpp"
 
+#include "analysis/discretization.hpp"
 #include "analysis/io/results.hpp"
 #include "analysis/io/scene_file.hpp"
 #include "contact/io/contact_results.hpp"
@@ -96,6 +97,13 @@ void add_analysis_command(CLI::App& app, std::function<int()>& run) {
                    "The most control points a body's refinement may make (default 1e8: about "
                    "3 GiB of coordinates alone); past it the scene is refused before anything "
                    "is allocated")
+      ->check(CLI::PositiveNumber);
+  analyze
+      ->add_option_function<double>(
+          "--max-memory", [](double gib) { memory_limit() = gib * (1 << 30); },
+          "The most memory (GiB) a body's elements and tangent may take by mortise's estimate "
+          "(default: the machine's physical memory); past it the scene is refused before the "
+          "body is discretized")
       ->check(CLI::PositiveNumber);
   analyze->add_flag("-q,--quiet", o->quiet, "Print only the summary");
   analyze->add_flag("-v,--verbose", o->verbose, "Print every Newton iteration");

@@ -125,9 +125,9 @@ MultiPatch apply_refinement(const MultiPatch& multipatch, const RefinementOption
   }
   // The size it will have, bounded from below (one new control point per new span, none per
   // elevation of an interior knot): a refinement past the bound is refused before it allocates.
-  double at_least = 0.0;
+  double at_least = 0.0, elements = 0.0;
   for (const NurbsPatch& patch : multipatch.patches) {
-    double points = 1.0;
+    double points = 1.0, spans_of_patch = 1.0;
     for (int d = 0; d < dim; ++d) {
       const DirectionRefinement& r = options.directions[d];
       const KnotVector& knots = patch.knot_vector(d);
@@ -135,15 +135,18 @@ MultiPatch apply_refinement(const MultiPatch& multipatch, const RefinementOption
           r.grading ? r.grading->n_elements : static_cast<double>(knots.unique_knots().size() - 1);
       points *=
           (spans + static_cast<double>(r.knots.size())) * r.split + knots.degree() + r.elevate;
+      spans_of_patch *= (spans + static_cast<double>(r.knots.size())) * r.split;
     }
     at_least += points;
+    elements += spans_of_patch;
   }
   const double limit = refinement_limit();
   MORTISE_CHECK(at_least <= limit,
                 "the refinement would make at least "
                     << at_least << " control points, more than the " << limit
-                    << " mortise refines to (about " << limit * 32 / (1 << 30)
-                    << " GiB of coordinates and weights; --max-control-points raises it)");
+                    << " mortise refines to (and " << elements << " elements; "
+                    << at_least * 32 / (1 << 30)
+                    << " GiB of coordinates and weights alone; --max-control-points raises it)");
   for (NurbsPatch& patch : refined.patches)
     for (int d = 0; d < dim; ++d) {
       const DirectionRefinement& r = options.directions[d];

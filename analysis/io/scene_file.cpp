@@ -8,12 +8,20 @@
 #include "geometry/refinement_options.hpp"
 
 #include <filesystem>
+#include <iomanip>
 #include <map>
 #include <numbers>
 #include <set>
+#include <sstream>
 
 namespace mortise {
 namespace {
+
+std::string gibibytes(double bytes) {
+  std::ostringstream text;
+  text << std::setprecision(3) << bytes / (1 << 30) << " GiB";
+  return text.str();
+}
 
 using json::Context;
 using json::Json;
@@ -309,6 +317,16 @@ ParsedBody body_at(const Json& j, const Context& at, const std::string& director
     region_materials_at(j["region_materials"], at["region_materials"], names,
                         j.contains("material"), body);
   }
+  // The size it will have, before it is allocated (estimated_bytes).
+  const double bytes =
+      parsed.model.lagrange
+          ? estimated_bytes(*parsed.model.lagrange, quadrature)
+          : estimated_bytes(*nurbs, quadrature, type == "lagrange" ? conversion.order : 0);
+  if (bytes > memory_limit())
+    at.fail("the body needs about " + gibibytes(bytes) +
+            " for its elements and tangent (estimated), more than the " +
+            gibibytes(memory_limit()) +
+            " limit (--max-memory raises it; the default is the machine's memory)");
   try {
     if (type == "lagrange" && nurbs)
       parsed.model.lagrange = to_lagrange(*nurbs, conversion);

@@ -1,5 +1,6 @@
 #include "analysis/assembly.hpp"
 #include "analysis/boundary_conditions.hpp"
+#include "analysis/discretization.hpp"
 #include "geometry/constructors.hpp"
 #include "geometry/refinement.hpp"
 #include "support/tolerances.hpp"
@@ -187,4 +188,35 @@ TEST(Assembly, FollowerPressureTangentMatchesCentralDifferences) {
   EXPECT_LT((fd - K).norm(), test::finite_difference * K.norm());
   // the load stiffness is not symmetric: the tangent with it differs from its transpose
   EXPECT_GT((K - K.transpose()).norm(), 1e-6 * K.norm());
+}
+
+TEST(Assembly, TheMemoryEstimateBoundsTheDiscretizationAndTangentFromAbove) {
+  // estimated_bytes, which the scene reader checks before it discretizes, against what the
+  // discretization and the assembled tangent of the same models hold
+  MultiPatch ring = cylindrical_shell_sector({0, 0, 0}, 0.5, {0.1, 0.1}, 1.5, 0.4);
+  for (NurbsPatch& p : ring.patches)
+    p = refine_uniformly(refine_uniformly(elevate_degree(p, 2, 1), 0, 6), 1, 4);
+  const LameParameters lame = LameParameters::from_young_poisson(2.0, 0.3);
+  for (const int order : {0, 1, 2}) {
+    std::vector<Body> bodies;
+    const QuadratureChoice choice = QuadratureChoice::two_p;
+    bodies.push_back(
+        {"ring",
+         order == 0
+             ? discretize(ring, choice)
+             : discretize(to_lagrange(ring, {order, NodePlacement::equispaced, false, ""}), choice),
+         NeoHookean{lame}});
+    double held = 0.0;
+    for (const ElementGeometry& e : bodies[0].mesh.elements) {
+      held += 8.0 * (e.values.size() + e.weights.size() + e.points.size());
+      for (const Eigen::MatrixXd& g : e.gradients)
+        held += 8.0 * g.size();
+      held += 2.0 * e.nodes.size() * e.nodes.size(); // the assembler's ranks of node pairs
+    }
+    SystemAssembler assembler(bodies);
+    held += 12.0 * assembler.tangent().nonZeros();
+    const double estimate = estimated_bytes(ring, choice, order);
+    EXPECT_GE(estimate, held) << "order " << order;
+    EXPECT_LE(estimate, 2.5 * held) << "order " << order;
+  }
 }

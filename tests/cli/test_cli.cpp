@@ -170,6 +170,10 @@ TEST_F(Cli, BadInput) {
   expect_failure(std::string("analyze ") + MORTISE_SAMPLES_DIR +
                      "/stretch/stretch.json --max-control-points 10 -o " + path("capped"),
                  "control points, more than the 10 ", path("capped"));
+  // and the memory a body's elements and tangent will take, estimated before it is discretized
+  expect_failure(std::string("analyze ") + MORTISE_SAMPLES_DIR +
+                     "/stretch/stretch.json --max-memory 1e-6 -o " + path("capped"),
+                 "stretch.json: bodies[0]: the body needs about ", path("capped"));
   // a number beyond a double: the file, where and the key, exit status 1 (not an internal error)
   std::string huge = good_box;
   huge.replace(huge.find("[1,1,1]]"), 7, "[1,1,1e309]");
