@@ -40,6 +40,30 @@ MortarContact::MortarContact(std::vector<ContactPair> pairs, const DofMap& dofs)
     multiplier_offset_.push_back(al ? n_unknowns_ : -1);
     if (al)
       n_unknowns_ += pair.slave.n_points();
+    // the support of control point A: the facets holding it; their dofs, A's row of (62)-(64)
+    const SlaveSurface& slave = pair.slave;
+    std::vector<std::vector<int>> support_dofs(slave.n_points());
+    for (const SlaveFacet& facet : slave.facets)
+      for (const int a : facet.points)
+        for (const int b : facet.points)
+          for (int i = 0; i < 3; ++i)
+            support_dofs[a].push_back(dofs_.dof(slave.body, slave.nodes[b], i));
+    SlaveCoupling coupling;
+    for (int a = 0; a < slave.n_points(); ++a) {
+      std::vector<int>& d = support_dofs[a];
+      std::sort(d.begin(), d.end());
+      d.erase(std::unique(d.begin(), d.end()), d.end());
+      for (const int j : d) {
+        for (const int i : d)
+          coupling.dof_pairs.emplace_back(i, j);
+        if (al)
+          coupling.multiplier.emplace_back(j, a);
+      }
+    }
+    std::sort(coupling.dof_pairs.begin(), coupling.dof_pairs.end());
+    coupling.dof_pairs.erase(std::unique(coupling.dof_pairs.begin(), coupling.dof_pairs.end()),
+                             coupling.dof_pairs.end());
+    slave_coupling_.push_back(std::move(coupling));
   }
 }
 
@@ -321,6 +345,12 @@ void MortarContact::add(const Eigen::VectorXd& x, int first, const Evaluation& a
     }
     if (!K)
       continue;
+    for (const auto& [i, j] : slave_coupling_[k].dof_pairs)
+      K->emplace_back(i, j, 0.0);
+    for (const auto& [i, a] : slave_coupling_[k].multiplier) {
+      K->emplace_back(i, offset + a, 0.0);
+      K->emplace_back(offset + a, i, 0.0);
+    }
     // Main tangent: K_uu = sum_A eps_N / A'_A (int R_A N)(int R_A N)^T (62), K_ul = int N R_A on
     // the active set (63)-(64) and its transpose.
     for (int a = 0; a < n; ++a) {

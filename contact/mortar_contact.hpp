@@ -142,6 +142,15 @@ private:
   std::vector<char> establishing_;
   /// Per pair, facet and Gauss point: the master piece that carried it at the last evaluation.
   std::vector<std::vector<std::vector<MasterPiece>>> pieces_;
+  /// Per pair: the entries of (62)-(64) that any active set can have among the slave's dofs
+  /// (the dofs of the facets of each control point's support, pairwise) and with its
+  /// multipliers (dof, control point). Emitted as zeros at every assembly, so that the tangent
+  /// keeps one pattern, and one symbolic factorization, whatever the active set (for a rigid
+  /// master all of it; a body master's dofs join the pattern as the slave slides over it).
+  struct SlaveCoupling {
+    std::vector<std::pair<int, int>> dof_pairs, multiplier;
+  };
+  std::vector<SlaveCoupling> slave_coupling_;
   /// Per pair with a rigid master: its configuration (boxes, extraction), built once.
   std::vector<std::unique_ptr<MasterConfiguration>> rigid_masters_;
   int n_master_builds_ = 0;

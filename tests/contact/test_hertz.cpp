@@ -1,6 +1,7 @@
 // The Hertz benchmark (benchmarks.md sect. 1) through the sample scenes, as `mortise analyze`
 // runs them: N2 on the graded mesh against the exact solution, and the same with L2.
 #include "analysis/io/scene_file.hpp"
+#include "analysis/phase_times.hpp"
 #include "contact/io/contact_results.hpp"
 #include "support/text.hpp"
 
@@ -97,10 +98,18 @@ TEST(Hertz, CoarseLagrangeStartsConvergeWithoutCutbacks) {
          "discretization": {"type": "lagrange", "order": 2, "matched": "outer"})");
   Scene scene =
       parse_scene(coarse, "hertz_coarse_l2.json", std::string(MORTISE_SAMPLES_DIR) + "/hertz");
+  const PhaseTimes before = phase_times();
   const HertzRun l2 = solve(scene);
   ASSERT_TRUE(l2.converged) << l2.log;
   EXPECT_EQ(l2.cutbacks, 0) << l2.log;
   EXPECT_LE(l2.iterations, 5) << l2.log;
+  // The active set changes from iteration to iteration (+ and - in the log), the tangent's
+  // pattern does not: every entry an active set can have is in it from the start (a rigid
+  // master), so the factorization's symbolic analysis runs once.
+  EXPECT_NE(l2.log.find(" (+"), std::string::npos) << l2.log;
+  const PhaseTimes spent = phase_times() - before;
+  EXPECT_EQ(spent.calls[static_cast<int>(Phase::symbolic_factorization)], 1);
+  EXPECT_EQ(spent.calls[static_cast<int>(Phase::numeric_factorization)], l2.iterations);
   EXPECT_NEAR(l2.state.force.z(), std::numbers::pi * 1e-4 / 4, 1e-2 * std::numbers::pi * 1e-4 / 4);
 }
 

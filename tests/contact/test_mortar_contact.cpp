@@ -333,7 +333,15 @@ TEST(MortarContact, AFarSlaveSurfaceIsNotProjectedAndCarriesNothing) {
   const ContactPair& pair = contact.pairs()[0];
   for (int a = 0; a < pair.slave.n_points(); ++a)
     EXPECT_NEAR(R[dofs.n_dofs + a], 0.5 * pair.slave.areas[a] / pair.eps_N, 1e-15);
-  EXPECT_EQ(K.size(), static_cast<std::size_t>(pair.slave.n_points()));
+  // the tangent: their diagonals, and the zeros that hold the pattern of every active set
+  std::size_t nonzero = 0;
+  for (const Eigen::Triplet<double>& t : K)
+    if (t.value() != 0.0) {
+      ++nonzero;
+      EXPECT_EQ(t.row(), t.col());
+      EXPECT_GE(t.row(), dofs.n_dofs);
+    }
+  EXPECT_EQ(nonzero, static_cast<std::size_t>(pair.slave.n_points()));
 }
 
 TEST(MortarContact, FarSlavePointsAreLeftOutLikeOutsideOnes) {
