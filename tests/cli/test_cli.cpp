@@ -268,7 +268,7 @@ TEST_F(Cli, AnalyzeCheckReadsTheSceneAndWritesNothing) {
   Result r = run("analyze " + scene + " --check -o " + path("checked"));
   ASSERT_EQ(r.status, 0) << r.output;
   EXPECT_NE(r.output.find("the scene is valid"), std::string::npos) << r.output;
-  EXPECT_NE(r.output.find("12831 dofs + 329 contact multipliers, 1 step"), std::string::npos)
+  EXPECT_NE(r.output.find("6660 dofs + 148 contact multipliers, 1 step"), std::string::npos)
       << r.output;
   EXPECT_NE(r.output.find("nonzeros"), std::string::npos) << r.output;
   EXPECT_FALSE(fs::exists(path("checked")));
@@ -426,11 +426,11 @@ TEST_F(Cli, TheHertzReportIsSelfContainedAndRendersInABrowser) {
   // The Hertz sample on a coarser mesh (the same outputs, in a second): report.html with the
   // Newton charts, the reactions, the contact force and the pressure profile beside Hertz's,
   // all inline.
-  const Result r = run(std::string("analyze ") + MORTISE_SAMPLES_DIR +
-                       "/hertz/hertz.json -q --set "
-                       "'bodies[0].refine.grade=[\"u=max:20:0.75:0.1\", \"w=max:6:0.75:0.1\"]' "
-                       "--set 'bodies[0].refine.h=[\"v=3\"]' -o " +
-                       path("hertz"));
+  const Result r =
+      run(std::string("analyze ") + MORTISE_SAMPLES_DIR +
+          "/hertz/hertz.json -q --set "
+          "'bodies[0].refine.grade=[\"u=max:20:0.75:0.1\", \"w=max:6:0.75:0.1\"]' -o " +
+          path("hertz"));
   ASSERT_EQ(r.status, 0) << r.output;
   std::ifstream in(path("hertz/report.html"));
   const std::string html((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
@@ -502,8 +502,7 @@ TEST_F(Cli, TheParaViewScriptOpensEverySeriesWithCurvedCells) {
   // drawn with curved cells (level 3 for the quadratic Hertz shell and its contact surface).
   ASSERT_EQ(run(std::string("analyze ") + MORTISE_SAMPLES_DIR +
                 "/hertz/hertz.json -q --set "
-                "'bodies[0].refine.grade=[\"u=max:20:0.75:0.1\", \"w=max:6:0.75:0.1\"]' "
-                "--set 'bodies[0].refine.h=[\"v=3\"]' -o " +
+                "'bodies[0].refine.grade=[\"u=max:20:0.75:0.1\", \"w=max:6:0.75:0.1\"]' -o " +
                 path("hertz"))
                 .status,
             0);
@@ -551,13 +550,18 @@ def SaveScreenshot(path, view, ImageResolution): open(path, "w").write("png")
 }
 
 TEST_F(Cli, OnATerminalTheLiveLineShowsTheRunAliveEverySecond) {
-  // The Hertz sample under a pseudo-terminal (util-linux `script`): between Newton iterations
-  // the live line is redrawn every second with the phase being timed, so no gap between two
-  // drawings is much longer than a second, however long one factorization takes.
+  // The Hertz sample on a finer mesh (20k dofs: several seconds) under a pseudo-terminal
+  // (util-linux `script`): between Newton iterations the live line is redrawn every second with
+  // the phase being timed, so no gap between two drawings is much longer than a second, however
+  // long one factorization takes.
   if (std::system("command -v script > /dev/null 2>&1") != 0)
     GTEST_SKIP() << "util-linux script is not installed";
+  nlohmann::json hertz = read_json(std::string(MORTISE_SAMPLES_DIR) + "/hertz/hertz.json");
+  hertz["bodies"][0]["geometry"] = std::string(MORTISE_SAMPLES_DIR) + "/geometry/hertz_shell.json";
+  hertz["bodies"][0]["refine"] = {{"grade", {"u=max:64:0.75:0.1", "w=max:12:0.75:0.1"}},
+                                  {"h", {"v=6"}}};
   const std::string command = std::string("script -qec \"") + MORTISE_BINARY + " analyze " +
-                              MORTISE_SAMPLES_DIR + "/hertz/hertz.json -o " + path("hertz") +
+                              write("hertz_fine.json", hertz.dump()) + " -o " + path("hertz") +
                               "\" /dev/null > " + path("terminal.txt") + " 2>&1";
   ASSERT_EQ(std::system(command.c_str()), 0);
   std::ifstream in(path("terminal.txt"));

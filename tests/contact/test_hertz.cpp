@@ -21,7 +21,8 @@ struct HertzRun {
   std::string log;
   ContactState state;
   ProfileSummary profile;
-  double size = 1.0; ///< the body's size (the sphere's radius)
+  double size = 1.0;             ///< the body's size (the sphere's radius)
+  StaticSolver::Balance balance; ///< the supports' and loads' share of the force balance
   int cutbacks = 0, iterations = 0;
 };
 
@@ -37,6 +38,7 @@ HertzRun solve(Scene& scene) {
   r.converged = last.converged;
   r.log = log.str();
   r.state = contact.states()[0];
+  r.balance = solver.balance();
   r.profile = pressure_profile(scene, contact.pairs()[0], r.state, *contact_scene.profiles[0]);
   r.cutbacks = last.cutbacks;
   r.iterations = static_cast<int>(last.iterations.size()) - 1;
@@ -53,8 +55,13 @@ HertzRun run(const std::string& file) {
 TEST(Hertz, NurbsN2OnTheGradedMeshMatchesTheExactSolution) {
   const HertzRun n2 = run("hertz.json");
   ASSERT_TRUE(n2.converged) << n2.log;
-  // the plane carries the quarter model's load P / 4 = pi R^2 pe / 4
-  EXPECT_NEAR(n2.state.force.z(), std::numbers::pi * 1e-4 / 4, 1e-12);
+  // the plane carries the load applied to the quarter model, the supports nothing along z ...
+  const double load = -n2.balance.loads.z();
+  EXPECT_NEAR(n2.state.force.z(), load, 1e-12 * load);
+  EXPECT_NEAR(n2.balance.supports.z(), 0.0, 1e-12 * load);
+  // ... which is P / 4 = pi R^2 pe / 4 up to the Gauss quadrature of the loads on the sample's
+  // one rational element in azimuth (3.7e-6 relative)
+  EXPECT_NEAR(load, std::numbers::pi * 1e-4 / 4, 1e-5 * std::numbers::pi * 1e-4 / 4);
   EXPECT_EQ(n2.state.n_failed, 0);
   for (int a = 0; a < n2.state.weighted_gap.size(); ++a) {
     if (n2.state.active[a]) {
@@ -92,8 +99,7 @@ TEST(Hertz, CoarseLagrangeStartsConvergeWithoutCutbacks) {
   std::stringstream text;
   text << in.rdbuf();
   const std::string coarse =
-      test::with(text.str(),
-                 R"("refine": {"grade": ["u=max:40:0.75:0.1", "w=max:12:0.75:0.1"], "h": ["v=6"]})",
+      test::with(text.str(), R"("refine": {"grade": ["u=max:48:0.75:0.053", "w=max:14:0.75:0.1"]})",
                  R"("refine": {"grade": ["u=max:20:0.75:0.1", "w=max:6:0.75:0.1"], "h": ["v=3"]},
          "discretization": {"type": "lagrange", "order": 2, "matched": "outer"})");
   Scene scene =
@@ -121,8 +127,7 @@ TEST(Hertz, AColdStartTakesTheDeepestPenetrationsFirstAndDoesNotOvershoot) {
   std::stringstream text;
   text << in.rdbuf();
   const std::string fine = test::with(
-      text.str(),
-      R"("refine": {"grade": ["u=max:40:0.75:0.1", "w=max:12:0.75:0.1"], "h": ["v=6"]})",
+      text.str(), R"("refine": {"grade": ["u=max:48:0.75:0.053", "w=max:14:0.75:0.1"]})",
       R"("refine": {"grade": ["u=max:120:0.75:0.1", "w=max:6:0.75:0.1"], "h": ["v=2"]})");
   const std::string dir = std::string(MORTISE_SAMPLES_DIR) + "/hertz";
   Scene limited_scene = parse_scene(fine, "hertz_u120.json", dir);
