@@ -14,6 +14,16 @@ option(MORTISE_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSaniti
 option(MORTISE_BUILD_TESTS "Build the tests" ON)
 option(MORTISE_BUILD_BENCH "Build the benchmarks in bench/" ON)
 option(MORTISE_FUZZ "Build the libFuzzer targets in fuzz/ (clang; scripts/fuzz.sh)" OFF)
+option(MORTISE_NATIVE "Compile for the CPU of the building machine (-march=native: AVX2 and FMA \
+for Eigen's element products, 1.7x at p = 3); OFF for a binary that runs on other machines" ON)
+
+if(MORTISE_NATIVE)
+  include(CheckCXXCompilerFlag)
+  check_cxx_compiler_flag(-march=native MORTISE_HAS_MARCH_NATIVE)
+  if(MORTISE_HAS_MARCH_NATIVE)
+    add_compile_options(-march=native)
+  endif()
+endif()
 
 add_library(mortise_warnings INTERFACE)
 # (-Wno-missing-field-initializers: the value types have default member initializers and are

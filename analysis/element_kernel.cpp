@@ -1,6 +1,8 @@
 #include "analysis/element_kernel.hpp"
 
 #include <array>
+#include <variant>
+#include <vector>
 
 namespace mortise {
 
@@ -12,17 +14,23 @@ Eigen::Matrix3d deformation_gradient(const ElementGeometry& element, int q,
 bool element_residual_tangent(const ElementGeometry& element, const Material& material,
                               const Eigen::MatrixXd& u_e, Eigen::VectorXd& R, Eigen::MatrixXd* K) {
   const int n = element.basis.n_local();
+  const int n_q = element.n_quadrature_points();
   R.setZero(3 * n);
-  // K(3a+i, 3b+k) = sum_q w sum_JL G_aJ A_iJkL G_bL: accumulated as the nine (n x n) blocks
-  // K_ik = sum_q w G A_ik G^T. Both materials are hyperelastic (A_iJkL = A_kLiJ), so
-  // K_ki = K_ik^T and only i <= k is computed.
-  std::array<Eigen::MatrixXd, 9> blocks;
-  if (K)
-    for (int i = 0; i < 3; ++i)
-      for (int k = i; k < 3; ++k)
-        blocks[3 * i + k].setZero(n, n);
-  Eigen::MatrixXd GA(n, 3);
-  for (int q = 0; q < element.n_quadrature_points(); ++q) {
+  // K(3a+i, 3b+k) = sum_q w sum_JL G_aJ A_iJkL G_bL, as the nine (n x n) blocks
+  // K_ik = sum_q G_q (w A_ik) G_q^T. Both materials are hyperelastic (A_iJkL = A_kLiJ), so
+  // K_ki = K_ik^T and only i <= k is computed. The sum over the points is one product per block
+  // with the points side by side, K_ik = [G_q w A_ik]_q [G_q]_q^T (inner dimension 3 n_q):
+  // a matrix product that runs at the machine's speed, where n_q rank-3 updates of the block
+  // would stream it through memory once per point.
+  thread_local Eigen::MatrixXd G_all, H;
+  thread_local std::vector<Matrix9d> wA;
+  Matrix9d A = Matrix9d::Zero(); // (the first point's: the constant one of a linear material)
+  if (K) {
+    G_all.resize(n, 3 * n_q);
+    H.resize(n, 3 * n_q);
+    wA.resize(n_q);
+  }
+  for (int q = 0; q < n_q; ++q) {
     const Eigen::MatrixXd& G = element.gradients[q]; // (n x 3) dR_a / dX_J
     const StressResponse s = stress_response(material, deformation_gradient(element, q, u_e));
     if (!s.valid)
@@ -30,24 +38,63 @@ bool element_residual_tangent(const ElementGeometry& element, const Material& ma
     const double w = element.weights[q];
     // R_(3a+i) = sum_J P_iJ G_aJ w
     R.reshaped(3, n).noalias() += w * s.P * G.transpose();
-    if (!K)
-      continue;
+    if (K) {
+      G_all.middleCols<3>(3 * q) = G;
+      wA[q] = w * s.A;
+      if (q == 0)
+        A = s.A;
+    }
+  }
+  if (!K)
+    return true;
+  K->resize(3 * n, 3 * n);
+  if (std::holds_alternative<LinearElastic>(material)) {
+    // A constant: K_ik = sum_JL A_iJkL P_JL with P_JL = sum_q w G_qJ G_qL^T, six products of
+    // inner dimension n_q (a third of the general path's).
+    thread_local std::array<Eigen::MatrixXd, 9> P;
+    using Columns = Eigen::Map<const Eigen::MatrixXd, 0, Eigen::OuterStride<>>;
+    const auto column = [&](int J) { // (n x n_q): dR_a / dX_J at every point
+      return Columns(G_all.data() + J * n, n, n_q, Eigen::OuterStride<>(3 * n));
+    };
+    for (int J = 0; J < 3; ++J) {
+      H.leftCols(n_q).noalias() = column(J) * element.weights.asDiagonal();
+      for (int L = J; L < 3; ++L)
+        P[3 * J + L].noalias() = H.leftCols(n_q) * column(L).transpose();
+    }
     for (int i = 0; i < 3; ++i)
       for (int k = i; k < 3; ++k) {
-        GA.noalias() = w * G * s.A.block<3, 3>(3 * i, 3 * k);
-        blocks[3 * i + k].noalias() += GA * G.transpose();
-      }
-  }
-  if (K) {
-    K->resize(3 * n, 3 * n);
-    for (int i = 0; i < 3; ++i)
-      for (int k = 0; k < 3; ++k) {
-        const Eigen::MatrixXd& block = i <= k ? blocks[3 * i + k] : blocks[3 * k + i];
+        Eigen::MatrixXd block = Eigen::MatrixXd::Zero(n, n);
+        for (int J = 0; J < 3; ++J)
+          for (int L = 0; L < 3; ++L) {
+            const double a = A(3 * i + J, 3 * k + L);
+            if (a == 0.0)
+              continue;
+            if (J <= L)
+              block.noalias() += a * P[3 * J + L];
+            else
+              block.noalias() += a * P[3 * L + J].transpose();
+          }
         for (int b = 0; b < n; ++b)
-          for (int a = 0; a < n; ++a)
-            (*K)(3 * a + i, 3 * b + k) = i <= k ? block(a, b) : block(b, a);
+          for (int a = 0; a < n; ++a) {
+            (*K)(3 * a + i, 3 * b + k) = block(a, b);
+            (*K)(3 * b + k, 3 * a + i) = block(a, b);
+          }
       }
+    return true;
   }
+  Eigen::MatrixXd block(n, n);
+  for (int i = 0; i < 3; ++i)
+    for (int k = i; k < 3; ++k) {
+      for (int q = 0; q < n_q; ++q)
+        H.middleCols<3>(3 * q).noalias() =
+            G_all.middleCols<3>(3 * q) * wA[q].block<3, 3>(3 * i, 3 * k);
+      block.noalias() = H * G_all.transpose();
+      for (int b = 0; b < n; ++b)
+        for (int a = 0; a < n; ++a) {
+          (*K)(3 * a + i, 3 * b + k) = block(a, b);
+          (*K)(3 * b + k, 3 * a + i) = block(a, b);
+        }
+    }
   return true;
 }
 
