@@ -75,8 +75,13 @@ int LocalBasis::n_local() const {
   return n;
 }
 
-void evaluate_local_basis(const LocalBasis& basis, const ParametricPoint& t,
-                          Eigen::VectorXd& values, Eigen::MatrixXd& derivatives) {
+namespace {
+
+/// The polynomial tensor-product basis at t (Bernstein for NURBS, before the extraction;
+/// Lagrange): values into `values` (n_local) and d/dt into `derivatives` (n_local x dim).
+template <class Values, class Derivatives>
+void polynomial_basis(const LocalBasis& basis, const ParametricPoint& t, Values&& values,
+                      Derivatives&& derivatives) {
   const int dim = basis.dimension;
   std::array<Eigen::MatrixXd, 3> univariate;
   for (int d = 0; d < 3; ++d) {
@@ -91,9 +96,6 @@ void evaluate_local_basis(const LocalBasis& basis, const ParametricPoint& t,
     else
       lagrange_basis(basis.lagrange_nodes, t[d], 1, univariate[d]);
   }
-  const int n = basis.n_local();
-  values.resize(n);
-  derivatives.resize(n, dim);
   int a = 0;
   for (int k = 0; k < univariate[2].cols(); ++k)
     for (int j = 0; j < univariate[1].cols(); ++j)
@@ -107,15 +109,33 @@ void evaluate_local_basis(const LocalBasis& basis, const ParametricPoint& t,
           derivatives(a, d) = product;
         }
       }
+}
+
+/// The NURBS functions from the B-splines N and their derivatives dN on the element:
+/// R = w N / W, dR = (w dN - R dW) / W with W = w . N (eq. (22)-(23)).
+template <class N_type, class dN_type>
+void rational_basis(const Eigen::VectorXd& weights, const N_type& N, const dN_type& dN,
+                    Eigen::VectorXd& values, Eigen::MatrixXd& derivatives) {
+  const double W = weights.dot(N);
+  const Eigen::RowVectorXd dW = weights.transpose() * dN;
+  values = weights.cwiseProduct(N) / W;
+  derivatives = (weights.asDiagonal() * dN - values * dW) / W;
+}
+
+} // namespace
+
+void evaluate_local_basis(const LocalBasis& basis, const ParametricPoint& t,
+                          Eigen::VectorXd& values, Eigen::MatrixXd& derivatives) {
+  const int n = basis.n_local();
+  values.resize(n);
+  derivatives.resize(n, basis.dimension);
+  polynomial_basis(basis, t, values, derivatives);
   if (!basis.is_nurbs())
     return;
-  // N = C B; R = w N / W, dR = (w dN - R dW) / W with W = w . N (eq. (22)-(23) on the element).
+  // N = C B (the Bezier extraction of the element)
   const Eigen::VectorXd N = basis.extraction * values;
   const Eigen::MatrixXd dN = basis.extraction * derivatives;
-  const double W = basis.weights.dot(N);
-  const Eigen::RowVectorXd dW = basis.weights.transpose() * dN;
-  values = basis.weights.cwiseProduct(N) / W;
-  derivatives = (basis.weights.asDiagonal() * dN - values * dW) / W;
+  rational_basis(basis.weights, N, dN, values, derivatives);
 }
 
 namespace {
@@ -163,10 +183,22 @@ ElementGeometry element_geometry(std::vector<int> nodes, LocalBasis basis, int r
   g.gradients.resize(n_q);
   g.weights.resize(n_q);
   g.points.resize(n_q, 3);
+  // The polynomial basis at every point side by side (per point its values and 3 derivatives),
+  // extracted in one product N = C B for all of them.
+  Eigen::MatrixXd B(n_local, 4 * n_q);
+  for (int q = 0; q < n_q; ++q)
+    polynomial_basis(g.basis, points[q], B.col(4 * q), B.middleCols<3>(4 * q + 1));
+  if (g.basis.is_nurbs())
+    B = g.basis.extraction * B;
   Eigen::VectorXd R;
   Eigen::MatrixXd dR;
   for (int q = 0; q < n_q; ++q) {
-    evaluate_local_basis(g.basis, points[q], R, dR);
+    if (g.basis.is_nurbs()) {
+      rational_basis(g.basis.weights, B.col(4 * q), B.middleCols<3>(4 * q + 1), R, dR);
+    } else {
+      R = B.col(4 * q);
+      dR = B.middleCols<3>(4 * q + 1);
+    }
     const Eigen::Matrix3d J = Xe.transpose() * dR; // dX/dt
     const double det = J.determinant();
     MORTISE_CHECK(det > 0.0, "element with det(dX/dt) = "

@@ -1,7 +1,7 @@
 // Analysis benchmarks: assembly time per element and per dof (NURBS and Lagrange, p = 1..4, p+1
 // and 2p Gauss points), factorization and solve times with CHOLMOD and UMFPACK (10^4 to 10^5
-// dofs), the pattern and assembly of a 31 944-dof cube, and the OpenMP speed-up of the assembly. Results and the command line go in
-// BENCHMARKS.md.
+// dofs), the pattern and assembly of a 31 944-dof cube, and the OpenMP speed-up of the assembly.
+// Results and the command line go in BENCHMARKS.md.
 //
 //   build/bench/bench_analysis --benchmark_repetitions=3 --benchmark_report_aggregates_only=true
 
@@ -106,6 +106,12 @@ std::vector<Body> large_cube(int p) {
   return bodies;
 }
 
+void discretize_large(benchmark::State& state) {
+  const int p = static_cast<int>(state.range(0));
+  for (auto _ : state)
+    benchmark::DoNotOptimize(large_cube(p)[0].mesh.elements.data());
+}
+
 void pattern_large(benchmark::State& state) {
   const std::vector<Body> bodies = large_cube(static_cast<int>(state.range(0)));
   for (auto _ : state) {
@@ -130,7 +136,9 @@ void assembly_large(benchmark::State& state) {
 
 } // namespace
 
-// (p): the pattern (the assembler's construction) and the assembly (p, threads) of 31 944 dofs
+// (p): the discretization (refinement, elements and their quadrature data), the pattern (the
+// assembler's construction) and the assembly (p, threads) of 31 944 dofs
+BENCHMARK(discretize_large)->Arg(2)->Arg(3)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(pattern_large)->Arg(2)->Arg(3)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(assembly_large)
     ->ArgsProduct({{2, 3}, {1, 2}})
