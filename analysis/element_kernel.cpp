@@ -25,6 +25,7 @@ bool element_residual_tangent(const ElementGeometry& element, const Material& ma
   thread_local Eigen::MatrixXd G_all, H;
   thread_local std::vector<Matrix9d> wA;
   Matrix9d A = Matrix9d::Zero(); // (the first point's: the constant one of a linear material)
+  const bool linear = std::holds_alternative<LinearElastic>(material);
   if (K) {
     G_all.resize(n, 3 * n_q);
     H.resize(n, 3 * n_q);
@@ -40,15 +41,16 @@ bool element_residual_tangent(const ElementGeometry& element, const Material& ma
     R.reshaped(3, n).noalias() += w * s.P * G.transpose();
     if (K) {
       G_all.middleCols<3>(3 * q) = G;
-      wA[q] = w * s.A;
-      if (q == 0)
+      if (!linear)
+        wA[q] = w * s.A;
+      else if (q == 0)
         A = s.A;
     }
   }
   if (!K)
     return true;
   K->resize(3 * n, 3 * n);
-  if (std::holds_alternative<LinearElastic>(material)) {
+  if (linear) {
     // A constant: K_ik = sum_JL A_iJkL P_JL with P_JL = sum_q w G_qJ G_qL^T, six products of
     // inner dimension n_q (a third of the general path's).
     thread_local std::array<Eigen::MatrixXd, 9> P;
