@@ -9,12 +9,19 @@
 // has read 1000 inputs. Whatever ends the worker is what read_msh reports as an Error, not a
 // finding: a crash of gmsh, and a sanitizer's report there too (the build's AddressSanitizer
 // sees gmsh's heap: gmsh 4.8 frees memory it did not allocate on some damaged files), so the
-// worker's messages go to /dev/null. The only mortise code in the worker is read_msh_content's
-// calls of gmsh's API and the serialization; everything that checks gmsh's data runs here.
+// worker's messages go to /dev/null. (A single allocation in the worker past -malloc_limit_mb
+// still makes libFuzzer's inherited malloc hook write an oom- file before the worker ends; only
+// the campaign's exit status says whether the fuzzer's own process failed.) The only mortise code
+// in the worker is read_msh_content's calls of gmsh's API and the serialization; everything that
+// checks gmsh's data runs here.
 #include "fuzz/fuzz_common.hpp"
 #include "geometry/io/gmsh_mesh.hpp"
 
+#include <sanitizer/common_interface_defs.h>
+
+#include <algorithm>
 #include <cerrno>
+#include <chrono>
 #include <csignal>
 #include <cstdio>
 #include <cstdlib>
@@ -46,12 +53,15 @@ bool write_all(int fd, const void* data, std::size_t size) {
   return true;
 }
 
-/// Reads `size` bytes, waiting at most `milliseconds` for each part; `hung` says that it waited.
-bool read_all(int fd, void* data, std::size_t size, int milliseconds, bool& hung) {
+/// Reads `size` bytes until `deadline`; `hung` says that the deadline passed.
+bool read_all(int fd, void* data, std::size_t size, std::chrono::steady_clock::time_point deadline,
+              bool& hung) {
   char* p = static_cast<char*>(data);
   while (size > 0) {
     pollfd ready{fd, POLLIN, 0};
-    const int r = ::poll(&ready, 1, milliseconds);
+    const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(
+        deadline - std::chrono::steady_clock::now());
+    const int r = ::poll(&ready, 1, static_cast<int>(std::max<long>(0, left.count())));
     if (r < 0 && errno == EINTR)
       continue;
     if (r <= 0) {
@@ -69,7 +79,14 @@ bool read_all(int fd, void* data, std::size_t size, int milliseconds, bool& hung
   return true;
 }
 
+void worker_died() {
+  ::_exit(1);
+}
+
 [[noreturn]] void serve(const std::string& path, int requests, int replies) {
+  // The worker inherits libFuzzer's handlers: without this a sanitizer's report there would
+  // make it write the input as a crash file, as if the fuzzer's own process had failed.
+  __sanitizer_set_death_callback(worker_died);
   std::signal(SIGINT, SIG_IGN);
   const int null = ::open("/dev/null", O_WRONLY);
   if (null >= 0) {
@@ -109,13 +126,14 @@ public:
     const char go = 1;
     char ok = 0;
     std::size_t size = 0;
-    const int milliseconds = seconds_per_input * 1000;
+    const auto deadline =
+        std::chrono::steady_clock::now() + std::chrono::seconds(seconds_per_input);
     bool hung = false;
     std::string bytes;
-    if (write_all(requests_, &go, 1) && read_all(replies_, &ok, 1, milliseconds, hung) &&
-        read_all(replies_, &size, sizeof size, milliseconds, hung)) {
+    if (write_all(requests_, &go, 1) && read_all(replies_, &ok, 1, deadline, hung) &&
+        read_all(replies_, &size, sizeof size, deadline, hung)) {
       bytes.resize(size);
-      if (read_all(replies_, bytes.data(), size, milliseconds, hung))
+      if (read_all(replies_, bytes.data(), size, deadline, hung))
         return ok ? std::optional<std::string>(std::move(bytes)) : std::nullopt;
     }
     stop(hung); // crashed or hung: read_msh's Error
