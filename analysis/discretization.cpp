@@ -298,21 +298,34 @@ BodyDiscretization discretize(const MultiPatch& multipatch, QuadratureChoice cho
   for (std::size_t p = 0; p < multipatch.patches.size(); ++p) {
     const NurbsPatch& patch = multipatch.patches[p];
     const BezierExtraction& extraction = extractions[p];
-    first_element[p] = static_cast<int>(body.elements.size());
-    for (int e = 0; e < extraction.n_elements(); ++e) {
+    const int first = static_cast<int>(body.elements.size());
+    const int n_elements = extraction.n_elements();
+    first_element[p] = first;
+    body.elements.resize(first + n_elements);
+    // The elements in parallel, each on its own; the first failing one (by index) is reported.
+    int failed = n_elements;
+    std::string failure;
+#pragma omp parallel for schedule(dynamic, 16)
+    for (int e = 0; e < n_elements; ++e) {
       const std::vector<int> local = extraction.element_control_points(patch, e);
       std::vector<int> nodes;
       for (const int a : local)
         nodes.push_back(global[p][a]);
       try {
-        body.elements.push_back(
+        body.elements[first + e] =
             element_geometry(nodes, nurbs_local_basis(extraction, patch, e, local),
-                             static_cast<int>(p), body.reference_nodes, choice));
+                             static_cast<int>(p), body.reference_nodes, choice);
       } catch (const Error& error) {
-        throw Error("patch " + std::to_string(p) + ", element " + std::to_string(e) + ": " +
-                    error.what());
+#pragma omp critical(mortise_discretize_failure)
+        if (e < failed) {
+          failed = e;
+          failure = error.what();
+        }
       }
     }
+    if (failed < n_elements)
+      throw Error("patch " + std::to_string(p) + ", element " + std::to_string(failed) + ": " +
+                  failure);
   }
   // Faces of named boundaries: the elements of boundary(patch, side), whose control points are
   // boundary_indices(patch, side) of the volume.
@@ -359,16 +372,28 @@ BodyDiscretization discretize(const LagrangeMesh& mesh, QuadratureChoice choice)
   LocalBasis face = volume;
   face.dimension = 2;
   face.degree = {mesh.order, mesh.order, 0};
-  for (int e = 0; e < mesh.n_elements(); ++e) {
+  // The elements in parallel, each on its own; the first failing one (by index) is reported.
+  const int n_elements = mesh.n_elements();
+  body.elements.resize(n_elements);
+  int failed = n_elements;
+  std::string failure;
+#pragma omp parallel for schedule(dynamic, 16)
+  for (int e = 0; e < n_elements; ++e) {
     const std::vector<int> nodes(mesh.element_nodes(e),
                                  mesh.element_nodes(e) + mesh.nodes_per_element());
     try {
-      body.elements.push_back(
-          element_geometry(nodes, volume, mesh.element_patch[e], body.reference_nodes, choice));
+      body.elements[e] =
+          element_geometry(nodes, volume, mesh.element_patch[e], body.reference_nodes, choice);
     } catch (const Error& error) {
-      throw Error("element " + std::to_string(e) + ": " + error.what());
+#pragma omp critical(mortise_discretize_failure)
+      if (e < failed) {
+        failed = e;
+        failure = error.what();
+      }
     }
   }
+  if (failed < n_elements)
+    throw Error("element " + std::to_string(failed) + ": " + failure);
   for (const auto& [name, quads] : mesh.boundaries) {
     std::vector<FaceGeometry>& faces = body.faces[name];
     for (int q = 0; q < quads.size(); ++q) {
