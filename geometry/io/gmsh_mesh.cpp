@@ -147,10 +147,9 @@ MshContent read_msh_content(const std::string& path) {
   for (const int type : types) {
     MshContent::ElementType t;
     t.type = type;
-    int n_nodes = 0, n_primary = 0;
+    int order = 0, n_nodes = 0, n_primary = 0;
     std::vector<double> local;
-    gmsh::model::mesh::getElementProperties(type, t.name, t.dim, t.order, n_nodes, local,
-                                            n_primary);
+    gmsh::model::mesh::getElementProperties(type, t.name, t.dim, order, n_nodes, local, n_primary);
     content.element_types.push_back(t);
   }
   gmsh::vectorpair volumes;
@@ -337,7 +336,6 @@ std::string serialize(const MshContent& content) {
   for (const MshContent::ElementType& t : content.element_types) {
     w.integer(t.type);
     w.integer(t.dim);
-    w.integer(t.order);
     w.text(t.name);
   }
   for (const auto* blocks : {&content.volumes, &content.surfaces}) {
@@ -360,11 +358,10 @@ MshContent deserialize_msh_content(const std::string& bytes) {
   MshContent content;
   content.node_tags = r.values<std::size_t>();
   content.coordinates = r.values<double>();
-  content.element_types.resize(r.count(4 * sizeof(long long)));
+  content.element_types.resize(r.count(3 * sizeof(long long)));
   for (MshContent::ElementType& t : content.element_types) {
     t.type = static_cast<int>(r.integer());
     t.dim = static_cast<int>(r.integer());
-    t.order = static_cast<int>(r.integer());
     t.name = r.text();
   }
   for (auto* blocks : {&content.volumes, &content.surfaces}) {

@@ -30,7 +30,7 @@ LagrangeMesh read_msh(const std::string& path);
 /// can only make it throw an Error naming `path`.
 struct MshContent {
   struct ElementType {
-    int type = 0, dim = 0, order = 0;
+    int type = 0, dim = 0;
     std::string name;
   };
   struct Block {      // the elements of one entity (a volume, or a surface of a physical group)
