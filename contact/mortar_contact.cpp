@@ -119,7 +119,7 @@ project_slave_points(const ContactPair& pair, const MasterConfiguration& master,
   return projected;
 }
 
-/// Per slave control point: int R_A g_N over the projected Gauss points (the numerator of (42))
+/// Per slave control point: int Phi_A g_N over the projected Gauss points (the numerator of (42))
 /// and the smallest g_N in its support. Also fills the state's projected areas A'_A and
 /// projection counts.
 struct WeightedGaps {
@@ -159,10 +159,10 @@ WeightedGaps weighted_gaps(const SlaveSurface& slave,
       }
       for (std::size_t a = 0; a < facet.points.size(); ++a) {
         const int A = facet.points[a];
-        const double Rw = facet.values(g, a) * facet.weights[g];
+        const double Rw = facet.multipliers(g, a) * facet.weights[g];
         state.projected_area[A] += Rw;
         gaps.integral[A] += Rw * m.projection.gap;
-        if (facet.values(g, a) != 0.0)
+        if (facet.multipliers(g, a) != 0.0)
           gaps.nearest[A] = std::min(gaps.nearest[A], m.projection.gap);
       }
     }
@@ -313,7 +313,7 @@ void MortarContact::add(const Eigen::VectorXd& x, int first, const Evaluation& a
         for (int a = 0; a < n_s; ++a)
           if (state.active[facet.points[a]]) {
             any_active = true;
-            lambda_int += lambda_hat[facet.points[a]] * facet.values(g, a);
+            lambda_int += lambda_hat[facet.points[a]] * facet.multipliers(g, a);
           }
         if (!any_active)
           continue;
@@ -330,7 +330,7 @@ void MortarContact::add(const Eigen::VectorXd& x, int first, const Evaluation& a
         for (int a = 0; a < n_s; ++a)
           if (state.active[facet.points[a]])
             for (std::size_t i = 0; i < v.dofs.size(); ++i)
-              RN[facet.points[a]].emplace_back(v.dofs[i], facet.values(g, a) * w * v.N[i]);
+              RN[facet.points[a]].emplace_back(v.dofs[i], facet.multipliers(g, a) * w * v.N[i]);
         if (K && (curved || m.kink) && pair.geometric_tangent && lambda_int != 0.0) {
           const Eigen::MatrixXd Kg =
               lambda_int * w *

@@ -7,6 +7,67 @@
 #include <map>
 
 namespace mortise {
+namespace {
+
+/// The collapsed edges of a NURBS facet (the local functions of a row all on one node) with
+/// the next row, whose nodes must differ from the pole's.
+std::vector<PoleRow> pole_rows(const LocalBasis& basis, const std::vector<int>& points) {
+  std::vector<PoleRow> rows;
+  if (!basis.is_nurbs() || basis.dimension != 2)
+    return rows;
+  const int n0 = basis.degree[0] + 1, n1 = basis.degree[1] + 1;
+  auto local = [n0](int i, int j) { return i + n0 * j; };
+  auto add = [&](int along, int edge, int next) {
+    PoleRow row;
+    row.along = along;
+    const int n = along == 0 ? n0 : n1;
+    for (int k = 0; k < n; ++k) {
+      row.pole.push_back(along == 0 ? local(k, edge) : local(edge, k));
+      row.ring.push_back(along == 0 ? local(k, next) : local(next, k));
+    }
+    const int node = points[row.pole.front()];
+    for (const int a : row.pole)
+      if (points[a] != node)
+        return;
+    for (const int b : row.ring)
+      if (points[b] == node)
+        return;
+    rows.push_back(std::move(row));
+  };
+  if (n0 >= 2 && n1 >= 2) {
+    add(1, 0, 1);
+    add(1, n0 - 1, n0 - 2);
+    add(0, 0, 1);
+    add(0, n1 - 1, n1 - 2);
+  }
+  return rows;
+}
+
+} // namespace
+
+Eigen::VectorXd multiplier_functions(const SlaveFacet& facet, const ParametricPoint& t) {
+  Eigen::VectorXd R, R_mid;
+  Eigen::MatrixXd dR;
+  evaluate_local_basis(facet.basis, t, R, dR);
+  Eigen::VectorXd phi = R;
+  for (const PoleRow& row : facet.poles) {
+    // rho_B = R_B / sum_ring R depends on the coordinate along the row only: taken across the
+    // middle of the facet, where the ring's sum is positive
+    ParametricPoint middle = t;
+    middle[1 - row.along] = 0.5;
+    evaluate_local_basis(facet.basis, middle, R_mid, dR);
+    double ring_sum = 0.0, pole_sum = 0.0;
+    for (const int b : row.ring)
+      ring_sum += R_mid[b];
+    for (const int a : row.pole) {
+      pole_sum += R[a];
+      phi[a] = 0.0;
+    }
+    for (const int b : row.ring)
+      phi[b] += pole_sum * R_mid[b] / ring_sum;
+  }
+  return phi;
+}
 
 SlaveSurface slave_surface(const BodyDiscretization& mesh, int body, const std::string& face,
                            int n_gauss) {
@@ -26,8 +87,16 @@ SlaveSurface slave_surface(const BodyDiscretization& mesh, int body, const std::
     SlaveFacet facet;
     for (const int node : f.nodes)
       facet.points.push_back(point_of.at(node));
+    facet.basis = f.basis;
+    facet.poles = pole_rows(f.basis, facet.points);
+    for (const PoleRow& row : facet.poles) {
+      std::vector<int>& ring = slave.pole_rings[facet.points[row.pole.front()]];
+      for (const int b : row.ring)
+        ring.push_back(facet.points[b]);
+    }
     const int n_local = static_cast<int>(f.nodes.size());
     facet.values.resize(n_gauss * n_gauss, n_local);
+    facet.multipliers.resize(n_gauss * n_gauss, n_local);
     facet.weights.resize(n_gauss * n_gauss);
     facet.points_x.resize(n_gauss * n_gauss, 3);
     Eigen::MatrixXd X(n_local, 3);
@@ -41,14 +110,22 @@ SlaveSurface slave_surface(const BodyDiscretization& mesh, int body, const std::
         evaluate_local_basis(f.basis, {rule.points[i], rule.points[j], 0.0}, R, dR);
         const Eigen::Matrix<double, 3, 2> T = X.transpose() * dR;
         facet.values.row(g) = R.transpose();
+        facet.multipliers.row(g) =
+            facet.poles.empty()
+                ? R.transpose()
+                : multiplier_functions(facet, {rule.points[i], rule.points[j], 0.0}).transpose();
         facet.weights[g] = rule.weights[i] * rule.weights[j] * T.col(0).cross(T.col(1)).norm();
         facet.points_x.row(g) = (X.transpose() * R).transpose();
         for (int a = 0; a < n_local; ++a) // A_A (40)
-          slave.areas[facet.points[a]] += R[a] * facet.weights[g];
+          slave.areas[facet.points[a]] += facet.multipliers(g, a) * facet.weights[g];
       }
     const Eigen::Vector3d diagonal = X.colwise().maxCoeff() - X.colwise().minCoeff();
     slave.largest_facet = std::max(slave.largest_facet, diagonal.norm());
     slave.facets.push_back(std::move(facet));
+  }
+  for (auto& [pole, ring] : slave.pole_rings) {
+    std::sort(ring.begin(), ring.end());
+    ring.erase(std::unique(ring.begin(), ring.end()), ring.end());
   }
   return slave;
 }

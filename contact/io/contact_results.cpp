@@ -34,8 +34,18 @@ void write_slave_vtu(const Scene& scene, const ContactPair& pair, const ContactS
   std::map<int, int> point_of;
   for (int a = 0; a < slave.n_points(); ++a)
     point_of[slave.nodes[a]] = a;
+  // a pole has no multiplier function (slave_surface.hpp): it shows its ring's mean pressure
+  Eigen::VectorXd shown = -state.lambda_eff;
+  for (const auto& [pole, ring] : slave.pole_rings) {
+    double area = 0.0, sum = 0.0;
+    for (const int b : ring) {
+      area += slave.areas[b];
+      sum -= slave.areas[b] * state.lambda_eff[b];
+    }
+    shown[pole] = area > 0 ? sum / area : 0.0;
+  }
   auto fields_of = [&](int a, double& p, double& g, double& active) {
-    p = -state.lambda_eff[a];
+    p = shown[a];
     g = state.weighted_gap[a];
     active = state.active[a] ? 1.0 : 0.0;
   };
@@ -87,9 +97,6 @@ ProfileSummary pressure_profile(const Scene& scene, const ContactPair& pair,
                                 const ContactState& state, const RadialProfile& profile) {
   const SlaveSurface& slave = pair.slave;
   const BodyDiscretization& mesh = scene.bodies[slave.body].mesh;
-  std::map<int, int> point_of;
-  for (int a = 0; a < slave.n_points(); ++a)
-    point_of[slave.nodes[a]] = a;
   auto radius = [&](const Eigen::Vector3d& X) {
     const Eigen::Vector3d d = X - profile.center;
     return (d - d.dot(profile.axis) * profile.axis).norm();
@@ -101,15 +108,17 @@ ProfileSummary pressure_profile(const Scene& scene, const ContactPair& pair,
   constexpr int n_samples = 10;
   Eigen::VectorXd R;
   Eigen::MatrixXd dR;
-  for (const FaceGeometry& f : mesh.faces.at(slave.face))
+  for (const SlaveFacet& facet : slave.facets)
     for (int j = 0; j <= n_samples; ++j)
       for (int i = 0; i <= n_samples; ++i) {
-        evaluate_local_basis(f.basis, {double(i) / n_samples, double(j) / n_samples, 0.0}, R, dR);
+        const ParametricPoint t{double(i) / n_samples, double(j) / n_samples, 0.0};
+        evaluate_local_basis(facet.basis, t, R, dR);
+        const Eigen::VectorXd phi = multiplier_functions(facet, t);
         Eigen::Vector3d X = Eigen::Vector3d::Zero();
         double p = 0.0;
-        for (std::size_t a = 0; a < f.nodes.size(); ++a) {
-          X += R[a] * mesh.reference_nodes.row(f.nodes[a]).transpose();
-          p -= R[a] * state.lambda_eff[point_of.at(f.nodes[a])];
+        for (std::size_t a = 0; a < facet.points.size(); ++a) {
+          X += R[a] * mesh.reference_nodes.row(slave.nodes[facet.points[a]]).transpose();
+          p -= phi[a] * state.lambda_eff[facet.points[a]];
         }
         summary.samples.emplace_back(radius(X), p);
       }
@@ -144,7 +153,7 @@ ProfileSummary pressure_profile(const Scene& scene, const ContactPair& pair,
     for (int g = 0; g < facet.values.rows(); ++g) {
       double p = 0.0;
       for (std::size_t k = 0; k < facet.points.size(); ++k)
-        p -= facet.values(g, k) * state.lambda_eff[facet.points[k]];
+        p -= facet.multipliers(g, k) * state.lambda_eff[facet.points[k]];
       const double e = exact(radius(facet.points_x.row(g).transpose()));
       error += facet.weights[g] * (p - e) * (p - e);
       norm += facet.weights[g] * e * e;
@@ -166,7 +175,7 @@ PressureRange pressure_range(const SlaveSurface& slave, const ContactState& stat
     for (int g = 0; g < facet.values.rows(); ++g) {
       double p = 0.0;
       for (std::size_t a = 0; a < facet.points.size(); ++a)
-        p -= facet.values(g, a) * state.lambda_eff[facet.points[a]];
+        p -= facet.multipliers(g, a) * state.lambda_eff[facet.points[a]];
       range.min = std::min(range.min, p);
       range.max = std::max(range.max, p);
     }

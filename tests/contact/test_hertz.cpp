@@ -9,7 +9,9 @@
 
 #include <fstream>
 #include <iostream>
+#include <map>
 #include <numbers>
+#include <set>
 #include <sstream>
 
 using namespace mortise;
@@ -145,4 +147,97 @@ TEST(Hertz, AColdStartTakesTheDeepestPenetrationsFirstAndDoesNotOvershoot) {
   EXPECT_NEAR(limited.state.force.z(), std::numbers::pi * 1e-4 / 4, 1e-12);
   EXPECT_LT((limited.state.multiplier - all.state.multiplier).lpNorm<Eigen::Infinity>(),
             1e-9 * all.state.multiplier.lpNorm<Eigen::Infinity>());
+}
+
+namespace {
+
+/// The Hertz scene on the coarse graded mesh (u 20, w 6, v 3) with the NURBS elevated to
+/// degree 4 in u and v (the N4 row of BENCHMARKS.md's Hertz study).
+Scene coarse_n4_scene() {
+  std::ifstream in(std::string(MORTISE_SAMPLES_DIR) + "/hertz/hertz.json");
+  std::stringstream text;
+  text << in.rdbuf();
+  const std::string coarse =
+      test::with(text.str(), R"("refine": {"grade": ["u=max:48:0.75:0.053", "w=max:14:0.75:0.1"]})",
+                 R"("refine": {"grade": ["u=max:20:0.75:0.1", "w=max:6:0.75:0.1"], "h": ["v=3"],
+                    "elevate": ["u=2", "v=2"]})");
+  return parse_scene(coarse, "hertz_coarse_n4.json", std::string(MORTISE_SAMPLES_DIR) + "/hertz");
+}
+
+} // namespace
+
+TEST(Hertz, ThePoleHasNoMultiplierFunctionItsRingSharesItsOwn) {
+  const Scene scene = coarse_n4_scene();
+  const SlaveSurface slave = slave_surface(scene.bodies[0].mesh, 0, "outer", 6);
+  // the pole is one control point, with a ring of 7 (3 elements of degree 4 in azimuth)
+  ASSERT_EQ(slave.pole_rings.size(), 1u);
+  const auto& [pole, ring] = *slave.pole_rings.begin();
+  EXPECT_NEAR(scene.bodies[0].mesh.reference_nodes(slave.nodes[pole], 2), -1.0, 1e-12);
+  EXPECT_EQ(ring.size(), 7u);
+  EXPECT_EQ(slave.areas[pole], 0.0);
+  // On the pole's facets: the Phi sum to one, are non-negative and vanish for the pole; along
+  // the edges the facets share they agree (the multiplier field is continuous there).
+  auto phi_at = [&](int f, const ParametricPoint& t) {
+    std::map<int, double> phi;
+    const Eigen::VectorXd values = multiplier_functions(slave.facets[f], t);
+    for (Eigen::Index a = 0; a < values.size(); ++a)
+      phi[slave.facets[f].points[a]] += values[a];
+    return phi;
+  };
+  std::vector<int> pole_facets;
+  for (int f = 0; f < static_cast<int>(slave.facets.size()); ++f)
+    if (!slave.facets[f].poles.empty())
+      pole_facets.push_back(f);
+  ASSERT_EQ(pole_facets.size(), 3u);
+  for (const int f : pole_facets)
+    for (const double s : {0.0, 0.01, 0.37, 1.0})
+      for (const double t : {0.0, 0.29, 1.0}) {
+        double sum = 0.0;
+        for (const auto& [A, value] : phi_at(f, {s, t, 0.0})) {
+          EXPECT_GE(value, -1e-14);
+          if (A == pole) {
+            EXPECT_EQ(value, 0.0);
+          }
+          sum += value;
+        }
+        EXPECT_NEAR(sum, 1.0, 1e-13);
+      }
+  // the facets' shared edges: the facets around the pole are neighbours along its row
+  const int along = slave.facets[pole_facets[0]].poles[0].along;
+  int shared = 0;
+  for (const int f : pole_facets)
+    for (const int h : pole_facets)
+      for (const double s : {0.2, 0.9}) {
+        ParametricPoint end{s, s, 0.0}, start{s, s, 0.0};
+        end[along] = 1.0;
+        start[along] = 0.0;
+        const std::map<int, double> a = phi_at(f, end), b = phi_at(h, start);
+        std::set<int> points_a, points_b;
+        for (const auto& [A, v] : a)
+          if (v > 1e-15)
+            points_a.insert(A);
+        for (const auto& [A, v] : b)
+          if (v > 1e-15)
+            points_b.insert(A);
+        if (f == h || points_a != points_b)
+          continue;
+        ++shared;
+        for (const int A : points_a)
+          EXPECT_NEAR(a.at(A), b.at(A), 1e-13) << "facets " << f << ", " << h << ", point " << A;
+      }
+  EXPECT_EQ(shared, 4); // two shared edges, two points on each
+}
+
+TEST(Hertz, N4OnTheCoarseMeshHasNoSpikeAtThePole) {
+  // The pole's own multiplier, fixed by a weighted gap over a sliver of area, made the pressure
+  // there 2.33 p0 (+133%); shared with its ring, the pole is 0.92 p0 and the peak is the coarse
+  // mesh's ripple over the whole zone (+22%; N2 +16%, N3 +13% on this mesh: BENCHMARKS.md).
+  Scene scene = coarse_n4_scene();
+  const HertzRun n4 = solve(scene);
+  ASSERT_TRUE(n4.converged) << n4.log;
+  const double p0 = 0.0418719;
+  ASSERT_EQ(n4.profile.samples.front().first, 0.0);
+  EXPECT_NEAR(n4.profile.samples.front().second, p0, 0.1 * p0);
+  EXPECT_LT(std::abs(n4.profile.peak_error), 0.25);
+  EXPECT_NEAR(n4.state.force.z(), std::numbers::pi * 1e-4 / 4, 1e-5 * std::numbers::pi * 1e-4 / 4);
 }
