@@ -151,8 +151,8 @@ TEST(Hertz, AColdStartTakesTheDeepestPenetrationsFirstAndDoesNotOvershoot) {
 
 namespace {
 
-/// The Hertz scene on the coarse graded mesh (u 20, w 6, v 3) with the NURBS elevated to
-/// degree 4 in u and v (the N4 row of BENCHMARKS.md's Hertz study).
+/// The Hertz scene on the coarse graded mesh (u 20, w 6, v 3) of N4: the NURBS elevated to
+/// degree 4 in every direction.
 Scene coarse_n4_scene() {
   std::ifstream in(std::string(MORTISE_SAMPLES_DIR) + "/hertz/hertz.json");
   std::stringstream text;
@@ -160,7 +160,7 @@ Scene coarse_n4_scene() {
   const std::string coarse =
       test::with(text.str(), R"("refine": {"grade": ["u=max:48:0.75:0.053", "w=max:14:0.75:0.1"]})",
                  R"("refine": {"grade": ["u=max:20:0.75:0.1", "w=max:6:0.75:0.1"], "h": ["v=3"],
-                    "elevate": ["u=2", "v=2"]})");
+                    "elevate": ["u=2", "v=2", "w=3"]})");
   return parse_scene(coarse, "hertz_coarse_n4.json", std::string(MORTISE_SAMPLES_DIR) + "/hertz");
 }
 
@@ -229,15 +229,15 @@ TEST(Hertz, ThePoleHasNoMultiplierFunctionItsRingSharesItsOwn) {
 }
 
 TEST(Hertz, N4OnTheCoarseMeshHasNoSpikeAtThePole) {
-  // The pole's own multiplier, fixed by a weighted gap over a sliver of area, made the pressure
-  // there 2.33 p0 (+133%); shared with its ring, the pole is 0.92 p0 and the peak is the coarse
-  // mesh's ripple over the whole zone (+22%; N2 +16%, N3 +13% on this mesh: BENCHMARKS.md).
+  // The pole's own multiplier, fixed by a weighted gap over a sliver of area, made the peak
+  // +35.8% (2.33 p0 at the pole with the shell linear through the thickness); shared with its
+  // ring: -0.7% (BENCHMARKS.md).
   Scene scene = coarse_n4_scene();
   const HertzRun n4 = solve(scene);
   ASSERT_TRUE(n4.converged) << n4.log;
   const double p0 = 0.0418719;
   ASSERT_EQ(n4.profile.samples.front().first, 0.0);
   EXPECT_NEAR(n4.profile.samples.front().second, p0, 0.1 * p0);
-  EXPECT_LT(std::abs(n4.profile.peak_error), 0.25);
+  EXPECT_LT(std::abs(n4.profile.peak_error), 0.05);
   EXPECT_NEAR(n4.state.force.z(), std::numbers::pi * 1e-4 / 4, 1e-5 * std::numbers::pi * 1e-4 / 4);
 }
