@@ -6,12 +6,13 @@ add_library(mortise_analysis
   element_kernel.cpp
   assembly.cpp
   suitesparse_solver.cpp
+  blas_threads.cpp
   boundary_conditions.cpp
   static_solver.cpp
   postprocess.cpp
   phase_times.cpp
 )
-target_link_libraries(mortise_analysis PUBLIC mortise_geometry OpenMP::OpenMP_CXX PRIVATE mortise_warnings)
+target_link_libraries(mortise_analysis PUBLIC mortise_geometry OpenMP::OpenMP_CXX PRIVATE mortise_warnings ${CMAKE_DL_LIBS})
 
 # SuiteSparse (CHOLMOD, UMFPACK) through Eigen; without it, Eigen's own solvers.
 option(MORTISE_USE_SUITESPARSE "Use SuiteSparse when it is found" ON)

@@ -5,6 +5,7 @@
 // CLI11's message) and the exit status is 1; anything else that escapes is an internal error,
 // status 2.
 
+#include "analysis/linear_solver.hpp"
 #include "cli/analysis_command.hpp"
 #include "cli/exchange_commands.hpp"
 #include "cli/geometry_commands.hpp"
@@ -16,6 +17,7 @@
 #include <iostream>
 
 int main(int argc, char** argv) {
+  mortise::let_idle_blas_threads_sleep();
   CLI::App app{"mortise: exact NURBS geometry, refinement and isogeometric contact analysis"};
   app.set_version_flag("--version", mortise::version_text);
   app.require_subcommand(1);

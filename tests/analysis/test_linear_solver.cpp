@@ -5,7 +5,10 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Dense>
+#include <cstdlib>
 #include <random>
+
+#include <dlfcn.h>
 
 using namespace mortise;
 
@@ -80,4 +83,21 @@ TEST(LinearSolver, ASingularSaddlePointIsAnErrorThatSaysSo) {
   } catch (const std::exception& e) {
     EXPECT_NE(std::string(e.what()).find("singular"), std::string::npos) << e.what();
   }
+}
+
+TEST(LinearSolver, IdleBlasThreadsSleepSoonAfterACall) {
+  // OpenBLAS's default timeout of its idle threads is 2^28 cycles of sched_yield; the run sets
+  // 2^16 (the exponent is what OpenBLAS reports), and the solvers work as before.
+  auto* timeout = reinterpret_cast<int (*)()>(dlsym(RTLD_DEFAULT, "openblas_thread_timeout"));
+  if (timeout == nullptr)
+    GTEST_SKIP() << "the BLAS of this build is not OpenBLAS";
+  unsetenv("OPENBLAS_THREAD_TIMEOUT");
+  let_idle_blas_threads_sleep();
+  EXPECT_EQ(timeout(), 16);
+  const SparseMatrix K = saddle_point(400, 60, 1.0);
+  const Eigen::VectorXd x = Eigen::VectorXd::LinSpaced(K.rows(), -1.0, 1.0);
+  const Eigen::VectorXd b = K * x;
+  std::unique_ptr<LinearSolver> solver = make_linear_solver(LinearSolverKind::symmetric_indefinite);
+  solver->factorize(K);
+  EXPECT_LT((solver->solve(b) - x).norm(), 1e-10 * x.norm());
 }
