@@ -166,7 +166,7 @@ Scene coarse_n4_scene() {
 
 } // namespace
 
-TEST(Hertz, ThePoleHasNoMultiplierFunctionItsRingSharesItsOwn) {
+TEST(Hertz, ThePolesFunctionIsSharedAmongItsRing) {
   const Scene scene = coarse_n4_scene();
   const SlaveSurface slave = slave_surface(scene.bodies[0].mesh, 0, "outer", 6);
   // the pole is one control point, with a ring of 7 (3 elements of degree 4 in azimuth)
