@@ -21,71 +21,127 @@ SystemAssembler::SystemAssembler(const std::vector<Body>& bodies)
     : bodies_(bodies), dofs_(bodies), patterns_(bodies.size()) {
   const PhaseTimer timer(Phase::pattern);
   // Per body: the elements of each node, the sorted neighbours of each node (itself included;
-  // a node of no element keeps only itself, a diagonal entry), then the columns of its dofs.
-  std::vector<int> outer(dofs_.n_dofs + 1, 0), inner;
+  // a node of no element keeps only itself, a diagonal entry), then the columns of its dofs:
+  // column (a, j) holds the dofs of a's neighbours. Nodes in parallel, each thread with its
+  // own marks; the result does not depend on the thread count.
+  struct NodeGraph {
+    std::vector<int> first_element, element_of; ///< the elements of node a
+    std::vector<int> first_neighbour, neighbours;
+  };
+  std::vector<NodeGraph> graphs(bodies.size());
   for (int b = 0; b < static_cast<int>(bodies.size()); ++b) {
     const std::vector<ElementGeometry>& elements = bodies[b].mesh.elements;
     const int n_nodes = bodies[b].mesh.n_nodes();
     const int n_elements = static_cast<int>(elements.size());
-    std::vector<int> first_element(n_nodes + 1, 0), element_of;
+    NodeGraph& g = graphs[b];
+    g.first_element.assign(n_nodes + 1, 0);
     for (const ElementGeometry& e : elements)
       for (const int a : e.nodes)
-        ++first_element[a + 1];
+        ++g.first_element[a + 1];
     for (int a = 0; a < n_nodes; ++a)
-      first_element[a + 1] += first_element[a];
-    element_of.resize(first_element[n_nodes]);
+      g.first_element[a + 1] += g.first_element[a];
+    g.element_of.resize(g.first_element[n_nodes]);
     {
-      std::vector<int> next(first_element.begin(), first_element.end() - 1);
+      std::vector<int> next(g.first_element.begin(), g.first_element.end() - 1);
       for (int e = 0; e < n_elements; ++e)
         for (const int a : elements[e].nodes)
-          element_of[next[a]++] = e;
+          g.element_of[next[a]++] = e;
     }
-    std::vector<int> first_neighbour(n_nodes + 1, 0), neighbours, stamp(n_nodes, -1);
-    for (int a = 0; a < n_nodes; ++a) {
-      const std::size_t begin = neighbours.size();
-      stamp[a] = a;
-      neighbours.push_back(a);
-      for (int k = first_element[a]; k < first_element[a + 1]; ++k)
-        for (const int c : elements[element_of[k]].nodes)
-          if (stamp[c] != a) {
-            stamp[c] = a;
-            neighbours.push_back(c);
-          }
-      std::sort(neighbours.begin() + static_cast<std::ptrdiff_t>(begin), neighbours.end());
-      MORTISE_CHECK(neighbours.size() - begin <= 65535,
-                    "body \"" << bodies[b].name << "\": node " << a << " couples with "
-                              << neighbours.size() - begin << " nodes (at most 65535)");
-      first_neighbour[a + 1] = static_cast<int>(neighbours.size());
+    std::vector<std::vector<int>> adjacent(n_nodes);
+    int too_many = -1; // the first node with more than 65535 neighbours
+#pragma omp parallel
+    {
+      std::vector<int> stamp(n_nodes, -1);
+#pragma omp for schedule(static)
+      for (int a = 0; a < n_nodes; ++a) {
+        std::vector<int>& list = adjacent[a];
+        stamp[a] = a;
+        list.push_back(a);
+        for (int k = g.first_element[a]; k < g.first_element[a + 1]; ++k)
+          for (const int c : elements[g.element_of[k]].nodes)
+            if (stamp[c] != a) {
+              stamp[c] = a;
+              list.push_back(c);
+            }
+        std::sort(list.begin(), list.end());
+        if (list.size() > 65535) {
+#pragma omp critical
+          too_many = too_many < 0 ? a : std::min(too_many, a);
+        }
+      }
     }
+    MORTISE_CHECK(too_many < 0, "body \"" << bodies[b].name << "\": node " << too_many
+                                          << " couples with " << adjacent[too_many].size()
+                                          << " nodes (at most 65535)");
+    g.first_neighbour.assign(n_nodes + 1, 0);
+    for (int a = 0; a < n_nodes; ++a)
+      g.first_neighbour[a + 1] = g.first_neighbour[a] + static_cast<int>(adjacent[a].size());
+    g.neighbours.resize(g.first_neighbour[n_nodes]);
+#pragma omp parallel for schedule(static)
+    for (int a = 0; a < n_nodes; ++a)
+      std::copy(adjacent[a].begin(), adjacent[a].end(),
+                g.neighbours.begin() + g.first_neighbour[a]);
+  }
+
+  // The compressed columns: column (b, a, j) has 3 entries per neighbour of node a.
+  std::vector<int> outer(dofs_.n_dofs + 1, 0);
+  for (int b = 0; b < static_cast<int>(bodies.size()); ++b)
+    for (int a = 0; a < bodies[b].mesh.n_nodes(); ++a)
+      for (int j = 0; j < 3; ++j)
+        outer[dofs_.dof(b, a, j) + 1] =
+            3 * (graphs[b].first_neighbour[a + 1] - graphs[b].first_neighbour[a]);
+  for (int d = 0; d < dofs_.n_dofs; ++d)
+    outer[d + 1] += outer[d];
+  tangent_.resize(dofs_.n_dofs, dofs_.n_dofs);
+  tangent_.resizeNonZeros(static_cast<Eigen::Index>(outer[dofs_.n_dofs]));
+  std::copy(outer.begin(), outer.end(), tangent_.outerIndexPtr());
+  int* inner = tangent_.innerIndexPtr();
+  double* values = tangent_.valuePtr();
+  for (int b = 0; b < static_cast<int>(bodies.size()); ++b) {
+    const NodeGraph& g = graphs[b];
+    const int n_nodes = bodies[b].mesh.n_nodes();
+#pragma omp parallel for schedule(static)
     for (int a = 0; a < n_nodes; ++a)
       for (int j = 0; j < 3; ++j) {
-        const int column = dofs_.dof(b, a, j);
-        for (int k = first_neighbour[a]; k < first_neighbour[a + 1]; ++k)
-          for (int i = 0; i < 3; ++i)
-            inner.push_back(dofs_.dof(b, neighbours[k], i));
-        outer[column + 1] = static_cast<int>(inner.size());
+        int at = outer[dofs_.dof(b, a, j)];
+        for (int k = g.first_neighbour[a]; k < g.first_neighbour[a + 1]; ++k)
+          for (int i = 0; i < 3; ++i, ++at) {
+            inner[at] = dofs_.dof(b, g.neighbours[k], i);
+            values[at] = 0.0;
+          }
       }
+  }
 
-    // The ranks of every element's node pairs, through a dense map of node b's neighbours.
+  for (int b = 0; b < static_cast<int>(bodies.size()); ++b) {
+    const std::vector<ElementGeometry>& elements = bodies[b].mesh.elements;
+    const int n_nodes = bodies[b].mesh.n_nodes();
+    const int n_elements = static_cast<int>(elements.size());
+    const NodeGraph& g = graphs[b];
+    // The ranks of every element's node pairs, through a dense map of node b's neighbours
+    // (each node writes the entries of its own column blocks: disjoint).
     BodyPattern& pattern = patterns_[b];
     pattern.first_rank.assign(n_elements + 1, 0);
     for (int e = 0; e < n_elements; ++e)
       pattern.first_rank[e + 1] =
           pattern.first_rank[e] + elements[e].nodes.size() * elements[e].nodes.size();
     pattern.ranks.resize(pattern.first_rank[n_elements]);
-    std::vector<int> rank(n_nodes, -1);
-    for (int node = 0; node < n_nodes; ++node) {
-      for (int k = first_neighbour[node]; k < first_neighbour[node + 1]; ++k)
-        rank[neighbours[k]] = k - first_neighbour[node];
-      for (int k = first_element[node]; k < first_element[node + 1]; ++k) {
-        const int e = element_of[k];
-        const std::vector<int>& nodes = elements[e].nodes;
-        const std::size_t m = nodes.size();
-        for (std::size_t b_local = 0; b_local < m; ++b_local)
-          if (nodes[b_local] == node)
-            for (std::size_t a = 0; a < m; ++a)
-              pattern.ranks[pattern.first_rank[e] + b_local * m + a] =
-                  static_cast<std::uint16_t>(rank[nodes[a]]);
+#pragma omp parallel
+    {
+      std::vector<int> rank(n_nodes, -1);
+#pragma omp for schedule(static)
+      for (int node = 0; node < n_nodes; ++node) {
+        for (int k = g.first_neighbour[node]; k < g.first_neighbour[node + 1]; ++k)
+          rank[g.neighbours[k]] = k - g.first_neighbour[node];
+        for (int k = g.first_element[node]; k < g.first_element[node + 1]; ++k) {
+          const int e = g.element_of[k];
+          const std::vector<int>& nodes = elements[e].nodes;
+          const std::size_t m = nodes.size();
+          for (std::size_t b_local = 0; b_local < m; ++b_local)
+            if (nodes[b_local] == node)
+              for (std::size_t a = 0; a < m; ++a)
+                pattern.ranks[pattern.first_rank[e] + b_local * m + a] =
+                    static_cast<std::uint16_t>(rank[nodes[a]]);
+        }
       }
     }
 
@@ -93,8 +149,8 @@ SystemAssembler::SystemAssembler(const std::vector<Body>& bodies)
     std::vector<int> colour(n_elements, -1), taken;
     for (int e = 0; e < n_elements; ++e) {
       for (const int a : elements[e].nodes)
-        for (int k = first_element[a]; k < first_element[a + 1]; ++k) {
-          const int c = colour[element_of[k]];
+        for (int k = g.first_element[a]; k < g.first_element[a + 1]; ++k) {
+          const int c = colour[g.element_of[k]];
           if (c >= 0) {
             if (c >= static_cast<int>(taken.size()))
               taken.resize(c + 1, -1);
@@ -110,11 +166,6 @@ SystemAssembler::SystemAssembler(const std::vector<Body>& bodies)
       pattern.colours[c].push_back(e);
     }
   }
-  tangent_.resize(dofs_.n_dofs, dofs_.n_dofs);
-  tangent_.resizeNonZeros(static_cast<Eigen::Index>(inner.size()));
-  std::copy(outer.begin(), outer.end(), tangent_.outerIndexPtr());
-  std::copy(inner.begin(), inner.end(), tangent_.innerIndexPtr());
-  std::fill(tangent_.valuePtr(), tangent_.valuePtr() + inner.size(), 0.0);
 }
 
 SystemAssembler::Result SystemAssembler::assemble(const Eigen::VectorXd& u, Eigen::VectorXd& R,

@@ -97,10 +97,10 @@ void assembly_threads(benchmark::State& state) {
   omp_set_num_threads(omp_get_num_procs());
 }
 
-/// The issue 11 cube: NURBS of degree p = 2 or 3, C^{p-1}, 31 944 dofs ((p + n)^3 = 22^3
-/// control points), linear elastic, p+1 Gauss points.
-std::vector<Body> large_cube(int p) {
-  const int n = 22 - p;
+/// The issue 11 cubes: NURBS of degree p = 2 or 3, C^{p-1}, with c^3 control points (c = 22:
+/// 31 944 dofs, c = 31: 89 373 dofs), linear elastic, p+1 Gauss points.
+std::vector<Body> large_cube(int p, int c) {
+  const int n = c - p;
   std::vector<Body> bodies = cube(p, n, true, QuadratureChoice::p_plus_1);
   bodies[0].material = LinearElastic{lame};
   return bodies;
@@ -109,11 +109,13 @@ std::vector<Body> large_cube(int p) {
 void discretize_large(benchmark::State& state) {
   const int p = static_cast<int>(state.range(0));
   for (auto _ : state)
-    benchmark::DoNotOptimize(large_cube(p)[0].mesh.elements.data());
+    benchmark::DoNotOptimize(
+        large_cube(p, static_cast<int>(state.range(1)))[0].mesh.elements.data());
 }
 
 void pattern_large(benchmark::State& state) {
-  const std::vector<Body> bodies = large_cube(static_cast<int>(state.range(0)));
+  const std::vector<Body> bodies =
+      large_cube(static_cast<int>(state.range(0)), static_cast<int>(state.range(1)));
   for (auto _ : state) {
     SystemAssembler assembler(bodies);
     benchmark::DoNotOptimize(assembler.tangent().valuePtr());
@@ -122,7 +124,8 @@ void pattern_large(benchmark::State& state) {
 }
 
 void assembly_large(benchmark::State& state) {
-  const std::vector<Body> bodies = large_cube(static_cast<int>(state.range(0)));
+  const std::vector<Body> bodies =
+      large_cube(static_cast<int>(state.range(0)), static_cast<int>(state.range(2)));
   omp_set_num_threads(static_cast<int>(state.range(1)));
   SystemAssembler assembler(bodies);
   Eigen::VectorXd u = Eigen::VectorXd::Constant(assembler.dofs().n_dofs, 1e-3), R;
@@ -136,12 +139,19 @@ void assembly_large(benchmark::State& state) {
 
 } // namespace
 
-// (p): the discretization (refinement, elements and their quadrature data), the pattern (the
-// assembler's construction) and the assembly (p, threads) of 31 944 dofs
-BENCHMARK(discretize_large)->Arg(2)->Arg(3)->Unit(benchmark::kMillisecond)->UseRealTime();
-BENCHMARK(pattern_large)->Arg(2)->Arg(3)->Unit(benchmark::kMillisecond)->UseRealTime();
+// (p, c): the discretization (refinement, elements and their quadrature data), the pattern (the
+// assembler's construction) and the assembly (p, threads, c) of 31 944 (c = 22) and 89 373
+// (c = 31) dofs
+BENCHMARK(discretize_large)
+    ->ArgsProduct({{2, 3}, {22, 31}})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+BENCHMARK(pattern_large)
+    ->ArgsProduct({{2, 3}, {22, 31}})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
 BENCHMARK(assembly_large)
-    ->ArgsProduct({{2, 3}, {1, 2}})
+    ->ArgsProduct({{2, 3}, {1, 2}, {22, 31}})
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
 // (p, nurbs?, rule: 0 = p+1, 1 = 2p)
