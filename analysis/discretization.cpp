@@ -183,13 +183,36 @@ ElementGeometry element_geometry(std::vector<int> nodes, LocalBasis basis, int r
   g.gradients.resize(n_q);
   g.weights.resize(n_q);
   g.points.resize(n_q, 3);
-  // The polynomial basis at every point side by side (per point its values and 3 derivatives),
-  // extracted in one product N = C B for all of them.
+  // The B-splines (NURBS: before the weights) at every point side by side, per point its
+  // values and 3 derivatives. With the Kronecker factors of C_e, as products of the 1D
+  // extracted Bernstein polynomials N_d = C_d B_d (Borden et al. 2011); otherwise the
+  // polynomial basis extracted in one product N = C B for all points.
   Eigen::MatrixXd B(n_local, 4 * n_q);
-  for (int q = 0; q < n_q; ++q)
-    polynomial_basis(g.basis, points[q], B.col(4 * q), B.middleCols<3>(4 * q + 1));
-  if (g.basis.is_nurbs())
-    B = g.basis.extraction * B;
+  if (!g.basis.extraction_factors[0].size()) {
+    for (int q = 0; q < n_q; ++q)
+      polynomial_basis(g.basis, points[q], B.col(4 * q), B.middleCols<3>(4 * q + 1));
+    if (g.basis.is_nurbs())
+      B = g.basis.extraction * B;
+  } else {
+    std::array<Eigen::MatrixXd, 3> bernstein, spline; // (2 x p+1): values, derivatives
+    for (int q = 0; q < n_q; ++q) {
+      for (int d = 0; d < 3; ++d) {
+        bernstein[d].resize(2, g.basis.degree[d] + 1);
+        bernstein_derivatives(g.basis.degree[d], points[q][d], 1, bernstein[d]);
+        spline[d] = bernstein[d] * g.basis.extraction_factors[d].transpose();
+      }
+      int a = 0;
+      for (int k = 0; k < spline[2].cols(); ++k)
+        for (int j = 0; j < spline[1].cols(); ++j)
+          for (int i = 0; i < spline[0].cols(); ++i, ++a) {
+            const double u = spline[0](0, i), v = spline[1](0, j), w = spline[2](0, k);
+            B(a, 4 * q) = u * v * w;
+            B(a, 4 * q + 1) = spline[0](1, i) * v * w;
+            B(a, 4 * q + 2) = u * spline[1](1, j) * w;
+            B(a, 4 * q + 3) = u * v * spline[2](1, k);
+          }
+    }
+  }
   Eigen::VectorXd R;
   Eigen::MatrixXd dR;
   for (int q = 0; q < n_q; ++q) {
@@ -253,6 +276,11 @@ LocalBasis nurbs_local_basis(const BezierExtraction& extraction, const NurbsPatc
   for (int d = 0; d < basis.dimension; ++d)
     basis.degree[d] = patch.degree(d);
   basis.extraction = extraction.element_operator(element);
+  if (basis.dimension == 3) {
+    const std::array<int, 3> e = extraction.element_index(element);
+    for (int d = 0; d < 3; ++d)
+      basis.extraction_factors[d] = extraction.directions[d].operators[e[d]];
+  }
   basis.weights.resize(static_cast<int>(local_indices.size()));
   for (std::size_t a = 0; a < local_indices.size(); ++a)
     basis.weights[a] = patch.weights()[local_indices[a]];

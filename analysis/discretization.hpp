@@ -28,7 +28,10 @@ int quadrature_points(QuadratureChoice choice, int degree);
 struct LocalBasis {
   int dimension = 3;
   std::array<int, 3> degree{1, 1, 1};
-  Eigen::MatrixXd extraction;         ///< NURBS: C_e (n_local x n_local); empty for Lagrange
+  Eigen::MatrixXd extraction; ///< NURBS: C_e (n_local x n_local); empty for Lagrange
+  /// NURBS volume elements: C_e's Kronecker factors C_2 (x) C_1 (x) C_0, one per direction
+  /// (p_d+1 x p_d+1), so that the B-splines are products of 1D extractions; else empty.
+  std::array<Eigen::MatrixXd, 3> extraction_factors;
   Eigen::VectorXd weights;            ///< NURBS: w_e (n_local)
   std::vector<double> lagrange_nodes; ///< Lagrange: reference node coordinates (one direction)
   int n_local() const;

@@ -1,13 +1,17 @@
 #include "analysis/discretization.hpp"
 #include "analysis/element_kernel.hpp"
 #include "analysis/materials.hpp"
+#include "geometry/bezier_extraction.hpp"
 #include "geometry/constructors.hpp"
+#include "geometry/multipatch.hpp"
+#include "geometry/quadrature.hpp"
 #include "geometry/refinement.hpp"
 #include "support/tolerances.hpp"
 
 #include <gtest/gtest.h>
 
 #include <Eigen/Geometry>
+#include <map>
 #include <random>
 
 using namespace mortise;
@@ -178,5 +182,62 @@ TEST(Discretization, TheCollapsedPoleGivesFiniteGeometry) {
     for (const auto& [name, faces] : body.faces)
       for (const FaceGeometry& face : faces)
         EXPECT_TRUE(face.normals.allFinite()) << name;
+  }
+}
+
+TEST(Discretization, TheElementBasisIsThePatchsNurbsBasisAtTheQuadraturePoints) {
+  // The elements' functions are built from the Kronecker factors of their extraction operators
+  // (products of 1D extracted Bernstein polynomials); they must be the patch's rational basis
+  // (A4.4-style evaluation, nurbs_basis) and its gradients at the mapped Gauss points.
+  MultiPatch shell = spherical_shell_octant({0, 0, 0}, 0.8, 1.0);
+  Grading grading;
+  grading.n_elements = 5;
+  grading.toward_max = true;
+  NurbsPatch& patch = shell.patches[0];
+  patch = grade(elevate_degree(refine_uniformly(patch, 2, 2), 0, 1), 0, grading);
+  const BodyDiscretization body = discretize(shell, QuadratureChoice::p_plus_1);
+  int n_global = 0;
+  const std::vector<int> node_of = global_control_points(shell, n_global)[0];
+  const BezierExtraction extraction = bezier_extraction(patch);
+  ASSERT_EQ(static_cast<int>(body.elements.size()), extraction.n_elements());
+  for (int e = 0; e < extraction.n_elements(); ++e) {
+    const ElementGeometry& g = body.elements[e];
+    const std::array<int, 3> index = extraction.element_index(e);
+    std::array<QuadratureRule, 3> rules;
+    for (int d = 0; d < 3; ++d)
+      rules[d] = gauss_legendre(quadrature_points(QuadratureChoice::p_plus_1, patch.degree(d)));
+    int q = 0;
+    for (int k = 0; k < rules[2].size(); ++k)
+      for (int j = 0; j < rules[1].size(); ++j)
+        for (int i = 0; i < rules[0].size(); ++i, ++q) {
+          const std::array<double, 3> t{rules[0].points[i], rules[1].points[j], rules[2].points[k]};
+          ParametricPoint xi;
+          for (int d = 0; d < 3; ++d) {
+            const std::vector<double>& b = extraction.directions[d].breakpoints;
+            xi[d] = b[index[d]] + t[d] * (b[index[d] + 1] - b[index[d]]);
+          }
+          const NurbsBasisValues basis = nurbs_basis(patch, xi, 1);
+          Eigen::Matrix3d J = Eigen::Matrix3d::Zero(); // dX/dxi
+          for (std::size_t a = 0; a < basis.indices.size(); ++a)
+            J += patch.control_points().row(basis.indices[a]).transpose() * basis.first.row(a);
+          const Eigen::Matrix3d J_inverse = J.inverse();
+          std::map<int, double> value;
+          std::map<int, Eigen::RowVector3d> gradient;
+          for (std::size_t a = 0; a < basis.indices.size(); ++a) {
+            const int node = node_of[basis.indices[a]];
+            value[node] += basis.values[a];
+            gradient.try_emplace(node, Eigen::RowVector3d::Zero()).first->second +=
+                basis.first.row(a) * J_inverse;
+          }
+          for (std::size_t a = 0; a < g.nodes.size(); ++a) {
+            value[g.nodes[a]] -= g.values(q, a);
+            gradient.try_emplace(g.nodes[a], Eigen::RowVector3d::Zero()).first->second -=
+                g.gradients[q].row(a);
+          }
+          for (const auto& [node, v] : value)
+            EXPECT_NEAR(v, 0.0, 1e-13) << "element " << e << ", point " << q << ", node " << node;
+          for (const auto& [node, G] : gradient)
+            EXPECT_LT(G.norm(), 1e-9) << "element " << e << ", point " << q << ", node " << node;
+        }
   }
 }
