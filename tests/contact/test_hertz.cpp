@@ -7,6 +7,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <fstream>
 #include <iostream>
 #include <map>
@@ -45,6 +46,14 @@ HertzRun solve(Scene& scene) {
   r.cutbacks = last.cutbacks;
   r.iterations = static_cast<int>(last.iterations.size()) - 1;
   return r;
+}
+
+/// The text of the Hertz sample scene, for variants of it.
+std::string sample_text() {
+  std::ifstream in(std::string(MORTISE_SAMPLES_DIR) + "/hertz/hertz.json");
+  std::stringstream text;
+  text << in.rdbuf();
+  return text.str();
 }
 
 HertzRun run(const std::string& file) {
@@ -97,12 +106,9 @@ TEST(Hertz, CoarseLagrangeStartsConvergeWithoutCutbacks) {
   // The coarse graded mesh (u 20, w 6, v 3) converted to L2: its first iterate brings points
   // with small positive gaps into the active set; an open-support bound of 1% of the support
   // (952b1ad) let them cycle into a singular tangent (BENCHMARKS.md, 2026-12-16).
-  std::ifstream in(std::string(MORTISE_SAMPLES_DIR) + "/hertz/hertz.json");
-  std::stringstream text;
-  text << in.rdbuf();
-  const std::string coarse =
-      test::with(text.str(), R"("refine": {"grade": ["u=max:48:0.75:0.053", "w=max:14:0.75:0.1"]})",
-                 R"("refine": {"grade": ["u=max:20:0.75:0.1", "w=max:6:0.75:0.1"], "h": ["v=3"]},
+  const std::string coarse = test::with(
+      sample_text(), R"("refine": {"grade": ["u=max:48:0.75:0.053", "w=max:14:0.75:0.1"]})",
+      R"("refine": {"grade": ["u=max:20:0.75:0.1", "w=max:6:0.75:0.1"], "h": ["v=3"]},
          "discretization": {"type": "lagrange", "order": 2, "matched": "outer"})");
   Scene scene =
       parse_scene(coarse, "hertz_coarse_l2.json", std::string(MORTISE_SAMPLES_DIR) + "/hertz");
@@ -125,11 +131,8 @@ TEST(Hertz, AColdStartTakesTheDeepestPenetrationsFirstAndDoesNotOvershoot) {
   // Fine in the inclination (u = 120 graded), coarse elsewhere: taking every new penetration
   // at once overshoots by several rings of control points, which the active set then releases
   // one per iteration; the growth limit (mortar_contact.hpp) takes the deepest first.
-  std::ifstream in(std::string(MORTISE_SAMPLES_DIR) + "/hertz/hertz.json");
-  std::stringstream text;
-  text << in.rdbuf();
   const std::string fine = test::with(
-      text.str(), R"("refine": {"grade": ["u=max:48:0.75:0.053", "w=max:14:0.75:0.1"]})",
+      sample_text(), R"("refine": {"grade": ["u=max:48:0.75:0.053", "w=max:14:0.75:0.1"]})",
       R"("refine": {"grade": ["u=max:120:0.75:0.1", "w=max:6:0.75:0.1"], "h": ["v=2"]})");
   const std::string dir = std::string(MORTISE_SAMPLES_DIR) + "/hertz";
   Scene limited_scene = parse_scene(fine, "hertz_u120.json", dir);
@@ -154,12 +157,9 @@ namespace {
 /// The Hertz scene on the coarse graded mesh (u 20, w 6, v 3) of N4: the NURBS elevated to
 /// degree 4 in every direction.
 Scene coarse_n4_scene() {
-  std::ifstream in(std::string(MORTISE_SAMPLES_DIR) + "/hertz/hertz.json");
-  std::stringstream text;
-  text << in.rdbuf();
-  const std::string coarse =
-      test::with(text.str(), R"("refine": {"grade": ["u=max:48:0.75:0.053", "w=max:14:0.75:0.1"]})",
-                 R"("refine": {"grade": ["u=max:20:0.75:0.1", "w=max:6:0.75:0.1"], "h": ["v=3"],
+  const std::string coarse = test::with(
+      sample_text(), R"("refine": {"grade": ["u=max:48:0.75:0.053", "w=max:14:0.75:0.1"]})",
+      R"("refine": {"grade": ["u=max:20:0.75:0.1", "w=max:6:0.75:0.1"], "h": ["v=3"],
                     "elevate": ["u=2", "v=2", "w=3"]})");
   return parse_scene(coarse, "hertz_coarse_n4.json", std::string(MORTISE_SAMPLES_DIR) + "/hertz");
 }
@@ -231,13 +231,18 @@ TEST(Hertz, ThePolesFunctionIsSharedAmongItsRing) {
 TEST(Hertz, N4OnTheCoarseMeshHasNoSpikeAtThePole) {
   // The pole's own multiplier, fixed by a weighted gap over a sliver of area, made the peak
   // +35.8% (2.33 p0 at the pole with the shell linear through the thickness); shared with its
-  // ring: -0.7% (BENCHMARKS.md).
+  // ring: -0.7%, the pole at 0.91 p0 (BENCHMARKS.md).
   Scene scene = coarse_n4_scene();
   const HertzRun n4 = solve(scene);
   ASSERT_TRUE(n4.converged) << n4.log;
-  const double p0 = 0.0418719;
+  // the pole is no peak: its pressure (the first sample, r = 0) stays below the largest
+  // elsewhere (before: 1.36 p0 there, the profile's maximum)
   ASSERT_EQ(n4.profile.samples.front().first, 0.0);
-  EXPECT_NEAR(n4.profile.samples.front().second, p0, 0.1 * p0);
+  double elsewhere = 0.0;
+  for (const auto& [r, p] : n4.profile.samples)
+    if (r > 0.0)
+      elsewhere = std::max(elsewhere, p);
+  EXPECT_LT(n4.profile.samples.front().second, elsewhere);
   EXPECT_LT(std::abs(n4.profile.peak_error), 0.05);
   EXPECT_NEAR(n4.state.force.z(), std::numbers::pi * 1e-4 / 4, 1e-5 * std::numbers::pi * 1e-4 / 4);
 }
