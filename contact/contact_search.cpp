@@ -12,17 +12,11 @@ MasterFacets master_facets(const NurbsPatch& surface, double margin) {
   MORTISE_CHECK(surface.parametric_dimension() == 2,
                 "a master surface has 2 parametric directions, this patch has "
                     << surface.parametric_dimension());
-  const BezierExtraction extraction = bezier_extraction(surface);
-  const HomogeneousNet pw = surface.homogeneous();
   MasterFacets facets;
+  facets.extraction = bezier_extraction(surface);
+  const BezierExtraction& extraction = facets.extraction;
+  update_facet_boxes(facets, surface, margin);
   for (int e = 0; e < extraction.n_elements(); ++e) {
-    const HomogeneousNet q = element_bezier_points(surface, pw, extraction, e);
-    AxisAlignedBox box;
-    for (int a = 0; a < q.rows(); ++a)
-      box.extend(Eigen::Vector3d(q.row(a).head<3>().transpose() / q(a, 3)));
-    box.lo.array() -= margin;
-    box.hi.array() += margin;
-    facets.boxes.push_back(box);
     const std::array<int, 3> index = extraction.element_index(e);
     const std::vector<double>& bu = extraction.directions[0].breakpoints;
     const std::vector<double>& bv = extraction.directions[1].breakpoints;
@@ -32,11 +26,42 @@ MasterFacets master_facets(const NurbsPatch& surface, double margin) {
   return facets;
 }
 
+void update_facet_boxes(MasterFacets& facets, const NurbsPatch& surface, double margin) {
+  const BezierExtraction& extraction = facets.extraction;
+  const HomogeneousNet pw = surface.homogeneous();
+  facets.boxes.resize(extraction.n_elements());
+  for (int e = 0; e < extraction.n_elements(); ++e) {
+    const HomogeneousNet q = element_bezier_points(surface, pw, extraction, e);
+    AxisAlignedBox box;
+    for (int a = 0; a < q.rows(); ++a)
+      box.extend(Eigen::Vector3d(q.row(a).head<3>().transpose() / q(a, 3)));
+    box.lo.array() -= margin;
+    box.hi.array() += margin;
+    facets.boxes[e] = box;
+  }
+}
+
 BoundingVolumeHierarchy::BoundingVolumeHierarchy(std::vector<AxisAlignedBox> boxes)
     : boxes_(std::move(boxes)), order_(boxes_.size()) {
   std::iota(order_.begin(), order_.end(), 0);
   if (!boxes_.empty())
     build(0, static_cast<int>(boxes_.size()));
+}
+
+void BoundingVolumeHierarchy::refit(std::vector<AxisAlignedBox> boxes) {
+  MORTISE_ASSERT(boxes.size() == boxes_.size());
+  boxes_ = std::move(boxes);
+  // build() numbers a node before its children: in reverse order every child comes first.
+  for (auto node = nodes_.rbegin(); node != nodes_.rend(); ++node) {
+    node->box = AxisAlignedBox{};
+    if (node->left < 0) {
+      for (int k = node->first; k < node->first + node->count; ++k)
+        node->box.extend(boxes_[order_[k]]);
+    } else {
+      node->box.extend(nodes_[node->left].box);
+      node->box.extend(nodes_[node->right].box);
+    }
+  }
 }
 
 int BoundingVolumeHierarchy::build(int first, int count) {

@@ -194,21 +194,49 @@ std::vector<MasterFacet> lagrange_master_facets(const BodyDiscretization& mesh,
 MasterConfiguration::MasterConfiguration(const MasterSurface& master, const Eigen::VectorXd& x,
                                          const DofMap& dofs, double margin)
     : master_(master), margin_(margin) {
-  for (const MasterPatch& p : master.patches) {
+  place(x, dofs);
+  for (const MasterFacets& f : facets_)
+    search_.emplace_back(f.boxes);
+  if (!master.facets.empty())
+    facet_search_.emplace(facet_boxes_);
+}
+
+void MasterConfiguration::update(const Eigen::VectorXd& x, const DofMap& dofs) {
+  MORTISE_ASSERT(!master_.rigid());
+  place(x, dofs);
+  for (std::size_t p = 0; p < facets_.size(); ++p)
+    search_[p].refit(facets_[p].boxes);
+  if (facet_search_)
+    facet_search_->refit(facet_boxes_);
+}
+
+void MasterConfiguration::place(const Eigen::VectorXd& x, const DofMap& dofs) {
+  const MasterSurface& master = master_;
+  const bool first = current_.empty() && bezier_.empty();
+  bounds_ = AxisAlignedBox{};
+  for (std::size_t k = 0; k < master.patches.size(); ++k) {
+    const MasterPatch& p = master.patches[k];
     ControlNet points = p.reference.control_points();
     if (!master.rigid())
       for (int a = 0; a < points.rows(); ++a)
         for (int i = 0; i < 3; ++i)
           points(a, i) += x[dofs.dof(master.body, p.nodes[a], i)];
-    current_.emplace_back(p.reference.knot_vectors(), points, p.reference.weights());
-    facets_.push_back(master_facets(current_.back(), margin));
-    search_.emplace_back(facets_.back().boxes);
-    for (const AxisAlignedBox& b : facets_.back().boxes)
+    NurbsPatch current(p.reference.knot_vectors(), points, p.reference.weights());
+    if (first) {
+      facets_.push_back(master_facets(current, margin_));
+      current_.push_back(std::move(current));
+    } else {
+      current_[k] = std::move(current);
+      update_facet_boxes(facets_[k], current_[k], margin_);
+    }
+    for (const AxisAlignedBox& b : facets_[k].boxes)
       bounds_.extend(b);
   }
   if (master.facets.empty())
     return;
-  for (const MasterFacet& f : master.facets) {
+  facet_boxes_.resize(master.facets.size());
+  for (std::size_t k = 0; k < master.facets.size(); ++k) {
+    const MasterFacet& f = master.facets[k];
     const int p = f.basis.degree[0];
     ControlNet X(f.nodes.size(), 3);
     for (std::size_t a = 0; a < f.nodes.size(); ++a)
@@ -218,16 +246,19 @@ MasterConfiguration::MasterConfiguration(const MasterSurface& master, const Eige
     std::vector<double> knots(2 * (p + 1), 0.0);
     std::fill(knots.begin() + p + 1, knots.end(), 1.0);
     const KnotVector kv(p, knots);
-    bezier_.emplace_back(std::vector<KnotVector>{kv, kv}, ControlNet(f.to_bezier * X));
+    NurbsPatch bezier(std::vector<KnotVector>{kv, kv}, ControlNet(f.to_bezier * X));
     AxisAlignedBox box;
     for (int a = 0; a < X.rows(); ++a)
-      box.extend(Eigen::Vector3d(bezier_.back().control_points().row(a).transpose()));
-    box.lo.array() -= margin;
-    box.hi.array() += margin;
-    facet_boxes_.push_back(box);
+      box.extend(Eigen::Vector3d(bezier.control_points().row(a).transpose()));
+    box.lo.array() -= margin_;
+    box.hi.array() += margin_;
+    if (first)
+      bezier_.push_back(std::move(bezier));
+    else
+      bezier_[k] = std::move(bezier);
+    facet_boxes_[k] = box;
     bounds_.extend(box);
   }
-  facet_search_.emplace(facet_boxes_);
 }
 
 bool MasterConfiguration::meets(const AxisAlignedBox& box) const {

@@ -82,12 +82,16 @@ struct MasterPoint {
 };
 
 /// The master surface in a configuration: current control points and the search hierarchy of
-/// its facets (boxes enlarged by `margin`). Built anew whenever the configuration changes.
+/// its facets (boxes enlarged by `margin`). Built once; a deformable master is moved to each new
+/// configuration with update() (the extraction and the hierarchy's tree kept, its boxes refitted).
 class MasterConfiguration {
 public:
   /// x: the system's unknowns (displacements by `dofs`).
   MasterConfiguration(const MasterSurface& master, const Eigen::VectorXd& x, const DofMap& dofs,
                       double margin);
+  /// The configuration x of a deformable master: current control points, facet boxes, the
+  /// hierarchies refitted.
+  void update(const Eigen::VectorXd& x, const DofMap& dofs);
   /// Closest point projection of x_s. NURBS: over the candidate facets' C1 pieces, each piece as
   /// a whole (initial guess: the nearest of 3 x 3 samples of the candidate facets). Lagrange:
   /// facet by facet over the candidates. Either way the projection crosses the C0 edges between
@@ -110,6 +114,8 @@ public:
   bool meets(const AxisAlignedBox& box) const;
 
 private:
+  /// current_, facets_' boxes, bezier_, facet_boxes_ and bounds_ at x.
+  void place(const Eigen::VectorXd& x, const DofMap& dofs);
   MasterPoint project_on_facets(const Eigen::Vector3d& x_s) const;
   /// The projection onto `previous` continued across its shared edges, if it lies within `reach`
   /// of the piece's domain (else status `far`).

@@ -29,7 +29,7 @@ Eigen::MatrixXd slave_points(const SlaveSurface& slave, int facet, const Eigen::
 MortarContact::MortarContact(std::vector<ContactPair> pairs, const DofMap& dofs)
     : pairs_(std::move(pairs)), dofs_(dofs), states_(pairs_.size()), touched_(pairs_.size()),
       last_active_(pairs_.size()), establishing_(pairs_.size(), 0), pieces_(pairs_.size()),
-      rigid_masters_(pairs_.size()) {
+      masters_(pairs_.size()) {
   for (ContactPair& pair : pairs_) {
     MORTISE_CHECK(pair.eps_N > 0, "contact pair \"" << pair.name << "\": eps_N must be positive");
     if (pair.search_margin <= 0)
@@ -218,18 +218,18 @@ void MortarContact::add(const Eigen::VectorXd& x, int first, const Evaluation& a
     const int n = slave.n_points();
     const int n_facets = static_cast<int>(slave.facets.size());
     const int n_g = slave.n_gauss * slave.n_gauss;
-    // The master's boxes and extraction: a rigid master's once, a body's at every evaluation.
-    std::unique_ptr<MasterConfiguration> deformed;
-    const MasterConfiguration* master = nullptr;
+    // The master's boxes, extraction and search tree, built once; a body's moved to x (its
+    // boxes and tree refitted) at every evaluation.
+    std::unique_ptr<MasterConfiguration>& master = masters_[k];
     {
       const PhaseTimer search(Phase::contact_search);
-      std::unique_ptr<MasterConfiguration>& rigid = rigid_masters_[k];
-      if (!pair.master.rigid() || !rigid) {
-        (pair.master.rigid() ? rigid : deformed) =
-            std::make_unique<MasterConfiguration>(pair.master, x, dofs_, pair.search_margin);
+      if (!master) {
+        master = std::make_unique<MasterConfiguration>(pair.master, x, dofs_, pair.search_margin);
         ++n_master_builds_;
+      } else if (!pair.master.rigid()) {
+        master->update(x, dofs_);
+        ++n_master_refits_;
       }
-      master = pair.master.rigid() ? rigid.get() : deformed.get();
     }
     const std::vector<std::vector<MasterPoint>> projected =
         project_slave_points(pair, *master, x, dofs_, pieces_[k]);

@@ -124,8 +124,10 @@ public:
   const std::vector<ContactState>& states() const { return states_; }
   /// Where the multipliers of pair k start among this contribution's unknowns (-1: penalty).
   int multiplier_offset(int k) const { return multiplier_offset_[k]; }
-  /// How many times a master configuration was built (a rigid master's only once).
+  /// How many times a master configuration was built (once per pair) and moved to a new
+  /// configuration (a deformable master's, at every evaluation after the first).
   int n_master_builds() const { return n_master_builds_; }
+  int n_master_refits() const { return n_master_refits_; }
 
 private:
   std::vector<ContactPair> pairs_;
@@ -151,9 +153,9 @@ private:
     std::vector<std::pair<int, int>> dof_pairs, multiplier;
   };
   std::vector<SlaveCoupling> slave_coupling_;
-  /// Per pair with a rigid master: its configuration (boxes, extraction), built once.
-  std::vector<std::unique_ptr<MasterConfiguration>> rigid_masters_;
-  int n_master_builds_ = 0;
+  /// Per pair: its master's configuration (boxes, extraction, search tree), built once.
+  std::vector<std::unique_ptr<MasterConfiguration>> masters_;
+  int n_master_builds_ = 0, n_master_refits_ = 0;
 };
 
 /// Current position of the slave Gauss points of facet f: (n_g^2 x 3).

@@ -249,12 +249,13 @@ TEST(MortarContact, TangentEqualsFiniteDifferencesOnARigidNurbsAndALagrangeMaste
     EXPECT_EQ(s.n_failed, 0);
     EXPECT_LT(tangent_error(*c.contact, c.x, c.dofs.n_dofs, c.columns), 1e-6)
         << (kind == MasterKind::lagrange ? "Lagrange" : "rigid NURBS");
-    // A rigid master's boxes and extraction are built once for all these evaluations; a
-    // body's at each.
+    // Every master's boxes and extraction are built once for all these evaluations; a body's
+    // are refitted at each.
+    EXPECT_EQ(c.contact->n_master_builds(), 1);
     if (kind == MasterKind::rigid_nurbs) {
-      EXPECT_EQ(c.contact->n_master_builds(), 1);
+      EXPECT_EQ(c.contact->n_master_refits(), 0);
     } else {
-      EXPECT_GT(c.contact->n_master_builds(), 10);
+      EXPECT_GT(c.contact->n_master_refits(), 10);
     }
   }
 }
