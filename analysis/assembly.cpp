@@ -145,25 +145,31 @@ SystemAssembler::SystemAssembler(const std::vector<Body>& bodies)
       }
     }
 
-    // Greedy colouring: each element takes the smallest colour no element sharing a node has.
-    std::vector<int> colour(n_elements, -1), taken;
-    for (int e = 0; e < n_elements; ++e) {
-      for (const int a : elements[e].nodes)
-        for (int k = g.first_element[a]; k < g.first_element[a + 1]; ++k) {
-          const int c = colour[g.element_of[k]];
-          if (c >= 0) {
-            if (c >= static_cast<int>(taken.size()))
-              taken.resize(c + 1, -1);
-            taken[c] = e;
+    // Groups of consecutive elements (neighbours in a patch's numbering, so a group's scatter
+    // reuses its columns in cache), coloured greedily: each group takes the smallest colour no
+    // group sharing a node has. The size depends on the mesh only, not on the thread count.
+    const int size = std::clamp(n_elements / 256, 1, 32);
+    const int n_groups = (n_elements + size - 1) / size;
+    std::vector<int> colour(n_elements, -1), taken; // (each element has its group's)
+    for (int group = 0; group < n_groups; ++group) {
+      const int first = group * size, last = std::min(first + size, n_elements);
+      for (int e = first; e < last; ++e)
+        for (const int a : elements[e].nodes)
+          for (int k = g.first_element[a]; k < g.first_element[a + 1]; ++k) {
+            const int c = colour[g.element_of[k]];
+            if (c >= 0) {
+              if (c >= static_cast<int>(taken.size()))
+                taken.resize(c + 1, -1);
+              taken[c] = group;
+            }
           }
-        }
       int c = 0;
-      while (c < static_cast<int>(taken.size()) && taken[c] == e)
+      while (c < static_cast<int>(taken.size()) && taken[c] == group)
         ++c;
-      colour[e] = c;
+      std::fill(colour.begin() + first, colour.begin() + last, c);
       if (c >= static_cast<int>(pattern.colours.size()))
         pattern.colours.resize(c + 1);
-      pattern.colours[c].push_back(e);
+      pattern.colours[c].push_back({first, last});
     }
   }
 }
@@ -187,38 +193,38 @@ SystemAssembler::Result SystemAssembler::assemble(const Eigen::VectorXd& u, Eige
     const Body& body = bodies_[b];
     const BodyPattern& pattern = patterns_[b];
     int first_invalid = std::numeric_limits<int>::max();
-    for (const std::vector<int>& members : pattern.colours) {
-      // No two elements of a colour share a node: their scatters touch disjoint entries.
-#pragma omp parallel for schedule(dynamic, 4)
-      for (std::size_t k = 0; k < members.size(); ++k) {
-        const int e = members[k];
-        const ElementGeometry& element = body.mesh.elements[e];
-        const int m = static_cast<int>(element.nodes.size());
-        Local& local = scratch[omp_get_thread_num()];
-        local.u_e.resize(m, 3);
-        for (int a = 0; a < m; ++a)
-          for (int i = 0; i < 3; ++i)
-            local.u_e(a, i) = u[dofs_.dof(b, element.nodes[a], i)];
-        if (!element_residual_tangent(element, body.material_of(element.region), local.u_e, local.R,
-                                      with_tangent ? &local.K : nullptr)) {
+    for (const std::vector<ElementRange>& groups : pattern.colours) {
+      // No two groups of a colour share a node: their scatters touch disjoint entries.
+#pragma omp parallel for schedule(dynamic, 1)
+      for (std::size_t k = 0; k < groups.size(); ++k)
+        for (int e = groups[k].first; e < groups[k].last; ++e) {
+          const ElementGeometry& element = body.mesh.elements[e];
+          const int m = static_cast<int>(element.nodes.size());
+          Local& local = scratch[omp_get_thread_num()];
+          local.u_e.resize(m, 3);
+          for (int a = 0; a < m; ++a)
+            for (int i = 0; i < 3; ++i)
+              local.u_e(a, i) = u[dofs_.dof(b, element.nodes[a], i)];
+          if (!element_residual_tangent(element, body.material_of(element.region), local.u_e,
+                                        local.R, with_tangent ? &local.K : nullptr)) {
 #pragma omp critical(mortise_first_invalid)
-          first_invalid = std::min(first_invalid, e);
-          continue;
-        }
-        for (int a = 0; a < m; ++a)
-          for (int i = 0; i < 3; ++i)
-            R[dofs_.dof(b, element.nodes[a], i)] += local.R[3 * a + i];
-        if (!with_tangent)
-          continue;
-        const std::uint16_t* rank = pattern.ranks.data() + pattern.first_rank[e];
-        for (int c = 0; c < m; ++c)
-          for (int j = 0; j < 3; ++j) {
-            double* column = values + outer[dofs_.dof(b, element.nodes[c], j)];
-            for (int a = 0; a < m; ++a)
-              for (int i = 0; i < 3; ++i)
-                column[3 * rank[c * m + a] + i] += local.K(3 * a + i, 3 * c + j);
+            first_invalid = std::min(first_invalid, e);
+            continue;
           }
-      }
+          for (int a = 0; a < m; ++a)
+            for (int i = 0; i < 3; ++i)
+              R[dofs_.dof(b, element.nodes[a], i)] += local.R[3 * a + i];
+          if (!with_tangent)
+            continue;
+          const std::uint16_t* rank = pattern.ranks.data() + pattern.first_rank[e];
+          for (int c = 0; c < m; ++c)
+            for (int j = 0; j < 3; ++j) {
+              double* column = values + outer[dofs_.dof(b, element.nodes[c], j)];
+              for (int a = 0; a < m; ++a)
+                for (int i = 0; i < 3; ++i)
+                  column[3 * rank[c * m + a] + i] += local.K(3 * a + i, 3 * c + j);
+            }
+        }
     }
     if (first_invalid != std::numeric_limits<int>::max() && result.valid)
       result = {false, b, first_invalid};

@@ -1,9 +1,10 @@
 #pragma once
 // The global system of several bodies: a DofMap of 3 displacement components per node, the sparse
 // pattern built once from the node adjacency (O(nnz)), and parallel assembly (OpenMP) whose
-// result does not depend on the thread count: the elements are coloured so that no two of a
-// colour share a node, the elements of a colour are computed and scattered in parallel, and the
-// colours one after the other (every entry sums its terms in colour order). The position in the
+// result does not depend on the thread count: groups of consecutive elements are coloured so that
+// no two groups of a colour share a node, the groups of a colour are computed and scattered in
+// parallel (each group's elements in order), and the colours one after the other (every entry
+// sums its terms in a fixed order). The position in the
 // tangent of every local entry is computed with the pattern, so the scatter is a plain add.
 
 #include "analysis/discretization.hpp"
@@ -60,18 +61,24 @@ public:
   /// be coupled in the pattern (all of one element, or of a face of one element).
   void add_to_tangent(const std::vector<int>& dofs, const Eigen::MatrixXd& local);
 
-  /// The colours of a body's elements (for tests): no two elements of a colour share a node.
-  const std::vector<std::vector<int>>& colours(int body) const { return patterns_[body].colours; }
+  /// Consecutive elements [first, last) of one body, scattered by one thread in order.
+  struct ElementRange {
+    int first = 0, last = 0;
+  };
+  /// The colours of a body's element groups (for tests): no two groups of a colour share a node.
+  const std::vector<std::vector<ElementRange>>& colours(int body) const {
+    return patterns_[body].colours;
+  }
 
 private:
-  /// Per body: where each element's local entries go, and its element colours.
+  /// Per body: where each element's local entries go, and its coloured element groups.
   struct BodyPattern {
     /// rank(e, a, b) = ranks[first_rank[e] + b m + a]: the place of node a of element e among
     /// the sorted neighbours of its node b (m nodes), so that the tangent's entry of dofs
     /// (a, i), (b, j) is at outer[dof(b, j)] + 3 rank + i.
     std::vector<std::size_t> first_rank;
     std::vector<std::uint16_t> ranks;
-    std::vector<std::vector<int>> colours;
+    std::vector<std::vector<ElementRange>> colours;
   };
   const std::vector<Body>& bodies_;
   DofMap dofs_;

@@ -180,7 +180,7 @@ ElementGeometry element_geometry(std::vector<int> nodes, LocalBasis basis, int r
   const int n_local = g.basis.n_local();
   const Eigen::MatrixXd Xe = node_coordinates(X, g.nodes);
   g.values.resize(n_q, n_local);
-  g.gradients.resize(n_q);
+  g.gradients.resize(n_local, 3 * n_q);
   g.weights.resize(n_q);
   g.points.resize(n_q, 3);
   // The B-splines (NURBS: before the weights) at every point side by side, per point its
@@ -194,44 +194,62 @@ ElementGeometry element_geometry(std::vector<int> nodes, LocalBasis basis, int r
     if (g.basis.is_nurbs())
       B = g.basis.extraction * B;
   } else {
-    std::array<Eigen::MatrixXd, 3> bernstein, spline; // (2 x p+1): values, derivatives
-    for (int q = 0; q < n_q; ++q) {
-      for (int d = 0; d < 3; ++d) {
-        bernstein[d].resize(2, g.basis.degree[d] + 1);
-        bernstein_derivatives(g.basis.degree[d], points[q][d], 1, bernstein[d]);
-        spline[d] = bernstein[d] * g.basis.extraction_factors[d].transpose();
+    // Per direction and 1D point (the tensor rule's first direction fastest): (2 x p+1)
+    // values and derivatives of the extracted 1D functions.
+    std::array<std::vector<Eigen::MatrixXd>, 3> splines;
+    for (int d = 0; d < 3; ++d) {
+      Eigen::MatrixXd bernstein(2, g.basis.degree[d] + 1);
+      const int stride = d == 0 ? 1 : d == 1 ? n[0] : n[0] * n[1];
+      for (int k = 0; k < n[d]; ++k) {
+        bernstein_derivatives(g.basis.degree[d], points[k * stride][d], 1, bernstein);
+        splines[d].push_back(bernstein * g.basis.extraction_factors[d].transpose());
       }
+    }
+    for (int q = 0; q < n_q; ++q) {
+      const std::array<const Eigen::MatrixXd*, 3> spline{&splines[0][q % n[0]],
+                                                         &splines[1][(q / n[0]) % n[1]],
+                                                         &splines[2][q / (n[0] * n[1])]};
       int a = 0;
-      for (int k = 0; k < spline[2].cols(); ++k)
-        for (int j = 0; j < spline[1].cols(); ++j)
-          for (int i = 0; i < spline[0].cols(); ++i, ++a) {
-            const double u = spline[0](0, i), v = spline[1](0, j), w = spline[2](0, k);
+      const Eigen::MatrixXd &s0 = *spline[0], &s1 = *spline[1], &s2 = *spline[2];
+      for (int k = 0; k < s2.cols(); ++k)
+        for (int j = 0; j < s1.cols(); ++j)
+          for (int i = 0; i < s0.cols(); ++i, ++a) {
+            const double u = s0(0, i), v = s1(0, j), w = s2(0, k);
             B(a, 4 * q) = u * v * w;
-            B(a, 4 * q + 1) = spline[0](1, i) * v * w;
-            B(a, 4 * q + 2) = u * spline[1](1, j) * w;
-            B(a, 4 * q + 3) = u * v * spline[2](1, k);
+            B(a, 4 * q + 1) = s0(1, i) * v * w;
+            B(a, 4 * q + 2) = u * s1(1, j) * w;
+            B(a, 4 * q + 3) = u * v * s2(1, k);
           }
     }
   }
-  Eigen::VectorXd R;
-  Eigen::MatrixXd dR;
+  // Per point, into the element's own storage: R and dR/dt (the quotient rule, as in
+  // rational_basis), J = dX/dt, then dR/dX = dR/dt J^-1. Products of this size are coefficient
+  // loops (lazyProduct): Eigen's blocked GEMM would pack them first.
+  const Eigen::VectorXd& w = g.basis.weights;
   for (int q = 0; q < n_q; ++q) {
+    const auto N = B.col(4 * q);
+    const auto dN = B.middleCols<3>(4 * q + 1);
+    auto dR = g.gradients.middleCols<3>(3 * q);
     if (g.basis.is_nurbs()) {
-      rational_basis(g.basis.weights, B.col(4 * q), B.middleCols<3>(4 * q + 1), R, dR);
+      const double W = w.dot(N);
+      const Eigen::RowVector3d dW = w.transpose().lazyProduct(dN);
+      g.values.row(q) = w.cwiseProduct(N).transpose() / W;
+      dR = (w.asDiagonal() * dN - g.values.row(q).transpose().lazyProduct(dW)) / W;
     } else {
-      R = B.col(4 * q);
-      dR = B.middleCols<3>(4 * q + 1);
+      g.values.row(q) = N.transpose();
+      dR = dN;
     }
-    const Eigen::Matrix3d J = Xe.transpose() * dR; // dX/dt
+    const Eigen::Matrix3d J = Xe.transpose().lazyProduct(dR); // dX/dt
     const double det = J.determinant();
     MORTISE_CHECK(det > 0.0, "element with det(dX/dt) = "
                                  << det
                                  << " <= 0 at a quadrature point: the geometry is inverted "
                                     "or its patch is left-handed");
-    g.values.row(q) = R.transpose();
-    g.gradients[q] = dR * J.inverse();
+    const Eigen::Matrix3d J_inverse = J.inverse();
+    for (int a = 0; a < n_local; ++a)
+      dR.row(a) = (dR.row(a) * J_inverse).eval();
     g.weights[q] = weights[q] * det;
-    g.points.row(q) = (Xe.transpose() * R).transpose();
+    g.points.row(q) = g.values.row(q).lazyProduct(Xe);
   }
   return g;
 }

@@ -48,10 +48,12 @@ struct ElementGeometry {
   LocalBasis basis;
   int region = 0;                         ///< patch, or physical volume for a .msh
   Eigen::MatrixXd values;                 ///< (n_q x n_local) R_a at the quadrature points
-  std::vector<Eigen::MatrixXd> gradients; ///< n_q matrices (n_local x 3): dR_a / dX
+  Eigen::MatrixXd gradients;              ///< (n_local x 3 n_q): dR_a / dX_J in column 3 q + J
   Eigen::VectorXd weights;                ///< (n_q) Gauss weight times det(dX/dt) > 0
   Eigen::MatrixXd points;                 ///< (n_q x 3) X at the quadrature points
   int n_quadrature_points() const { return static_cast<int>(weights.size()); }
+  /// (n_local x 3) dR_a / dX at point q
+  auto gradient(int q) const { return gradients.middleCols<3>(3 * q); }
 };
 
 /// A boundary face element (a face of a volume element on a named boundary).

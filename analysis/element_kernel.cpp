@@ -8,7 +8,7 @@ namespace mortise {
 
 Eigen::Matrix3d deformation_gradient(const ElementGeometry& element, int q,
                                      const Eigen::MatrixXd& u_e) {
-  return Eigen::Matrix3d::Identity() + u_e.transpose() * element.gradients[q];
+  return Eigen::Matrix3d::Identity() + u_e.transpose() * element.gradient(q);
 }
 
 bool element_residual_tangent(const ElementGeometry& element, const Material& material,
@@ -22,17 +22,17 @@ bool element_residual_tangent(const ElementGeometry& element, const Material& ma
   // with the points side by side, K_ik = [G_q w A_ik]_q [G_q]_q^T (inner dimension 3 n_q):
   // a matrix product that runs at the machine's speed, where n_q rank-3 updates of the block
   // would stream it through memory once per point.
-  thread_local Eigen::MatrixXd G_all, H;
+  const Eigen::MatrixXd& G_all = element.gradients; // [G_q]_q, (n x 3 n_q)
+  thread_local Eigen::MatrixXd H;
   thread_local std::vector<Matrix9d> wA;
   Matrix9d A = Matrix9d::Zero(); // (the first point's: the constant one of a linear material)
   const bool linear = std::holds_alternative<LinearElastic>(material);
   if (K) {
-    G_all.resize(n, 3 * n_q);
     H.resize(n, 3 * n_q);
     wA.resize(n_q);
   }
   for (int q = 0; q < n_q; ++q) {
-    const Eigen::MatrixXd& G = element.gradients[q]; // (n x 3) dR_a / dX_J
+    const auto G = element.gradient(q); // (n x 3) dR_a / dX_J
     const StressResponse s = stress_response(material, deformation_gradient(element, q, u_e));
     if (!s.valid)
       return false;
@@ -40,7 +40,6 @@ bool element_residual_tangent(const ElementGeometry& element, const Material& ma
     // R_(3a+i) = sum_J P_iJ G_aJ w
     R.reshaped(3, n).noalias() += w * s.P * G.transpose();
     if (K) {
-      G_all.middleCols<3>(3 * q) = G;
       if (!linear)
         wA[q] = w * s.A;
       else if (q == 0)

@@ -9,6 +9,7 @@
 
 #include <Eigen/Eigenvalues>
 #include <omp.h>
+#include <map>
 #include <random>
 #include <set>
 
@@ -28,6 +29,19 @@ std::vector<Body> two_bodies() {
                     discretize(to_lagrange(block, {2, NodePlacement::gauss_lobatto, false, ""}),
                                QuadratureChoice::p_plus_1),
                     LinearElastic{lame}});
+  return bodies;
+}
+
+// The two bodies and a quadratic NURBS cube of 12^3 elements: enough elements for groups of
+// several consecutive elements in the parallel scatter.
+std::vector<Body> three_bodies() {
+  std::vector<Body> bodies = two_bodies();
+  MultiPatch cube = box({2, 0, 0}, {1, 1, 1});
+  for (NurbsPatch& p : cube.patches)
+    for (int d = 0; d < 3; ++d)
+      p = refine_uniformly(elevate_degree(p, d, 1), d, 12);
+  bodies.push_back({"cube", discretize(cube, QuadratureChoice::p_plus_1),
+                    NeoHookean{LameParameters::from_young_poisson(1.0, 0.3)}});
   return bodies;
 }
 
@@ -65,7 +79,7 @@ TEST(Assembly, AssembledTangentMatchesCentralDifferences) {
 }
 
 TEST(Assembly, ResultsDoNotDependOnTheThreadCount) {
-  const std::vector<Body> bodies = two_bodies();
+  const std::vector<Body> bodies = three_bodies();
   SystemAssembler assembler(bodies);
   const Eigen::VectorXd u = random_displacement(assembler.dofs().n_dofs, 0.01, 2);
   Eigen::VectorXd R1, R2;
@@ -103,22 +117,29 @@ TEST(Assembly, ThePatternHoldsEveryPairOfDofsOfAnElementAndNothingElse) {
   EXPECT_EQ(pattern, expected);
 }
 
-TEST(Assembly, NoTwoElementsOfAColourShareANode) {
-  const std::vector<Body> bodies = two_bodies();
+TEST(Assembly, NoTwoElementGroupsOfAColourShareANode) {
+  const std::vector<Body> bodies = three_bodies();
   SystemAssembler assembler(bodies);
-  for (int b = 0; b < 2; ++b) {
+  for (int b = 0; b < 3; ++b) {
     std::vector<int> seen(bodies[b].mesh.elements.size(), 0);
-    for (const std::vector<int>& colour : assembler.colours(b)) {
-      std::set<int> nodes;
-      for (const int e : colour) {
-        ++seen[e];
-        for (const int a : bodies[b].mesh.elements[e].nodes)
-          EXPECT_TRUE(nodes.insert(a).second) << "body " << b << ", element " << e;
-      }
+    for (const auto& colour : assembler.colours(b)) {
+      std::map<int, int> group_of_node;
+      for (std::size_t k = 0; k < colour.size(); ++k)
+        for (int e = colour[k].first; e < colour[k].last; ++e) {
+          ++seen[e];
+          for (const int a : bodies[b].mesh.elements[e].nodes) {
+            const auto [it, inserted] = group_of_node.emplace(a, static_cast<int>(k));
+            EXPECT_TRUE(inserted || it->second == static_cast<int>(k))
+                << "body " << b << ", element " << e;
+          }
+        }
     }
     EXPECT_EQ(std::count(seen.begin(), seen.end(), 1), static_cast<long>(seen.size()));
     if (seen.size() > 1) { // (the ring's elements share nodes: more than one colour)
       EXPECT_GT(assembler.colours(b).size(), 1u);
+    }
+    if (b == 2) { // 1728 elements: groups of 6
+      EXPECT_EQ(assembler.colours(b)[0][0].last - assembler.colours(b)[0][0].first, 6);
     }
   }
 }
@@ -209,8 +230,7 @@ TEST(Assembly, TheMemoryEstimateBoundsTheDiscretizationAndTangentFromAbove) {
     double held = 0.0;
     for (const ElementGeometry& e : bodies[0].mesh.elements) {
       held += 8.0 * (e.values.size() + e.weights.size() + e.points.size());
-      for (const Eigen::MatrixXd& g : e.gradients)
-        held += 8.0 * g.size();
+      held += 8.0 * e.gradients.size();
       held += 2.0 * e.nodes.size() * e.nodes.size(); // the assembler's ranks of node pairs
     }
     SystemAssembler assembler(bodies);

@@ -176,8 +176,7 @@ TEST(Discretization, TheCollapsedPoleGivesFiniteGeometry) {
     for (const ElementGeometry& element : body.elements) {
       EXPECT_TRUE(element.weights.allFinite());
       EXPECT_GT(element.weights.minCoeff(), 0.0);
-      for (const Eigen::MatrixXd& G : element.gradients)
-        EXPECT_TRUE(G.allFinite());
+      EXPECT_TRUE(element.gradients.allFinite());
     }
     for (const auto& [name, faces] : body.faces)
       for (const FaceGeometry& face : faces)
@@ -232,7 +231,7 @@ TEST(Discretization, TheElementBasisIsThePatchsNurbsBasisAtTheQuadraturePoints) 
           for (std::size_t a = 0; a < g.nodes.size(); ++a) {
             value[g.nodes[a]] -= g.values(q, a);
             gradient.try_emplace(g.nodes[a], Eigen::RowVector3d::Zero()).first->second -=
-                g.gradients[q].row(a);
+                g.gradient(q).row(a);
           }
           for (const auto& [node, v] : value)
             EXPECT_NEAR(v, 0.0, 1e-13) << "element " << e << ", point " << q << ", node " << node;
