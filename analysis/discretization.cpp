@@ -206,9 +206,8 @@ ElementGeometry element_geometry(std::vector<int> nodes, LocalBasis basis, int r
       }
     }
     for (int q = 0; q < n_q; ++q) {
-      const std::array<const Eigen::MatrixXd*, 3> spline{&splines[0][q % n[0]],
-                                                         &splines[1][(q / n[0]) % n[1]],
-                                                         &splines[2][q / (n[0] * n[1])]};
+      const std::array<const Eigen::MatrixXd*, 3> spline{
+          &splines[0][q % n[0]], &splines[1][(q / n[0]) % n[1]], &splines[2][q / (n[0] * n[1])]};
       int a = 0;
       const Eigen::MatrixXd &s0 = *spline[0], &s1 = *spline[1], &s2 = *spline[2];
       for (int k = 0; k < s2.cols(); ++k)

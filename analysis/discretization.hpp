@@ -46,11 +46,11 @@ void evaluate_local_basis(const LocalBasis& basis, const ParametricPoint& t,
 struct ElementGeometry {
   std::vector<int> nodes; ///< body node of each local function
   LocalBasis basis;
-  int region = 0;                         ///< patch, or physical volume for a .msh
-  Eigen::MatrixXd values;                 ///< (n_q x n_local) R_a at the quadrature points
-  Eigen::MatrixXd gradients;              ///< (n_local x 3 n_q): dR_a / dX_J in column 3 q + J
-  Eigen::VectorXd weights;                ///< (n_q) Gauss weight times det(dX/dt) > 0
-  Eigen::MatrixXd points;                 ///< (n_q x 3) X at the quadrature points
+  int region = 0;            ///< patch, or physical volume for a .msh
+  Eigen::MatrixXd values;    ///< (n_q x n_local) R_a at the quadrature points
+  Eigen::MatrixXd gradients; ///< (n_local x 3 n_q): dR_a / dX_J in column 3 q + J
+  Eigen::VectorXd weights;   ///< (n_q) Gauss weight times det(dX/dt) > 0
+  Eigen::MatrixXd points;    ///< (n_q x 3) X at the quadrature points
   int n_quadrature_points() const { return static_cast<int>(weights.size()); }
   /// (n_local x 3) dR_a / dX at point q
   auto gradient(int q) const { return gradients.middleCols<3>(3 * q); }

@@ -8,8 +8,8 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Eigenvalues>
-#include <omp.h>
 #include <map>
+#include <omp.h>
 #include <random>
 #include <set>
 

@@ -60,8 +60,8 @@ TEST(ContactSearch, ARefittedHierarchyFindsWhatANewOneFinds) {
   ControlNet moved = sphere.control_points();
   for (int a = 0; a < moved.rows(); ++a) {
     const Eigen::Vector3d X = moved.row(a).transpose();
-    moved.row(a) = Eigen::Vector3d(1.5 * X.x() + 0.3 * X.y() * X.y(), X.y(), X.z() - 0.4 * X.x())
-                       .transpose();
+    moved.row(a) =
+        Eigen::Vector3d(1.5 * X.x() + 0.3 * X.y() * X.y(), X.y(), X.z() - 0.4 * X.x()).transpose();
   }
   const NurbsPatch bent(sphere.knot_vectors(), moved, sphere.weights());
   update_facet_boxes(facets, bent, margin);
@@ -78,8 +78,8 @@ TEST(ContactSearch, ARefittedHierarchyFindsWhatANewOneFinds) {
   int hits = 0;
   for (int q = 0; q < 500; ++q) {
     const ParametricPoint xi{unit(rng), unit(rng), 0};
-    const Eigen::Vector3d x = evaluate(bent, xi) + 0.04 * Eigen::Vector3d(unit(rng), unit(rng),
-                                                                         unit(rng));
+    const Eigen::Vector3d x =
+        evaluate(bent, xi) + 0.04 * Eigen::Vector3d(unit(rng), unit(rng), unit(rng));
     const std::vector<int> found = refitted.candidates(x);
     EXPECT_EQ(found, built.candidates(x));
     hits += !found.empty();
