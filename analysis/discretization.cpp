@@ -77,8 +77,9 @@ int LocalBasis::n_local() const {
 
 namespace {
 
-/// The polynomial tensor-product basis at t (Bernstein for NURBS, before the extraction;
-/// Lagrange): values into `values` (n_local) and d/dt into `derivatives` (n_local x dim).
+/// The polynomial tensor-product basis at t (Bernstein for NURBS, before the extraction, or
+/// with the extraction's Kronecker factors the extracted B-splines; Lagrange): values into
+/// `values` (n_local) and d/dt into `derivatives` (n_local x dim).
 template <class Values, class Derivatives>
 void polynomial_basis(const LocalBasis& basis, const ParametricPoint& t, Values&& values,
                       Derivatives&& derivatives) {
@@ -91,9 +92,11 @@ void polynomial_basis(const LocalBasis& basis, const ParametricPoint& t, Values&
       continue;
     }
     univariate[d].resize(2, basis.degree[d] + 1);
-    if (basis.is_nurbs())
+    if (basis.is_nurbs()) {
       bernstein_derivatives(basis.degree[d], t[d], 1, univariate[d]);
-    else
+      if (basis.extraction_factors[d].size())
+        univariate[d] = (univariate[d] * basis.extraction_factors[d].transpose()).eval();
+    } else
       lagrange_basis(basis.lagrange_nodes, t[d], 1, univariate[d]);
   }
   int a = 0;
@@ -132,6 +135,12 @@ void evaluate_local_basis(const LocalBasis& basis, const ParametricPoint& t,
   polynomial_basis(basis, t, values, derivatives);
   if (!basis.is_nurbs())
     return;
+  if (basis.extraction_factors[0].size()) { // (polynomial_basis extracted them: N)
+    const Eigen::VectorXd N = values;
+    const Eigen::MatrixXd dN = derivatives;
+    rational_basis(basis.weights, N, dN, values, derivatives);
+    return;
+  }
   // N = C B (the Bezier extraction of the element)
   const Eigen::VectorXd N = basis.extraction * values;
   const Eigen::MatrixXd dN = basis.extraction * derivatives;
@@ -292,11 +301,13 @@ LocalBasis nurbs_local_basis(const BezierExtraction& extraction, const NurbsPatc
   basis.dimension = patch.parametric_dimension();
   for (int d = 0; d < basis.dimension; ++d)
     basis.degree[d] = patch.degree(d);
-  basis.extraction = extraction.element_operator(element);
+  // A volume element keeps C_e as its Kronecker factors only (C_e itself: 32 KB at p = 3).
   if (basis.dimension == 3) {
     const std::array<int, 3> e = extraction.element_index(element);
     for (int d = 0; d < 3; ++d)
       basis.extraction_factors[d] = extraction.directions[d].operators[e[d]];
+  } else {
+    basis.extraction = extraction.element_operator(element);
   }
   basis.weights.resize(static_cast<int>(local_indices.size()));
   for (std::size_t a = 0; a < local_indices.size(); ++a)

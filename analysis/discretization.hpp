@@ -28,14 +28,15 @@ int quadrature_points(QuadratureChoice choice, int degree);
 struct LocalBasis {
   int dimension = 3;
   std::array<int, 3> degree{1, 1, 1};
-  Eigen::MatrixXd extraction; ///< NURBS: C_e (n_local x n_local); empty for Lagrange
+  /// NURBS faces: C_e (n_local x n_local); empty for volume elements and Lagrange
+  Eigen::MatrixXd extraction;
   /// NURBS volume elements: C_e's Kronecker factors C_2 (x) C_1 (x) C_0, one per direction
   /// (p_d+1 x p_d+1), so that the B-splines are products of 1D extractions; else empty.
   std::array<Eigen::MatrixXd, 3> extraction_factors;
   Eigen::VectorXd weights;            ///< NURBS: w_e (n_local)
   std::vector<double> lagrange_nodes; ///< Lagrange: reference node coordinates (one direction)
   int n_local() const;
-  bool is_nurbs() const { return extraction.size() > 0; }
+  bool is_nurbs() const { return extraction.size() > 0 || extraction_factors[0].size() > 0; }
 };
 
 /// Values (n_local) and derivatives with respect to the reference coordinates (n_local x dim).

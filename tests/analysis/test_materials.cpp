@@ -237,6 +237,17 @@ TEST(Discretization, TheElementBasisIsThePatchsNurbsBasisAtTheQuadraturePoints) 
             EXPECT_NEAR(v, 0.0, 1e-13) << "element " << e << ", point " << q << ", node " << node;
           for (const auto& [node, G] : gradient)
             EXPECT_LT(G.norm(), 1e-9) << "element " << e << ", point " << q << ", node " << node;
+          // The element's basis evaluated anywhere (it keeps only the factors of C_e): the
+          // same functions, and d/dt = dR/dX dX/dt.
+          Eigen::VectorXd R;
+          Eigen::MatrixXd dR;
+          evaluate_local_basis(g.basis, {t[0], t[1], t[2]}, R, dR);
+          EXPECT_LT((R.transpose() - g.values.row(q)).norm(), 1e-13) << "element " << e;
+          Eigen::Matrix3d dX_dt = Eigen::Matrix3d::Zero();
+          for (int d = 0; d < 3; ++d)
+            dX_dt.col(d) = J.col(d) * (extraction.directions[d].breakpoints[index[d] + 1] -
+                                       extraction.directions[d].breakpoints[index[d]]);
+          EXPECT_LT((dR - g.gradient(q) * dX_dt).norm(), 1e-9 * dR.norm()) << "element " << e;
         }
   }
 }
