@@ -8,7 +8,7 @@ namespace mortise {
 
 Eigen::Matrix3d deformation_gradient(const ElementGeometry& element, int q,
                                      const Eigen::MatrixXd& u_e) {
-  return Eigen::Matrix3d::Identity() + u_e.transpose() * element.gradient(q);
+  return Eigen::Matrix3d::Identity() + u_e.transpose().lazyProduct(element.gradient(q));
 }
 
 bool element_residual_tangent(const ElementGeometry& element, const Material& material,
@@ -38,7 +38,7 @@ bool element_residual_tangent(const ElementGeometry& element, const Material& ma
       return false;
     const double w = element.weights[q];
     // R_(3a+i) = sum_J P_iJ G_aJ w
-    R.reshaped(3, n).noalias() += w * s.P * G.transpose();
+    R.reshaped(3, n).noalias() += (w * s.P).lazyProduct(G.transpose());
     if (K) {
       if (!linear)
         wA[q] = w * s.A;
