@@ -135,15 +135,12 @@ void evaluate_local_basis(const LocalBasis& basis, const ParametricPoint& t,
   polynomial_basis(basis, t, values, derivatives);
   if (!basis.is_nurbs())
     return;
-  if (basis.extraction_factors[0].size()) { // (polynomial_basis extracted them: N)
-    const Eigen::VectorXd N = values;
-    const Eigen::MatrixXd dN = derivatives;
-    rational_basis(basis.weights, N, dN, values, derivatives);
-    return;
-  }
-  // N = C B (the Bezier extraction of the element)
-  const Eigen::VectorXd N = basis.extraction * values;
-  const Eigen::MatrixXd dN = basis.extraction * derivatives;
+  // N = C B (the Bezier extraction of a face; a volume element's factors were applied by
+  // polynomial_basis)
+  const bool extract = basis.extraction.size() > 0;
+  const Eigen::VectorXd N = extract ? Eigen::VectorXd(basis.extraction * values) : values;
+  const Eigen::MatrixXd dN =
+      extract ? Eigen::MatrixXd(basis.extraction * derivatives) : derivatives;
   rational_basis(basis.weights, N, dN, values, derivatives);
 }
 
@@ -193,16 +190,15 @@ ElementGeometry element_geometry(std::vector<int> nodes, LocalBasis basis, int r
   g.weights.resize(n_q);
   g.points.resize(n_q, 3);
   // The B-splines (NURBS: before the weights) at every point side by side, per point its
-  // values and 3 derivatives. With the Kronecker factors of C_e, as products of the 1D
-  // extracted Bernstein polynomials N_d = C_d B_d (Borden et al. 2011); otherwise the
-  // polynomial basis extracted in one product N = C B for all points.
+  // values and 3 derivatives: with the Kronecker factors of C_e, as products of the 1D
+  // extracted Bernstein polynomials N_d = C_d B_d (Borden et al. 2011); Lagrange: the
+  // polynomials themselves.
   Eigen::MatrixXd B(n_local, 4 * n_q);
-  if (!g.basis.extraction_factors[0].size()) {
+  if (!g.basis.is_nurbs()) {
     for (int q = 0; q < n_q; ++q)
       polynomial_basis(g.basis, points[q], B.col(4 * q), B.middleCols<3>(4 * q + 1));
-    if (g.basis.is_nurbs())
-      B = g.basis.extraction * B;
   } else {
+    MORTISE_ASSERT(g.basis.extraction_factors[0].size() > 0);
     // Per direction and 1D point (the tensor rule's first direction fastest): (2 x p+1)
     // values and derivatives of the extracted 1D functions.
     std::array<std::vector<Eigen::MatrixXd>, 3> splines;

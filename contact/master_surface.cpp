@@ -193,7 +193,13 @@ std::vector<MasterFacet> lagrange_master_facets(const BodyDiscretization& mesh,
 
 MasterConfiguration::MasterConfiguration(const MasterSurface& master, const Eigen::VectorXd& x,
                                          const DofMap& dofs, double margin)
-    : master_(master), margin_(margin) {
+    : master_(master), margin_(margin), bezier_(master.facets.size()),
+      facet_boxes_(master.facets.size()) {
+  // What the configuration does not change: the pieces' knots, extraction and parameter boxes.
+  for (const MasterPatch& p : master.patches) {
+    current_.push_back(p.reference);
+    facets_.push_back(master_facets(p.reference, margin));
+  }
   place(x, dofs);
   for (const MasterFacets& f : facets_)
     search_.emplace_back(f.boxes);
@@ -212,7 +218,6 @@ void MasterConfiguration::update(const Eigen::VectorXd& x, const DofMap& dofs) {
 
 void MasterConfiguration::place(const Eigen::VectorXd& x, const DofMap& dofs) {
   const MasterSurface& master = master_;
-  const bool first = current_.empty() && bezier_.empty();
   bounds_ = AxisAlignedBox{};
   for (std::size_t k = 0; k < master.patches.size(); ++k) {
     const MasterPatch& p = master.patches[k];
@@ -221,20 +226,11 @@ void MasterConfiguration::place(const Eigen::VectorXd& x, const DofMap& dofs) {
       for (int a = 0; a < points.rows(); ++a)
         for (int i = 0; i < 3; ++i)
           points(a, i) += x[dofs.dof(master.body, p.nodes[a], i)];
-    NurbsPatch current(p.reference.knot_vectors(), points, p.reference.weights());
-    if (first) {
-      facets_.push_back(master_facets(current, margin_));
-      current_.push_back(std::move(current));
-    } else {
-      current_[k] = std::move(current);
-      update_facet_boxes(facets_[k], current_[k], margin_);
-    }
+    current_[k] = NurbsPatch(p.reference.knot_vectors(), points, p.reference.weights());
+    update_facet_boxes(facets_[k], current_[k], margin_);
     for (const AxisAlignedBox& b : facets_[k].boxes)
       bounds_.extend(b);
   }
-  if (master.facets.empty())
-    return;
-  facet_boxes_.resize(master.facets.size());
   for (std::size_t k = 0; k < master.facets.size(); ++k) {
     const MasterFacet& f = master.facets[k];
     const int p = f.basis.degree[0];
@@ -246,16 +242,12 @@ void MasterConfiguration::place(const Eigen::VectorXd& x, const DofMap& dofs) {
     std::vector<double> knots(2 * (p + 1), 0.0);
     std::fill(knots.begin() + p + 1, knots.end(), 1.0);
     const KnotVector kv(p, knots);
-    NurbsPatch bezier(std::vector<KnotVector>{kv, kv}, ControlNet(f.to_bezier * X));
+    bezier_[k] = NurbsPatch(std::vector<KnotVector>{kv, kv}, ControlNet(f.to_bezier * X));
     AxisAlignedBox box;
     for (int a = 0; a < X.rows(); ++a)
-      box.extend(Eigen::Vector3d(bezier.control_points().row(a).transpose()));
+      box.extend(Eigen::Vector3d(bezier_[k].control_points().row(a).transpose()));
     box.lo.array() -= margin_;
     box.hi.array() += margin_;
-    if (first)
-      bezier_.push_back(std::move(bezier));
-    else
-      bezier_[k] = std::move(bezier);
     facet_boxes_[k] = box;
     bounds_.extend(box);
   }

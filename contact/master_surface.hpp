@@ -114,7 +114,7 @@ public:
   bool meets(const AxisAlignedBox& box) const;
 
 private:
-  /// current_, facets_' boxes, bezier_, facet_boxes_ and bounds_ at x.
+  /// current_, facets_' boxes, bezier_, facet_boxes_ and bounds_ at x (their sizes set).
   void place(const Eigen::VectorXd& x, const DofMap& dofs);
   MasterPoint project_on_facets(const Eigen::Vector3d& x_s) const;
   /// The projection onto `previous` continued across its shared edges, if it lies within `reach`

@@ -3,12 +3,12 @@
 #include "analysis/io/scene_file.hpp"
 #include "analysis/phase_times.hpp"
 #include "contact/io/contact_results.hpp"
+#include "geometry/io/file_utilities.hpp"
 #include "support/text.hpp"
 
 #include <gtest/gtest.h>
 
 #include <algorithm>
-#include <fstream>
 #include <iostream>
 #include <map>
 #include <numbers>
@@ -50,10 +50,7 @@ HertzRun solve(Scene& scene) {
 
 /// The text of the Hertz sample scene, for variants of it.
 std::string sample_text() {
-  std::ifstream in(std::string(MORTISE_SAMPLES_DIR) + "/hertz/hertz.json");
-  std::stringstream text;
-  text << in.rdbuf();
-  return text.str();
+  return read_text_file(std::string(MORTISE_SAMPLES_DIR) + "/hertz/hertz.json");
 }
 
 HertzRun run(const std::string& file) {
