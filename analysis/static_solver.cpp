@@ -196,11 +196,18 @@ StepRecord StaticSolver::solve_to(double t, Verbosity verbosity, std::ostream& l
     return record;
   };
 
+  auto contributions_settled = [&] {
+    bool all = true;
+    for (SystemContribution* c : contributions_)
+      all = c->settled() && all; // (every one lets go of what it held)
+    return all;
+  };
   Eigen::VectorXd u_start, du_free, du_fixed; // the last update: u = u_start + du_fixed + s du_free
   double norm_start = 0.0, step_length = 1.0, r0 = 0.0, e0 = 0.0;
   std::vector<char> state_start;
   std::set<std::vector<char>> seen_states; // the active sets of the iterates so far
   int backtracks = 0;
+  bool replaces_last = false; // the last evaluation was rejected (Evaluation::replaces_last)
   // A linear scene (small-strain materials, dead loads, no contributions) has R_int(u) = K u with
   // the constant K of the first assembly: the residuals after it are one product, no assembly.
   const bool linear = contributions_.empty() && !follower && all_linear_elastic(bodies_);
@@ -229,11 +236,12 @@ StepRecord StaticSolver::solve_to(double t, Verbosity verbosity, std::ostream& l
       R.head(n) = R_bulk;
       entries.clear();
       for (std::size_t k = 0; k < contributions_.size(); ++k) {
-        contributions_[k]->add(u, offsets_[k], {iteration, t}, R, &entries);
+        contributions_[k]->add(u, offsets_[k], {iteration, t, replaces_last}, R, &entries);
         status += (status.empty() ? "" : ", ") + contributions_[k]->status();
         const std::vector<char> state = contributions_[k]->discrete_state();
         discrete_state.insert(discrete_state.end(), state.begin(), state.end());
       }
+      replaces_last = false;
       Eigen::VectorXd f = f_ext;
       if (follower) {
         Eigen::VectorXd f_u = f.head(n);
@@ -253,6 +261,7 @@ StepRecord StaticSolver::solve_to(double t, Verbosity verbosity, std::ostream& l
       u = u_;
       extrapolated = false;
       prescribed_increment();
+      replaces_last = replaces_last || assembled.valid; // (if the contributions saw it)
       continue;
     }
 
@@ -283,6 +292,7 @@ StepRecord StaticSolver::solve_to(double t, Verbosity verbosity, std::ostream& l
             << (usable ? "|r| = " + scientific(norm) : std::string("inverted or not a number"))
             << ", step length " << step_length << "\n";
       u = u_start + du_fixed + step_length * du_free;
+      replaces_last = replaces_last || assembled.valid; // (if the contributions saw it)
       continue;
     }
     if (!assembled.valid)
@@ -334,6 +344,13 @@ StepRecord StaticSolver::solve_to(double t, Verbosity verbosity, std::ostream& l
       if (norm > settings_.divergence_factor * std::max(r0, force_floor))
         return fail("Newton diverges at iteration " + std::to_string(iteration) +
                     ": |r| = " + scientific(norm) + ", |r0| = " + scientific(r0));
+      // Near convergence the contributions let go of what they held (settled()): evaluated again
+      // at the same state, they follow their own rules there.
+      if ((norm <= settings_.release_tolerance * r0 || norm <= force_floor) &&
+          !contributions_settled()) {
+        replaces_last = true;
+        continue;
+      }
       if (norm <= settings_.residual_tolerance * r0 || norm <= force_floor)
         return accept(u, norm);
       if (iteration == settings_.max_iterations)
@@ -393,6 +410,10 @@ StepRecord StaticSolver::solve_to(double t, Verbosity verbosity, std::ostream& l
       print(r0);
     } else if (energy <= settings_.energy_tolerance * e0 && norm <= r0) {
       // (a huge tangent makes |du . r| small whatever r: never accept a residual above the first)
+      if (!contributions_settled()) {
+        replaces_last = true;
+        continue;
+      }
       return accept(u, norm);
     }
     // (the first entry: the predictor's right-hand side, which the convergence tests refer to)

@@ -57,6 +57,12 @@ struct NewtonSettings {
   double sufficient_decrease = 0.1;
   bool end_cycling = true;    ///< off: every new active set passes (for comparison)
   double branch_growth = 1.0; ///< infinity: a new active set passes whatever its residual
+  /// Once |r| <= release_tolerance |r_0| (or at convergence), the contributions are asked to let
+  /// go of the discrete state they held against their own rules (SystemContribution::settled():
+  /// the contact points kept from cycling); where they did, the state is evaluated again and
+  /// Newton goes on. Not only at convergence: Newton would otherwise converge to full precision
+  /// on a state that it then leaves.
+  double release_tolerance = 1e-2;
   /// A displacement update larger than this many times the model's size is a singular tangent.
   double singular_factor = 1e6;
   /// Predictor: from the second step on, Newton starts from the last two converged states

@@ -21,6 +21,11 @@ public:
   struct Evaluation {
     int iteration = 0; ///< Newton iteration within the step (0: the step's first)
     double time = 0.0; ///< pseudo-time of the step's target
+    /// The previous evaluation was rejected (a line search's trial, or a predictor started
+    /// again): this one replaces it, so a contribution that keeps a history (the master pieces
+    /// of its slave points, say) starts again from the evaluation before it. Otherwise the
+    /// previous evaluation is the iterate this one's update started from, and its history holds.
+    bool replaces_last = false;
   };
   /// Adds the residual (to R, size: all unknowns) and, if K is given, the tangent entries at the
   /// state x (displacements, then every contribution's unknowns; its own start at `first`).
@@ -31,6 +36,11 @@ public:
   /// The discrete part of the state of the last evaluation (the contact active set): Newton's
   /// line search lets an update through that changes it.
   virtual std::vector<char> discrete_state() const { return {}; }
+
+  /// Whether the last evaluation may be accepted as converged. False if the contribution held
+  /// part of its discrete state against its own rule there (the contact points it kept from
+  /// cycling): it then lets go of them, and the solver evaluates again at the same state.
+  virtual bool settled() { return true; }
 
   /// One line on the state of the last evaluation for the Newton printout (e.g. active points).
   virtual std::string status() const { return {}; }

@@ -27,8 +27,8 @@ Eigen::MatrixXd slave_points(const SlaveSurface& slave, int facet, const Eigen::
 }
 
 MortarContact::MortarContact(std::vector<ContactPair> pairs, const DofMap& dofs)
-    : pairs_(std::move(pairs)), dofs_(dofs), states_(pairs_.size()), touched_(pairs_.size()),
-      last_active_(pairs_.size()), establishing_(pairs_.size(), 0), pieces_(pairs_.size()),
+    : pairs_(std::move(pairs)), dofs_(dofs), states_(pairs_.size()), latest_(pairs_.size()),
+      committed_(pairs_.size()), establishing_(pairs_.size(), 0), released_(pairs_.size()),
       masters_(pairs_.size()) {
   for (ContactPair& pair : pairs_) {
     MORTISE_CHECK(pair.eps_N > 0, "contact pair \"" << pair.name << "\": eps_N must be positive");
@@ -83,16 +83,17 @@ void merge(std::vector<std::pair<int, double>>& v) {
 }
 
 /// Search and projection of every slave Gauss point in the current configuration (3) of the
-/// master: per facet, per Gauss point. `previous`: the pieces that carried them at the last
-/// evaluation (updated).
+/// master: per facet, per Gauss point. `previous`: the pieces that carried them at the
+/// evaluation this one continues; `pieces`: those that carry them now.
 std::vector<std::vector<MasterPoint>>
 project_slave_points(const ContactPair& pair, const MasterConfiguration& master,
                      const Eigen::VectorXd& x, const DofMap& dofs,
-                     std::vector<std::vector<MasterPiece>>& previous) {
+                     const std::vector<std::vector<MasterPiece>>& previous,
+                     std::vector<std::vector<MasterPiece>>& pieces) {
   const SlaveSurface& slave = pair.slave;
   const int n_facets = static_cast<int>(slave.facets.size());
   std::vector<std::vector<MasterPoint>> projected(n_facets);
-  previous.resize(n_facets);
+  pieces.assign(n_facets, {});
   // A slave surface whose box meets no enlarged master facet box is far everywhere: no projection.
   AxisAlignedBox slave_box;
   for (int f = 0; f < n_facets; ++f) {
@@ -110,10 +111,13 @@ project_slave_points(const ContactPair& pair, const MasterConfiguration& master,
   for (int f = 0; f < n_facets; ++f) {
     const Eigen::MatrixXd xs = slave_points(slave, f, x, dofs);
     projected[f].resize(xs.rows());
-    previous[f].resize(xs.rows());
+    pieces[f].resize(xs.rows());
+    const bool known =
+        f < static_cast<int>(previous.size()) && static_cast<int>(previous[f].size()) == xs.rows();
     for (int g = 0; g < xs.rows(); ++g) {
-      projected[f][g] = master.project(xs.row(g).transpose(), previous[f][g], pair.kink_hysteresis);
-      previous[f][g] = projected[f][g].piece;
+      projected[f][g] = master.project(
+          xs.row(g).transpose(), known ? previous[f][g] : MasterPiece{}, pair.kink_hysteresis);
+      pieces[f][g] = projected[f][g].piece;
     }
   }
   return projected;
@@ -231,17 +235,23 @@ void MortarContact::add(const Eigen::VectorXd& x, int first, const Evaluation& a
         ++n_master_refits_;
       }
     }
+    if (!at.replaces_last)
+      std::swap(committed_[k], latest_[k]);
+    const History& before = committed_[k];
+    History& now = latest_[k];
     const std::vector<std::vector<MasterPoint>> projected =
-        project_slave_points(pair, *master, x, dofs_, pieces_[k]);
+        project_slave_points(pair, *master, x, dofs_, before.pieces, now.pieces);
     const WeightedGaps gaps = weighted_gaps(slave, projected, state);
     const Eigen::VectorXd& gap_integral = gaps.integral;
     const Eigen::VectorXd& nearest = gaps.nearest;
 
     // Active set (41): lambda_hat_A = lambda_A + eps_N g_NA <= 0 (with open_support: on
     // touched supports).
-    std::vector<char>& touched = touched_[k];
-    if (at.iteration == 0 || static_cast<int>(touched.size()) != n)
+    std::vector<char>& touched = now.touched;
+    if (at.iteration == 0 || static_cast<int>(before.touched.size()) != n)
       touched.assign(n, 0);
+    else
+      touched = before.touched;
     for (int a = 0; a < n; ++a)
       touched[a] = touched[a] || nearest[a] <= 0;
     const int offset = al ? first + multiplier_offset_[k] : -1;
@@ -258,7 +268,7 @@ void MortarContact::add(const Eigen::VectorXd& x, int first, const Evaluation& a
     }
     const bool none_active =
         std::none_of(state.active.begin(), state.active.end(), [](char c) { return c; });
-    std::vector<char>& last = last_active_[k];
+    const std::vector<char>& last = before.active;
     if (at.iteration == 0)
       establishing_[k] = none_active;
     else if (establishing_[k] && pair.growth_limit > 0 && static_cast<int>(last.size()) == n) {
@@ -275,7 +285,24 @@ void MortarContact::add(const Eigen::VectorXd& x, int first, const Evaluation& a
         if (state.projected_area[a] > 0 && state.weighted_gap[a] <= pair.initial_gap &&
             nearest[a] <= pair.initial_gap)
           state.active[a] = 1;
-    last = state.active;
+    // Anti-cycling (`hold_after`): a point whose flag has changed that often in this solve keeps
+    // it (held) until settled() lets go of it, near convergence.
+    std::vector<char>& released = released_[k];
+    if (at.iteration == 0)
+      released.assign(n, 0);
+    now.held.assign(n, 0);
+    now.switches.assign(n, 0);
+    if (at.iteration > 0 && static_cast<int>(last.size()) == n &&
+        static_cast<int>(before.switches.size()) == n)
+      for (int a = 0; a < n; ++a) {
+        if (pair.hold_after > 0 && state.active[a] != last[a] &&
+            before.switches[a] >= pair.hold_after && !released[a]) {
+          state.active[a] = last[a];
+          now.held[a] = 1;
+        }
+        now.switches[a] = before.switches[a] + (state.active[a] != last[a]);
+      }
+    now.active = state.active;
     for (int a = 0; a < n; ++a)
       if (state.active[a]) {
         state.lambda_eff[a] = lambda_hat[a];
@@ -370,6 +397,17 @@ void MortarContact::add(const Eigen::VectorXd& x, int first, const Evaluation& a
   }
 }
 
+bool MortarContact::settled() {
+  bool settled = true;
+  for (std::size_t k = 0; k < pairs_.size(); ++k)
+    for (std::size_t a = 0; a < latest_[k].held.size(); ++a)
+      if (latest_[k].held[a]) {
+        released_[k][a] = 1;
+        settled = false;
+      }
+  return settled;
+}
+
 std::vector<char> MortarContact::discrete_state() const {
   std::vector<char> active;
   for (const ContactState& s : states_)
@@ -384,6 +422,9 @@ std::string MortarContact::status() const {
     out << (k ? ", " : "") << pairs_[k].name << ": " << s.n_active << " active";
     if (s.n_failed)
       out << ", " << s.n_failed << " projections failed";
+    const std::vector<char>& held = latest_[k].held;
+    if (const auto n_held = std::count(held.begin(), held.end(), 1))
+      out << ", " << n_held << " held";
   }
   return out.str();
 }

@@ -49,6 +49,21 @@
 // A bound of 1% of the support instead made the coarse Hertz L2 start cycle into a singular
 // tangent.
 
+// Anti-cycling (`ContactPair::hold_after`): the semi-smooth Newton of (41) lets a control point
+// whose lambda_hat_A hovers about 0 switch on and off from iterate to iterate (block ironing:
+// the rows at the block's trailing edge, whose lambda_A and g_NA are both near 0), and each
+// switch moves the rest. A point whose flag has changed twice in a Newton solve keeps its flag
+// (it is `held`, shown in the status line) while the others settle; once |r| is small
+// (NewtonSettings::release_tolerance) settled() lets go of every held point, which then obeys
+// (41) again and is not held again in that solve. The converged state obeys (41) everywhere.
+// Block ironing with L2, short: 12 of 12 steps instead of 7 (BENCHMARKS.md, session 13).
+//
+// Every evaluation continues the history (pieces, touched supports, active flags, switch
+// counts) of the iterate its update started from: a line search's rejected trial, which
+// Evaluation::replaces_last marks, leaves no trace. (A trial far along a long Newton direction
+// used to move the pieces' memory, and the residual at the iterate itself changed with it: a
+// line search that found no decrease even at 1e-4 of the step.)
+
 #include "analysis/system_contribution.hpp"
 #include "contact/master_surface.hpp"
 #include "contact/slave_surface.hpp"
@@ -92,6 +107,9 @@ struct ContactPair {
   /// The open-support rule (above): a control point is active only if its support was touched
   /// in the step. For slaves whose functions have negative lobes (Lagrange).
   bool open_support = false;
+  /// Anti-cycling (above): a control point whose active flag has changed this many times in a
+  /// Newton solve keeps it until the solve nears convergence. 0: off.
+  int hold_after = 2;
 };
 
 /// The state of a pair at the last evaluation, per slave control point and in total.
@@ -119,6 +137,7 @@ public:
   std::string status() const override;
   /// The active flags of every pair's control points, pair after pair.
   std::vector<char> discrete_state() const override;
+  bool settled() override;
 
   const std::vector<ContactPair>& pairs() const { return pairs_; }
   const std::vector<ContactState>& states() const { return states_; }
@@ -135,15 +154,25 @@ private:
   std::vector<int> multiplier_offset_;
   int n_unknowns_ = 0;
   std::vector<ContactState> states_;
-  /// Per pair and slave control point: some Gauss point of its support has been closed
-  /// (g_N <= 0) at an evaluation of this step (the open-support rule, above).
-  std::vector<std::vector<char>> touched_;
-  /// Per pair: the active flags of the last evaluation, and whether the step being solved started
-  /// with none (the growth limit applies).
-  std::vector<std::vector<char>> last_active_;
+  /// What an evaluation of a pair leaves for the next: per slave control point, whether some
+  /// Gauss point of its support has been closed (g_N <= 0) in this step (the open-support rule,
+  /// above) and its active flag (the growth limit's reference); per facet and Gauss point, the
+  /// master piece that carried it (the kink hysteresis).
+  struct History {
+    std::vector<char> touched, active;
+    std::vector<int> switches; ///< per control point: changes of its active flag in the solve
+    std::vector<char> held;    ///< kept against (41) by the anti-cycling rule
+    std::vector<std::vector<MasterPiece>> pieces;
+  };
+  /// Per pair: the history of the last evaluation, and of the one before it. An evaluation
+  /// starts from the last one's, unless it replaces it (Evaluation::replaces_last: a line
+  /// search's rejected trial leaves no trace, so the residual at an iterate does not depend on
+  /// the trials that were made from it).
+  std::vector<History> latest_, committed_;
+  /// Per pair: the step being solved started with no active point (the growth limit applies).
   std::vector<char> establishing_;
-  /// Per pair, facet and Gauss point: the master piece that carried it at the last evaluation.
-  std::vector<std::vector<std::vector<MasterPiece>>> pieces_;
+  /// Per pair and control point: let go by settled() in this solve (not held again).
+  std::vector<std::vector<char>> released_;
   /// Per pair: the entries of (62)-(64) that any active set can have among the slave's dofs
   /// (the dofs of the facets of each control point's support, pairwise) and with its
   /// multipliers (dof, control point). Emitted as zeros at every assembly, so that the tangent

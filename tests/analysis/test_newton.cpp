@@ -87,6 +87,32 @@ private:
   int evaluations_ = 0;
 };
 
+/// One unknown x of its own with the residual x - 1 while it holds a discrete state against its
+/// rule, x - 2 once settled() has let go of it (a model of a contact point kept from cycling).
+class HoldingContribution final : public SystemContribution {
+public:
+  int n_unknowns() const override { return 1; }
+  void add(const Eigen::VectorXd& x, int first, const Evaluation& at, Eigen::VectorXd& R,
+           std::vector<Eigen::Triplet<double>>* K) override {
+    replaced_after_release_ = replaced_after_release_ || (released_ && at.replaces_last);
+    R[first] += x[first] - (released_ ? 2.0 : 1.0);
+    if (K)
+      K->emplace_back(first, first, 1.0);
+  }
+  bool settled() override {
+    ++asked_;
+    const bool was = released_;
+    released_ = true;
+    return was;
+  }
+  int asked() const { return asked_; }
+  bool replaced_after_release() const { return replaced_after_release_; }
+
+private:
+  bool released_ = false, replaced_after_release_ = false;
+  int asked_ = 0;
+};
+
 LoadCase clamped(const BodyDiscretization& mesh) {
   LoadCase loads;
   std::vector<int> all(mesh.n_nodes());
@@ -314,4 +340,21 @@ TEST(Newton, TheExtrapolatingPredictorStartsASteadyMotionNearItsAnswer) {
     EXPECT_LT(first_residual[1][s], 0.1 * first_residual[0][s])
         << "step " << s + 1 << ": " << first_residual[1][s] << " against " << first_residual[0][s];
   EXPECT_LT((answers[1] - answers[0]).norm(), 1e-9 * answers[0].norm());
+}
+
+TEST(Newton, AHeldDiscreteStateIsLetGoBeforeTheSolveConverges) {
+  // The contribution converges at once on its held state (x = 1); the solver must ask it to let
+  // go, evaluate again at the same state (replacing the evaluation) and converge to x = 2.
+  const LameParameters lame = LameParameters::from_young_poisson(1.0, 0.3);
+  const std::vector<Body> bodies = cube(1, 1, LinearElastic{lame});
+  StaticSolver solver(bodies, clamped(bodies[0].mesh), NewtonSettings{});
+  HoldingContribution holding;
+  solver.add_contribution(holding);
+  std::ostringstream log;
+  const StepRecord step = solver.solve_to(1.0, Verbosity::verbose, log);
+  ASSERT_TRUE(step.converged) << log.str();
+  const int own = static_cast<int>(solver.displacement().size()) - 1;
+  EXPECT_NEAR(solver.displacement()[own], 2.0, 1e-12) << log.str();
+  EXPECT_EQ(holding.asked(), 2);
+  EXPECT_TRUE(holding.replaced_after_release());
 }

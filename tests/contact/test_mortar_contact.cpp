@@ -560,3 +560,73 @@ TEST(MortarContact, TheOpenSupportRuleIsASettingThatKeepsNurbsPointsOf41) {
   EXPECT_EQ(active[0], n_points);
   EXPECT_EQ(active[1], 0);
 }
+
+namespace {
+
+/// The block of CylinderScene lowered 0.05 off the cylinder (every gap open, 0 < g_NA < 0.1) and
+/// the active flags set through the multipliers: lambda_A = -1 makes every control point active
+/// by (41), lambda_A = 2 none. Evaluates at the given iteration and returns the active count.
+struct SwitchingCase {
+  CylinderScene scene;
+  DofMap dofs{scene.bodies};
+  std::unique_ptr<MortarContact> contact;
+  Eigen::VectorXd x;
+  explicit SwitchingCase(int hold_after) {
+    std::vector<ContactPair> pairs;
+    pairs.push_back(scene.pair(ContactMethod::augmented_lagrangian));
+    pairs[0].hold_after = hold_after;
+    contact = std::make_unique<MortarContact>(std::move(pairs), dofs);
+    x.setZero(dofs.n_dofs + contact->n_unknowns());
+    for (const int node : contact->pairs()[0].slave.nodes)
+      x[dofs.dof(0, node, 2)] = -0.05;
+  }
+  int evaluate(bool active, int iteration, bool replaces_last = false) {
+    x.tail(contact->n_unknowns()).setConstant(active ? -1.0 : 2.0);
+    Eigen::VectorXd R = Eigen::VectorXd::Zero(x.size());
+    contact->add(x, dofs.n_dofs, {iteration, 1.0, replaces_last}, R, nullptr);
+    return contact->states()[0].n_active;
+  }
+};
+
+} // namespace
+
+TEST(MortarContact, APointThatSwitchedTwiceIsHeldUntilSettled) {
+  // The anti-cycling rule: on, off, on, and the third switch (off) is refused while the rule
+  // is on; settled() then reports the held points and lets go of them.
+  for (const int hold_after : {0, 2}) {
+    SwitchingCase c(hold_after);
+    const int n = c.contact->pairs()[0].slave.n_points();
+    EXPECT_EQ(c.evaluate(true, 0), n);
+    EXPECT_EQ(c.evaluate(false, 1), 0);
+    EXPECT_EQ(c.evaluate(true, 2), n);
+    if (hold_after == 0) {
+      EXPECT_EQ(c.evaluate(false, 3), 0);
+      EXPECT_TRUE(c.contact->settled());
+      continue;
+    }
+    EXPECT_EQ(c.evaluate(false, 3), n) << "held";
+    EXPECT_NE(c.contact->status().find(std::to_string(n) + " held"), std::string::npos)
+        << c.contact->status();
+    EXPECT_FALSE(c.contact->settled());
+    EXPECT_EQ(c.evaluate(false, 3, true), 0) << "let go: (41) again";
+    EXPECT_TRUE(c.contact->settled());
+    // a new solve counts from zero
+    EXPECT_EQ(c.evaluate(true, 0), n);
+    EXPECT_EQ(c.evaluate(false, 1), 0);
+  }
+}
+
+TEST(MortarContact, ARejectedEvaluationLeavesNoTrace) {
+  // on, off, then a rejected trial that switches on again (the second switch) and its
+  // replacement that stays off: the replacement continues from the iterate before the trial,
+  // so the point has switched once, not three times, and is not held.
+  SwitchingCase c(2);
+  const int n = c.contact->pairs()[0].slave.n_points();
+  EXPECT_EQ(c.evaluate(true, 0), n);
+  EXPECT_EQ(c.evaluate(false, 1), 0);
+  EXPECT_EQ(c.evaluate(true, 2), n); // the trial
+  EXPECT_EQ(c.evaluate(false, 2, true), 0);
+  EXPECT_TRUE(c.contact->settled());
+  EXPECT_EQ(c.evaluate(true, 3), n); // the second switch
+  EXPECT_EQ(c.evaluate(false, 4), n) << "the third is held";
+}
