@@ -208,6 +208,9 @@ StepRecord StaticSolver::solve_to(double t, Verbosity verbosity, std::ostream& l
   std::set<std::vector<char>> seen_states; // the active sets of the iterates so far
   int backtracks = 0;
   bool replaces_last = false; // the last evaluation was rejected (Evaluation::replaces_last)
+  // The contributions let go of what they held at u: its evaluation again is where the next
+  // update starts, not a trial of the last one (no line search on it).
+  bool released = false;
   // A linear scene (small-strain materials, dead loads, no contributions) has R_int(u) = K u with
   // the constant K of the first assembly: the residuals after it are one product, no assembly.
   const bool linear = contributions_.empty() && !follower && all_linear_elastic(bodies_);
@@ -278,7 +281,7 @@ StepRecord StaticSolver::solve_to(double t, Verbosity verbosity, std::ostream& l
     const bool new_branch = discrete_state != state_start &&
                             (!settings_.end_cycling || seen_states.count(discrete_state) == 0) &&
                             usable && norm <= settings_.branch_growth * std::max(norm_start, r0);
-    if (iteration > 0 && backtracks < settings_.max_line_search &&
+    if (iteration > 0 && !released && backtracks < settings_.max_line_search &&
         (!usable || (!sufficient && !new_branch))) {
       ++backtracks;
       double next = step_length / 2;
@@ -295,6 +298,7 @@ StepRecord StaticSolver::solve_to(double t, Verbosity verbosity, std::ostream& l
       replaces_last = replaces_last || assembled.valid; // (if the contributions saw it)
       continue;
     }
+    released = false;
     if (!assembled.valid)
       return fail("element " + std::to_string(assembled.element) + " of body \"" +
                   bodies_[assembled.body].name + "\" is inverted (det F <= 0)");
@@ -349,6 +353,7 @@ StepRecord StaticSolver::solve_to(double t, Verbosity verbosity, std::ostream& l
       if ((norm <= settings_.release_tolerance * r0 || norm <= force_floor) &&
           !contributions_settled()) {
         replaces_last = true;
+        released = true;
         continue;
       }
       if (norm <= settings_.residual_tolerance * r0 || norm <= force_floor)
@@ -412,6 +417,7 @@ StepRecord StaticSolver::solve_to(double t, Verbosity verbosity, std::ostream& l
       // (a huge tangent makes |du . r| small whatever r: never accept a residual above the first)
       if (!contributions_settled()) {
         replaces_last = true;
+        released = true;
         continue;
       }
       return accept(u, norm);

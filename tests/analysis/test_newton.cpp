@@ -357,4 +357,8 @@ TEST(Newton, AHeldDiscreteStateIsLetGoBeforeTheSolveConverges) {
   EXPECT_NEAR(solver.displacement()[own], 2.0, 1e-12) << log.str();
   EXPECT_EQ(holding.asked(), 2);
   EXPECT_TRUE(holding.replaced_after_release());
+  // The evaluation after the release starts the next update: it is no trial of the last one,
+  // so no line search goes back along the update that reached the held state.
+  EXPECT_EQ(log.str().find("line search"), std::string::npos) << log.str();
+  EXPECT_EQ(step.iterations.size(), 3u) << log.str(); // r_0, the held state, x = 2
 }
