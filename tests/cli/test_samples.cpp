@@ -124,6 +124,23 @@ TEST_F(Samples, BlockIroningWithTrilinearNurbsIndentsLikeN2) {
   EXPECT_LT(std::abs(last_force(summary, "block_top", 1)), 1e-8 * std::abs(Rz)); // symmetric in y
 }
 
+TEST_F(Samples, BlockIroningWithLagrangeElementsSlides) {
+  // The L2 sample's indentation and its first sliding step (Ux = 0.25, the paper's step size):
+  // C0 contact surfaces, and the active set at the block's trailing edge that used to cycle
+  // (the anti-cycling rule, `hold_after`).
+  Json scene = sample("ironing/ironing_l2_short.json");
+  scene["boundary_conditions"][1]["function"] = {{0, 0}, {2.0 / 3, 1}, {1, 1}};
+  scene["boundary_conditions"][2]["rigid_motion"]["translation"] = {0.25, 0, 0};
+  scene["boundary_conditions"][2]["translation_function"] = {{0, 0}, {2.0 / 3, 0}, {1, 1}};
+  scene["reactions"][0].erase("oscillation_from");
+  scene["steps"] = 3;
+  const Json summary = analyze(scene, "ironing_l2");
+  const double Rz = last_force(summary, "block_top", 2);
+  EXPECT_LT(Rz, -5.0);
+  EXPECT_GT(Rz, -12.0);
+  EXPECT_GT(last_force(summary, "block_top", 0), 0.0); // the trough ahead drags the block
+}
+
 TEST_F(Samples, RotatingBlockIroningReportsItsTorque) {
   Json scene = sample("rotating-ironing/rotating_ironing_n2_short.json");
   scene["boundary_conditions"][1]["function"] = {{0, 0}, {0.5, 1}, {1, 1}};

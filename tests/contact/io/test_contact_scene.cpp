@@ -73,11 +73,14 @@ TEST(ContactScene, ReadsAGoodScene) {
   const ContactPair tuned = read_contact(parse_scene(with(good, "\"initial_gap\": 0.01",
                                                           "\"initial_gap\": 0.01, "
                                                           "\"growth_limit\": 0.5, "
+                                                          "\"hold_after\": 3, "
                                                           "\"open_support\": true, "
                                                           "\"kink_hysteresis\": 0.2"),
                                                      "scene.json", MORTISE_SAMPLES_DIR))
                                 .pairs[1];
   EXPECT_EQ(tuned.growth_limit, 0.5);
+  EXPECT_EQ(tuned.hold_after, 3);
+  EXPECT_EQ(b.hold_after, 2); // (the default)
   EXPECT_TRUE(tuned.open_support);
   EXPECT_EQ(tuned.kink_hysteresis, 0.2);
   // a scene without contact has no pairs
@@ -116,6 +119,10 @@ TEST(ContactScene, ErrorsNameTheFileAndTheJsonPath) {
   EXPECT_NE(
       error_of(with(good, "\"initial_gap\": 0.01", "\"initial_gap\": 0.01, \"growth_limit\": 1"))
           .find("contact[1].growth_limit: expected a fraction >= 0 and < 1"),
+      std::string::npos);
+  EXPECT_NE(
+      error_of(with(good, "\"initial_gap\": 0.01", "\"initial_gap\": 0.01, \"hold_after\": -1"))
+          .find("contact[1].hold_after: expected a number of switches >= 0"),
       std::string::npos);
   EXPECT_NE(error_of(with(good, "\"initial_gap\": 0.01", "\"initial_gap\": -0.01"))
                 .find("contact[1].initial_gap: expected a gap >= 0"),
