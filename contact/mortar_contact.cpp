@@ -288,7 +288,7 @@ void MortarContact::add(const Eigen::VectorXd& x, int first, const Evaluation& a
     // Anti-cycling (`hold_after`): a point whose flag has changed that often in this solve keeps
     // it (held) until settled() lets go of it, near convergence.
     std::vector<char>& released = released_[k];
-    if (at.iteration == 0)
+    if (at.iteration == 0 || static_cast<int>(released.size()) != n)
       released.assign(n, 0);
     now.held.assign(n, 0);
     now.switches.assign(n, 0);

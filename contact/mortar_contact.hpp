@@ -61,8 +61,8 @@
 // Every evaluation continues the history (pieces, touched supports, active flags, switch
 // counts) of the iterate its update started from: a line search's rejected trial, which
 // Evaluation::replaces_last marks, leaves no trace. (A trial far along a long Newton direction
-// used to move the pieces' memory, and the residual at the iterate itself changed with it: a
-// line search that found no decrease even at 1e-4 of the step.)
+// used to move the pieces' memory, so that the next, shorter trial saw another residual than
+// the one the direction was computed for.)
 
 #include "analysis/system_contribution.hpp"
 #include "contact/master_surface.hpp"
