@@ -550,15 +550,17 @@ def SaveScreenshot(path, view, ImageResolution): open(path, "w").write("png")
 }
 
 TEST_F(Cli, OnATerminalTheLiveLineShowsTheRunAliveEverySecond) {
-  // The Hertz sample on a finer mesh (20k dofs: several seconds) under a pseudo-terminal
-  // (util-linux `script`): between Newton iterations the live line is redrawn every second with
-  // the phase being timed, so no gap between two drawings is much longer than a second, however
-  // long one factorization takes.
+  // The Hertz sample on a finer mesh (40k dofs, about 12 s) under a pseudo-terminal (util-linux
+  // `script`): between Newton iterations the live line is redrawn every second with the phase
+  // being timed, so no gap between two drawings is much longer than a second, however long one
+  // factorization takes. (With 20k dofs a quiet machine ran the iterations in 1.2-1.9 s after the
+  // faster assembly of 2026-12-18, and some runs needed a heartbeat in only one of them; at 40k
+  // each takes over 2 s.)
   if (std::system("command -v script > /dev/null 2>&1") != 0)
     GTEST_SKIP() << "util-linux script is not installed";
   nlohmann::json hertz = read_json(std::string(MORTISE_SAMPLES_DIR) + "/hertz/hertz.json");
   hertz["bodies"][0]["geometry"] = std::string(MORTISE_SAMPLES_DIR) + "/geometry/hertz_shell.json";
-  hertz["bodies"][0]["refine"] = {{"grade", {"u=max:64:0.75:0.1", "w=max:12:0.75:0.1"}},
+  hertz["bodies"][0]["refine"] = {{"grade", {"u=max:128:0.75:0.1", "w=max:12:0.75:0.1"}},
                                   {"h", {"v=6"}}};
   const std::string command = std::string("script -qec \"") + MORTISE_BINARY + " analyze " +
                               write("hertz_fine.json", hertz.dump()) + " -o " + path("hertz") +
