@@ -554,8 +554,7 @@ TEST_F(Cli, OnATerminalTheLiveLineShowsTheRunAliveEverySecond) {
   // `script`): between Newton iterations the live line is redrawn every second with the phase
   // being timed, so no gap between two drawings is much longer than a second, however long one
   // factorization takes. (With 20k dofs a quiet machine ran the iterations in 1.2-1.9 s after the
-  // faster assembly of 2026-12-18, and some runs needed a heartbeat in only one of them; at 40k
-  // each takes over 2 s.)
+  // faster assembly of 2026-12-18; at 40k each takes over 2 s.)
   if (std::system("command -v script > /dev/null 2>&1") != 0)
     GTEST_SKIP() << "util-linux script is not installed";
   nlohmann::json hertz = read_json(std::string(MORTISE_SAMPLES_DIR) + "/hertz/hertz.json");
@@ -569,22 +568,42 @@ TEST_F(Cli, OnATerminalTheLiveLineShowsTheRunAliveEverySecond) {
   std::ifstream in(path("terminal.txt"));
   const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   std::vector<double> drawn; // the time at the end of every drawing of the live line
-  int heartbeats = 0;        // drawings between iterations, with the phase being timed
+  // Every stretch of over 2 s between two drawings that are not heartbeats (drawings between
+  // iterations, with the phase being timed) must hold a heartbeat; the count of such stretches
+  // comes from the run itself, not from a guess at the machine's speed.
+  int heartbeats = 0, long_stretches = 0;
+  double last_plain = -1.0; // the time of the last drawing that was not a heartbeat
+  bool beat_since = false;
   for (std::size_t k = text.find("\r\033[K"); k != std::string::npos;
        k = text.find("\r\033[K", k + 1)) {
     const std::size_t end = text.find_first_of("\r\n", k + 1);
     const std::string line = text.substr(k + 4, end == std::string::npos ? end : end - k - 4);
     const std::size_t open = line.rfind("  ["), close = line.rfind(" s]");
-    if (open != std::string::npos && close != std::string::npos && close > open)
-      drawn.push_back(std::stod(line.substr(open + 3, close - open - 3)));
+    if (open == std::string::npos || close == std::string::npos || close < open)
+      continue;
+    const double time = std::stod(line.substr(open + 3, close - open - 3));
+    drawn.push_back(time);
+    bool heartbeat = false;
     for (const char* phase : {"factorization)", "assembly)", "solve)", "projection)", "search)",
                               "output)", "pattern)", "discretize)"})
-      if (line.find(phase) != std::string::npos && line.find(phase) < open) {
-        ++heartbeats;
-        break;
-      }
+      heartbeat = heartbeat || line.find(phase) < open;
+    if (heartbeat) {
+      ++heartbeats;
+      beat_since = true;
+      continue;
+    }
+    if (last_plain >= 0 && time - last_plain > 2.0) {
+      ++long_stretches;
+      EXPECT_TRUE(beat_since) << "no heartbeat between " << last_plain << " s and " << time
+                              << " s";
+    }
+    last_plain = time;
+    beat_since = false;
   }
-  EXPECT_GE(heartbeats, 2) << text;
+  ASSERT_GE(long_stretches, 1) << "no stretch between two drawings was over 2 s: the mesh is "
+                                  "too small for this machine to show the heartbeat\n"
+                               << text;
+  EXPECT_GE(heartbeats, long_stretches) << text;
   // from the second step on, an estimate of what is left (the stretch sample's 5 steps)
   const std::string stretch = std::string("script -qec \"") + MORTISE_BINARY + " analyze " +
                               MORTISE_SAMPLES_DIR + "/stretch/stretch.json -o " + path("stretch") +
