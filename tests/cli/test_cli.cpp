@@ -594,8 +594,7 @@ TEST_F(Cli, OnATerminalTheLiveLineShowsTheRunAliveEverySecond) {
     }
     if (last_plain >= 0 && time - last_plain > 2.0) {
       ++long_stretches;
-      EXPECT_TRUE(beat_since) << "no heartbeat between " << last_plain << " s and " << time
-                              << " s";
+      EXPECT_TRUE(beat_since) << "no heartbeat between " << last_plain << " s and " << time << " s";
     }
     last_plain = time;
     beat_since = false;
