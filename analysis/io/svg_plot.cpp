@@ -4,6 +4,7 @@
 #include <cmath>
 #include <iomanip>
 #include <limits>
+#include <set>
 #include <sstream>
 
 namespace mortise {
@@ -116,10 +117,19 @@ void chart(std::ostringstream& svg, const Plot& plot, int width, int height, int
           svg << px(x) << "," << py(y) << " ";
       svg << "\"/>\n";
     } else {
-      for (const auto& [x, y] : s.points)
-        if (std::isfinite(x) && std::isfinite(y))
-          svg << " <circle cx=\"" << px(x) << "\" cy=\"" << py(y) << "\" r=\"" << (s.line ? 3 : 1.5)
-              << "\" fill=\"" << colour << "\"/>\n";
+      // One dot per half-pixel cell: a scatter of many points (a pressure profile of every Gauss
+      // point) draws the same picture in a file of the size of what it shows.
+      std::set<std::pair<long long, long long>> drawn;
+      for (const auto& [x, y] : s.points) {
+        if (!std::isfinite(x) || !std::isfinite(y))
+          continue;
+        const long long cell_x = std::llround(2 * px(x)), cell_y = std::llround(2 * py(y));
+        if (!drawn.insert({cell_x, cell_y}).second)
+          continue;
+        svg << " <circle cx=\"" << 0.5 * static_cast<double>(cell_x) << "\" cy=\""
+            << 0.5 * static_cast<double>(cell_y) << "\" r=\"" << (s.line ? 3 : 1.5) << "\" fill=\""
+            << colour << "\"/>\n";
+      }
     }
     const double ly = top + head + 14 + 16 * static_cast<double>(k);
     svg << " <line x1=\"" << left + plot_w - 150 << "\" y1=\"" << ly - 4 << "\" x2=\""

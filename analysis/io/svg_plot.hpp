@@ -23,7 +23,9 @@ struct Plot {
 std::string xml_escaped(const std::string& text);
 
 /// One chart of `width` x `height` pixels with axes, ticks at round numbers, a legend and the
-/// series in distinct colours. Non-finite points are skipped. Text is XML-escaped.
+/// series in distinct colours. Non-finite points are skipped; a scatter draws one dot per
+/// half-pixel cell (the first point in it), so its size follows the picture, not the point count.
+/// Text is XML-escaped.
 std::string svg_chart(const Plot& plot, int width = 640, int height = 400);
 
 /// Several charts stacked vertically in one SVG document.

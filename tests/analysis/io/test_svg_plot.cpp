@@ -39,3 +39,36 @@ TEST(SvgChart, DrawsEverySeriesAndEscapesText) {
   EXPECT_EQ(svg.find("nan"), std::string::npos); // non-finite points are skipped
   EXPECT_NE(svg.rfind("</svg>"), std::string::npos);
 }
+
+TEST(SvgChart, AScatterOfManyPointsDrawsOneDotPerHalfPixel) {
+  // 100 000 points on a parabola (a pressure profile of every Gauss point of a fine mesh): the
+  // picture needs a dot per half-pixel cell of the 540 x 320 pixel plot area, not per point.
+  Plot plot{"profile", "r/a", "p/p0", {}};
+  PlotSeries dots{"points", {}, false};
+  for (int k = 0; k <= 100000; ++k) {
+    const double x = 1e-5 * k;
+    dots.points.push_back({x, 1 - x * x});
+  }
+  plot.series.push_back(dots);
+  const std::string svg = svg_chart(plot);
+  std::size_t circles = 0;
+  for (std::size_t at = svg.find("<circle"); at != std::string::npos;
+       at = svg.find("<circle", at + 1))
+    ++circles;
+  // The curve crosses about 2 (540 + 320) half-pixel cells: between one and two per column.
+  EXPECT_GT(circles, 2u * 540 * 9 / 10);
+  EXPECT_LT(circles, 2u * (540 + 320) + 10);
+  EXPECT_LT(svg.size(), 200000u);
+  // Both ends are drawn: the first point at the left edge of the data, the last at the right.
+  // (x0 = -0.05 and x1 = 1.05 after the 5% margin: px(0) = 80 + 540 / 22, px(1) = 620 - 540 / 22.)
+  const double left = 80 + 540.0 / 22, right = 620 - 540.0 / 22;
+  auto has_dot_near = [&](double cx) {
+    for (std::size_t at = svg.find("<circle cx=\""); at != std::string::npos;
+         at = svg.find("<circle cx=\"", at + 1))
+      if (std::abs(std::stod(svg.substr(at + 12)) - cx) <= 0.5)
+        return true;
+    return false;
+  };
+  EXPECT_TRUE(has_dot_near(left));
+  EXPECT_TRUE(has_dot_near(right));
+}
