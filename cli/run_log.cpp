@@ -19,31 +19,6 @@
 namespace mortise {
 namespace {
 
-/// Writes everything to two buffers.
-class TeeBuffer final : public std::streambuf {
-public:
-  TeeBuffer(std::streambuf* first, std::streambuf* second) : first_(first), second_(second) {}
-
-protected:
-  int overflow(int c) override {
-    if (c == traits_type::eof())
-      return traits_type::not_eof(c);
-    const char ch = traits_type::to_char_type(c);
-    return first_->sputc(ch) == traits_type::eof() || second_->sputc(ch) == traits_type::eof()
-               ? traits_type::eof()
-               : c;
-  }
-  std::streamsize xsputn(const char* s, std::streamsize n) override {
-    first_->sputn(s, n);
-    return second_->sputn(s, n);
-  }
-  int sync() override { return first_->pubsync() | second_->pubsync(); }
-
-private:
-  std::streambuf* first_;
-  std::streambuf* second_;
-};
-
 /// Whole lines to the log file; on a terminal each line also replaces the live line, and a
 /// heartbeat (RunLog) redraws that line every second with the phase being timed, so that a long
 /// factorization still shows the run alive.
@@ -144,14 +119,44 @@ private:
   std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now(), drawn_;
 };
 
+/// Writes everything to two buffers (the terminal's stream and the log file). On a terminal it
+/// first clears the live line, so that a message does not continue the line of an iteration.
+class TeeBuffer final : public std::streambuf {
+public:
+  TeeBuffer(std::streambuf* first, std::streambuf* second, IterationBuffer* live)
+      : first_(first), second_(second), live_(live) {}
+
+protected:
+  int overflow(int c) override {
+    if (c == traits_type::eof())
+      return traits_type::not_eof(c);
+    live_->clear();
+    const char ch = traits_type::to_char_type(c);
+    return first_->sputc(ch) == traits_type::eof() || second_->sputc(ch) == traits_type::eof()
+               ? traits_type::eof()
+               : c;
+  }
+  std::streamsize xsputn(const char* s, std::streamsize n) override {
+    live_->clear();
+    first_->sputn(s, n);
+    return second_->sputn(s, n);
+  }
+  int sync() override { return first_->pubsync() | second_->pubsync(); }
+
+private:
+  std::streambuf* first_;
+  std::streambuf* second_;
+  IterationBuffer* live_;
+};
+
 } // namespace
 
 struct RunLog::Buffers {
   std::ofstream file;
   std::streambuf* cout_buffer = nullptr;
   std::streambuf* cerr_buffer = nullptr;
+  std::unique_ptr<IterationBuffer> iterations; // (before the tees, which clear its live line)
   std::unique_ptr<TeeBuffer> out, err;
-  std::unique_ptr<IterationBuffer> iterations;
   std::unique_ptr<std::ostream> iteration_stream;
   // the heartbeat: once a second while a live line is shown
   std::thread heartbeat;
@@ -168,9 +173,9 @@ RunLog::RunLog(const std::string& path, const std::string& header)
   b.file << header << std::flush;
   b.cout_buffer = std::cout.rdbuf();
   b.cerr_buffer = std::cerr.rdbuf();
-  b.out = std::make_unique<TeeBuffer>(b.cout_buffer, b.file.rdbuf());
-  b.err = std::make_unique<TeeBuffer>(b.cerr_buffer, b.file.rdbuf());
   b.iterations = std::make_unique<IterationBuffer>(b.file.rdbuf(), b.cout_buffer);
+  b.out = std::make_unique<TeeBuffer>(b.cout_buffer, b.file.rdbuf(), b.iterations.get());
+  b.err = std::make_unique<TeeBuffer>(b.cerr_buffer, b.file.rdbuf(), b.iterations.get());
   b.iteration_stream = std::make_unique<std::ostream>(b.iterations.get());
   std::cout.flush();
   std::cerr.flush();

@@ -620,6 +620,34 @@ TEST_F(Cli, OnATerminalTheLiveLineShowsTheRunAliveEverySecond) {
         << "no drawing between " << drawn[i - 1] << " s and " << drawn[i] << " s";
 }
 
+TEST_F(Cli, OnATerminalAFailedRunClearsTheLiveLineBeforeItsMessages) {
+  // The stretch sample allowed one Newton iteration and no cutback fails in step 1 with the live
+  // line showing; the phase table and the error after it each start a line of their own.
+  if (std::system("command -v script > /dev/null 2>&1") != 0)
+    GTEST_SKIP() << "util-linux script is not installed";
+  nlohmann::json stretch = read_json(std::string(MORTISE_SAMPLES_DIR) + "/stretch/stretch.json");
+  for (auto& body : stretch["bodies"])
+    if (body["geometry"].is_string())
+      body["geometry"] =
+          std::string(MORTISE_SAMPLES_DIR) + "/stretch/" + body["geometry"].get<std::string>();
+  stretch["solver"] = {{"max_iterations", 1}, {"max_cutbacks", 0}};
+  const std::string command = std::string("script -qec \"") + MORTISE_BINARY + " analyze " +
+                              write("stretch_1.json", stretch.dump()) + " -o " + path("out") +
+                              "\" /dev/null > " + path("terminal.txt") + " 2>&1";
+  std::system(command.c_str()); // (fails: the scene's own exit status is not script's here)
+  std::ifstream in(path("terminal.txt"));
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  ASSERT_NE(text.find("\r\033[K"), std::string::npos) << "no live line was drawn\n" << text;
+  for (const char* message : {"time per phase:", "mortise: error:"}) {
+    const std::size_t at = text.find(message);
+    ASSERT_NE(at, std::string::npos) << message << "\n" << text;
+    const bool own_line =
+        at == 0 || text[at - 1] == '\n' || (at >= 4 && text.compare(at - 4, 4, "\r\033[K") == 0);
+    EXPECT_TRUE(own_line) << message << " continues the line before it:\n"
+                          << text.substr(at > 200 ? at - 200 : 0, 240);
+  }
+}
+
 TEST_F(Cli, AReportOfSeveralStepsChartsTheirHistories) {
   // the neo-Hookean stretch in 5 steps: iterations per step, residuals, the reaction history
   ASSERT_EQ(run(std::string("analyze ") + MORTISE_SAMPLES_DIR + "/stretch/stretch.json -q -o " +
