@@ -6,6 +6,8 @@
 // (-rss_limit_mb).
 
 #include "geometry/error.hpp"
+#include "geometry/io/geometry_file.hpp"
+#include "geometry/quadrature.hpp"
 #include "geometry/refinement_options.hpp"
 
 #include <cstddef>
@@ -22,6 +24,23 @@ inline std::string text(const std::uint8_t* data, std::size_t size) {
 /// run (the bound is the same check that guards the CLI, `limit` control points instead of 1e8).
 inline void limit_refinement(double limit = 2e4) {
   refinement_limit() = limit;
+}
+
+/// A geometry reader's target: `parse` (text, file name) on the input, then what every read does
+/// with a model (the repairs), what `info` computes of it (the measures of each patch) and
+/// `write` (the writer of the same format) on it. A mortise::Error anywhere ends the input.
+template <class Parse, class Write>
+int read_geometry(const std::uint8_t* data, std::size_t size, const char* name, Parse parse,
+                  Write write) {
+  try {
+    MultiPatch model = parse(text(data, size), name);
+    repair_geometry(model, name);
+    for (const NurbsPatch& patch : model.patches)
+      (void)measure(patch, 3);
+    (void)write(model);
+  } catch (const Error&) {
+  }
+  return 0;
 }
 
 } // namespace mortise::fuzz
