@@ -634,7 +634,7 @@ TEST_F(Cli, OnATerminalAFailedRunClearsTheLiveLineBeforeItsMessages) {
   const std::string command = std::string("script -qec \"") + MORTISE_BINARY + " analyze " +
                               write("stretch_1.json", stretch.dump()) + " -o " + path("out") +
                               "\" /dev/null > " + path("terminal.txt") + " 2>&1";
-  std::system(command.c_str()); // (fails: the scene's own exit status is not script's here)
+  EXPECT_NE(std::system(command.c_str()), 0); // (script -e: the run's exit status, a failure)
   std::ifstream in(path("terminal.txt"));
   const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   ASSERT_NE(text.find("\r\033[K"), std::string::npos) << "no live line was drawn\n" << text;
