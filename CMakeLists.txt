@@ -22,6 +22,18 @@ if(MORTISE_NATIVE)
   check_cxx_compiler_flag(-march=native MORTISE_HAS_MARCH_NATIVE)
   if(MORTISE_HAS_MARCH_NATIVE)
     add_compile_options(-march=native)
+    # GCC 12 warns about its own AVX-512 intrinsics wherever Eigen's AVX-512 packets are inlined
+    # (the self-initialized _mm512_undefined_pd, GCC bug 105593, fixed in GCC 13), which fails a
+    # -Werror build on such a CPU: there, Eigen gets AVX2 and FMA, as on the other machines.
+    include(CheckCXXSourceCompiles)
+    set(CMAKE_REQUIRED_FLAGS -march=native)
+    check_cxx_source_compiles("#ifndef __AVX512F__\n#error\n#endif\nint main() {}"
+                              MORTISE_NATIVE_HAS_AVX512)
+    unset(CMAKE_REQUIRED_FLAGS)
+    if(MORTISE_NATIVE_HAS_AVX512 AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU"
+       AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
+      add_compile_options(-mno-avx512f)
+    endif()
   endif()
 endif()
 
