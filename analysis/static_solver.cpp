@@ -204,8 +204,8 @@ StepRecord StaticSolver::solve_to(double t, Verbosity verbosity, std::ostream& l
   };
   Eigen::VectorXd u_start, du_free, du_fixed; // the last update: u = u_start + du_fixed + s du_free
   double norm_start = 0.0, step_length = 1.0, r0 = 0.0, e0 = 0.0;
-  std::vector<char> state_start;
-  std::set<std::vector<char>> seen_states; // the active sets of the iterates so far
+  DiscreteState state_start;
+  std::set<DiscreteState> seen_states; // the discrete states of the iterates so far
   int backtracks = 0;
   bool replaces_last = false; // the last evaluation was rejected (Evaluation::replaces_last)
   // The contributions let go of what they held at u: its evaluation again is where the next
@@ -233,7 +233,7 @@ StepRecord StaticSolver::solve_to(double t, Verbosity verbosity, std::ostream& l
     }
     double norm = std::numeric_limits<double>::quiet_NaN(), scale = 0.0;
     std::string status;
-    std::vector<char> discrete_state;
+    DiscreteState discrete_state;
     if (assembled.valid) {
       R.setZero();
       R.head(n) = R_bulk;
@@ -241,8 +241,7 @@ StepRecord StaticSolver::solve_to(double t, Verbosity verbosity, std::ostream& l
       for (std::size_t k = 0; k < contributions_.size(); ++k) {
         contributions_[k]->add(u, offsets_[k], {iteration, t, replaces_last}, R, &entries);
         status += (status.empty() ? "" : ", ") + contributions_[k]->status();
-        const std::vector<char> state = contributions_[k]->discrete_state();
-        discrete_state.insert(discrete_state.end(), state.begin(), state.end());
+        discrete_state.append(contributions_[k]->discrete_state());
       }
       replaces_last = false;
       Eigen::VectorXd f = f_ext;
@@ -269,13 +268,15 @@ StepRecord StaticSolver::solve_to(double t, Verbosity verbosity, std::ostream& l
     }
 
     // Line search: shorten a free update that inverts an element, or that does not decrease |r|
-    // enough (Armijo: |r_s|^2 <= (1 - 2 c s) |r_0|^2) on the branch (active set) it started from.
-    // The next trial minimises the quadratic through |r_0|^2, its slope -2 |r_0|^2 (a Newton
-    // direction) and |r_s|^2, kept within [0.1 s, 0.5 s] (Dennis and Schnabel, A6.3.1).
+    // enough (Armijo: |r_s|^2 <= (1 - 2 c s) |r_0|^2) on the branch (discrete state) it started
+    // from. The next trial minimises the quadratic through |r_0|^2, its slope -2 |r_0|^2 (a
+    // Newton direction) and |r_s|^2, kept within [0.1 s, 0.5 s] (Dennis and Schnabel, A6.3.1);
+    // a trial whose branches (master pieces) changed halves the step instead: its residual has
+    // jumped and says nothing about the curvature of the branch the update started on.
     const bool sufficient =
         usable && norm * norm <= (1 - 2 * settings_.sufficient_decrease * step_length) *
                                      norm_start * norm_start;
-    // An update that changes the active set is let through, unless that active set was seen
+    // An update that changes the discrete state is let through, unless that state was seen
     // before in this solve (cycling) or |r| grows past branch_growth times the larger of |r| at
     // the update's start and |r_0|: then it must decrease |r| like any other.
     const bool new_branch = discrete_state != state_start &&
@@ -285,7 +286,8 @@ StepRecord StaticSolver::solve_to(double t, Verbosity verbosity, std::ostream& l
         (!usable || (!sufficient && !new_branch))) {
       ++backtracks;
       double next = step_length / 2;
-      if (usable) {
+      if (usable &&
+          !(settings_.halve_across_branches && discrete_state.branches != state_start.branches)) {
         const double n0 = norm_start * norm_start, ns = norm * norm, s = step_length;
         next = std::clamp(n0 * s * s / (ns - n0 + 2 * n0 * s), 0.1 * s, 0.5 * s);
       }
@@ -317,14 +319,19 @@ StepRecord StaticSolver::solve_to(double t, Verbosity verbosity, std::ostream& l
       if (step_length < 1.0)
         log << "  step length " << std::defaultfloat << step_length << std::scientific;
       log << (status.empty() ? "" : "  " + status);
-      if (iteration > 0 && discrete_state.size() == state_start.size()) {
-        int on = 0, off = 0;
-        for (std::size_t i = 0; i < discrete_state.size(); ++i) {
-          on += discrete_state[i] && !state_start[i];
-          off += !discrete_state[i] && state_start[i];
+      if (iteration > 0 && discrete_state.flags.size() == state_start.flags.size() &&
+          discrete_state.branches.size() == state_start.branches.size()) {
+        int on = 0, off = 0, moved = 0;
+        for (std::size_t i = 0; i < discrete_state.flags.size(); ++i) {
+          on += discrete_state.flags[i] && !state_start.flags[i];
+          off += !discrete_state.flags[i] && state_start.flags[i];
         }
+        for (std::size_t i = 0; i < discrete_state.branches.size(); ++i)
+          moved += discrete_state.branches[i] != state_start.branches[i];
         if (on || off)
           log << " (+" << on << " -" << off << ")";
+        if (moved)
+          log << " (" << moved << " to other master pieces)";
       }
       // the iteration's time, and where it went (the phase timers since the last line)
       const PhaseTimes spent = phase_times() - times_before;

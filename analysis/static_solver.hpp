@@ -41,22 +41,32 @@ struct NewtonSettings {
   /// times (0: off), each trial the minimiser of a quadratic model of |r|^2 between 0.1 and 0.5
   /// of the last. (On a C0 master slave points cross the master's edges on the way: the residual
   /// is piecewise smooth, and a full step that barely lowers |r| is common.) The prescribed dofs
-  /// are not damped. An update that changes a contribution's discrete state (the contact active
-  /// set) is let through: the semi-smooth Newton of the augmented Lagrangian then solves another
-  /// branch of its equations, whose residual may be larger than the last iterate's, and damping
-  /// it only slows it. Two rules bound these free passes. The anti-cycling rule (end_cycling):
-  /// only an active set not yet seen in the step's iterations is let through so; a return to an
-  /// earlier one must pass the sufficient decrease like any other update. There are finitely
-  /// many active sets, so the free passes end and the descent of the line search takes over. The
-  /// growth rule: a new active set whose |r| exceeds branch_growth times the larger of |r| at the
-  /// update's start and |r_0| is damped too (block ironing with N1: a chain of new active sets,
-  /// each with a larger residual, 0.1 -> 0.7 -> 5 -> 14, led into inverted elements).
-  /// Fallback: where no trial is good, the smallest valid trial is taken and Newton goes on (the
-  /// iteration limit and the cutback still apply).
+  /// are not damped. An update that changes a contribution's discrete state (DiscreteState: the
+  /// contact active set, and the master piece that carries each slave point) is let through:
+  /// the semi-smooth Newton of the augmented Lagrangian then solves another branch of its
+  /// equations, whose residual may be larger than the last iterate's, and damping it only slows
+  /// it. (A slave point handed over to the next piece of a C0 master changes its gap by a jump.
+  /// Block ironing with N1 stalled at such jumps while only the active set counted: |r| fell
+  /// along the update as Newton predicts, jumped up where a point changed pieces, and the line
+  /// search cut every update short of the jump, beyond which the solution lay.) Two rules bound
+  /// these free passes. The anti-cycling rule (end_cycling): only a discrete state not yet seen
+  /// in the step's iterations is let through so; a return to an earlier one must pass the
+  /// sufficient decrease like any other update. There are finitely many states, so the free
+  /// passes end and the descent of the line search takes over. The growth rule: a new state
+  /// whose |r| exceeds branch_growth times the larger of |r| at the update's start and |r_0| is
+  /// damped too (block ironing with N1: a chain of new active sets, each with a larger residual,
+  /// 0.1 -> 0.7 -> 5 -> 14, led into inverted elements). A trial damped so, whose branches (the
+  /// master pieces) differ from the update's start, halves the step (halve_across_branches):
+  /// the quadratic model through its residual, which has jumped, would take its bound 0.1 in
+  /// front of the jump. (Across a change of the flags alone, the active set, the residual is
+  /// continuous, the augmented Lagrangian (14) being C1, and the model holds.) Fallback: where no
+  /// trial is good, the smallest valid trial is taken and Newton goes on (the iteration limit and
+  /// the cutback still apply).
   int max_line_search = 4;
   double sufficient_decrease = 0.1;
-  bool end_cycling = true;    ///< off: every new active set passes (for comparison)
-  double branch_growth = 1.0; ///< infinity: a new active set passes whatever its residual
+  bool end_cycling = true;    ///< off: every new discrete state passes (for comparison)
+  double branch_growth = 1.0; ///< infinity: a new discrete state passes whatever its residual
+  bool halve_across_branches = true; ///< off: the quadratic model on every trial (for comparison)
   /// Once |r| <= release_tolerance |r_0| (or at convergence), the contributions are asked to let
   /// go of the discrete state they held against their own rules (SystemContribution::settled():
   /// the contact points kept from cycling); where they did, the state is evaluated again and

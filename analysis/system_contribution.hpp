@@ -6,10 +6,27 @@
 #include <Eigen/Core>
 #include <Eigen/SparseCore>
 
+#include <compare>
 #include <string>
 #include <vector>
 
 namespace mortise {
+
+/// The discrete part of a contribution's state at an evaluation, which selects the piece of its
+/// piecewise smooth residual: `flags`, switches across which the residual stays continuous (the
+/// contact active set, on or off per control point: the augmented Lagrangian is C1), and
+/// `branches`, choices across which it jumps (the master piece that carries each slave point,
+/// handed over beyond the kink hysteresis). Newton's line search lets an update through that
+/// changes it, and halves a trial whose branches changed (static_solver.hpp).
+struct DiscreteState {
+  std::vector<char> flags;
+  std::vector<int> branches;
+  auto operator<=>(const DiscreteState&) const = default;
+  void append(const DiscreteState& other) {
+    flags.insert(flags.end(), other.flags.begin(), other.flags.end());
+    branches.insert(branches.end(), other.branches.begin(), other.branches.end());
+  }
+};
 
 class SystemContribution {
 public:
@@ -33,9 +50,8 @@ public:
   virtual void add(const Eigen::VectorXd& x, int first, const Evaluation& at, Eigen::VectorXd& R,
                    std::vector<Eigen::Triplet<double>>* K) = 0;
 
-  /// The discrete part of the state of the last evaluation (the contact active set): Newton's
-  /// line search lets an update through that changes it.
-  virtual std::vector<char> discrete_state() const { return {}; }
+  /// The discrete part of the state of the last evaluation.
+  virtual DiscreteState discrete_state() const { return {}; }
 
   /// Whether the last evaluation may be accepted as converged. False if the contribution held
   /// part of its discrete state against its own rule there (the contact points it kept from

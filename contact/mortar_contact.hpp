@@ -135,8 +135,10 @@ public:
   void add(const Eigen::VectorXd& x, int first, const Evaluation& at, Eigen::VectorXd& R,
            std::vector<Eigen::Triplet<double>>* K) override;
   std::string status() const override;
-  /// The active flags of every pair's control points, pair after pair.
-  std::vector<char> discrete_state() const override;
+  /// Pair after pair: the active flags of the control points, and the master piece of each
+  /// Gauss point of the facets that carry contact force (-1 on the edge of a convex kink, and
+  /// on the facets without an active point).
+  DiscreteState discrete_state() const override;
   bool settled() override;
 
   const std::vector<ContactPair>& pairs() const { return pairs_; }

@@ -70,12 +70,12 @@ public:
     if (K)
       K->emplace_back(first, first, 1.0 / (1.0 + y * y));
   }
-  std::vector<char> discrete_state() const override {
+  DiscreteState discrete_state() const override {
     switch (state_) {
     case State::side:
-      return {beyond_};
+      return {{beyond_}, {}};
     case State::fresh:
-      return {static_cast<char>(evaluations_ % 128), static_cast<char>(evaluations_ / 128)};
+      return {{}, {evaluations_}};
     default:
       return {};
     }
@@ -85,6 +85,27 @@ private:
   State state_;
   char beyond_ = 0;
   int evaluations_ = 0;
+};
+
+/// One unknown x of its own with the residual atan(x - 3) + 5 [x > 3.2] and the tangent of
+/// atan: a residual that jumps up where its discrete state (which side of 3.2, as `branches`:
+/// the master piece of a slave point) changes, just beyond the root (a slave point handed over
+/// to the next piece of a C0 master, whose gap differs from the continued piece's).
+class JumpingArcTangent final : public SystemContribution {
+public:
+  int n_unknowns() const override { return 1; }
+  void add(const Eigen::VectorXd& x, int first, const Evaluation&, Eigen::VectorXd& R,
+           std::vector<Eigen::Triplet<double>>* K) override {
+    const double y = x[first] - 3.0;
+    beyond_ = x[first] > 3.2;
+    R[first] += std::atan(y) + (beyond_ ? 5.0 : 0.0);
+    if (K)
+      K->emplace_back(first, first, 1.0 / (1.0 + y * y));
+  }
+  DiscreteState discrete_state() const override { return {{}, {beyond_ ? 1 : 0}}; }
+
+private:
+  bool beyond_ = false;
 };
 
 /// One unknown x of its own with the residual x - 1 while it holds a discrete state against its
@@ -305,6 +326,30 @@ TEST(Newton, ANewActiveSetWhoseResidualGrowsIsDamped) {
     }
   }
   EXPECT_FALSE(converged[0]) << "the case does not diverge without the rule";
+}
+
+TEST(Newton, ATrialOnAnotherMasterPieceHalvesTheStep) {
+  // atan(x - 3) + 5 [x > 3.2] from x = 0: every full update overshoots beyond the jump, where
+  // |r| exceeds its start (the growth rule damps it). The quadratic model through that residual
+  // takes its bound 0.1 each time, and Newton creeps up on the root; halving lands before the
+  // jump at the second trial.
+  const LameParameters lame = LameParameters::from_young_poisson(1.0, 0.3);
+  const std::vector<Body> bodies = cube(1, 1, LinearElastic{lame});
+  std::array<std::size_t, 2> iterations{};
+  for (const bool halve : {false, true}) {
+    NewtonSettings settings;
+    settings.halve_across_branches = halve;
+    StaticSolver solver(bodies, clamped(bodies[0].mesh), settings);
+    JumpingArcTangent residual;
+    solver.add_contribution(residual);
+    std::ostringstream log;
+    const StepRecord step = solver.solve_to(1.0, Verbosity::verbose, log);
+    ASSERT_TRUE(step.converged) << step.failure << "\n" << log.str();
+    EXPECT_NEAR(solver.displacement()[solver.contribution_offset(0)], 3.0, 1e-10);
+    iterations[halve] = step.iterations.size();
+  }
+  EXPECT_LE(iterations[1], 6u);
+  EXPECT_GE(iterations[0], iterations[1] + 3) << "the case does not need the rule";
 }
 
 TEST(Newton, TheExtrapolatingPredictorStartsASteadyMotionNearItsAnswer) {

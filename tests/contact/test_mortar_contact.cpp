@@ -532,6 +532,64 @@ TEST(MasterConfiguration, ASlavePointKeepsItsPieceAcrossAConcaveKinkWithinTheHys
   }
 }
 
+TEST(MortarContact, ItsDiscreteStateNamesTheMasterPieceOfEveryLoadedSlavePoint) {
+  // The block of the kink test above on the trilinear valley slab (2 x 2 C1 pieces), every
+  // control point active; moved 0.4 along x, the points left of the valley go beyond the
+  // hysteresis' reach onto the right pieces: the flags stay, the branches change (Newton's line
+  // search lets such an update through as a new branch). With tensile multipliers nothing is
+  // active and no piece is reported (-1, as for a point on the valley line: no piece).
+  MultiPatch block = box({-0.3, -0.3, -0.55}, {0.6, 0.6, 0.3});
+  for (int d = 0; d < 2; ++d)
+    block.patches[0] = refine_uniformly(block.patches[0], d, 3);
+  const MultiPatch slab = valley_slab();
+  const Material material = LinearElastic{LameParameters::from_young_poisson(1.0, 0.3)};
+  std::vector<Body> bodies;
+  bodies.push_back({"block", discretize(block, QuadratureChoice::p_plus_1), material});
+  bodies.push_back({"slab", discretize(slab, QuadratureChoice::p_plus_1), material});
+  int n_global = 0;
+  const DofMap dofs(bodies);
+  ContactPair pair;
+  pair.name = "block-slab";
+  pair.slave = slave_surface(bodies[0].mesh, 0, "zmin", 6);
+  pair.master.name = "zmax";
+  pair.master.body = 1;
+  pair.master.patches = master_patches(slab, global_control_points(slab, n_global), "zmax");
+  std::vector<ContactPair> pairs;
+  pairs.push_back(std::move(pair));
+  MortarContact contact(std::move(pairs), dofs);
+  const int n_points = contact.pairs()[0].slave.n_points();
+  const std::size_t n_gauss = contact.pairs()[0].slave.facets.size() * 36;
+  Eigen::VectorXd x = Eigen::VectorXd::Zero(dofs.n_dofs + contact.n_unknowns());
+  Eigen::VectorXd R = Eigen::VectorXd::Zero(x.size());
+  auto evaluate = [&](int iteration, double lambda) {
+    x.tail(contact.n_unknowns()).setConstant(lambda);
+    R.setZero();
+    contact.add(x, dofs.n_dofs, {iteration, 1.0}, R, nullptr);
+    return contact.discrete_state();
+  };
+  const DiscreteState before = evaluate(0, -1.0);
+  ASSERT_EQ(before.flags, std::vector<char>(n_points, 1));
+  ASSERT_EQ(before.branches.size(), n_gauss);
+  int on_pieces = 0; // the others project onto the valley line (a convex kink, no piece)
+  for (const int piece : before.branches) {
+    EXPECT_TRUE(piece >= -1 && piece < 4) << piece;
+    on_pieces += piece >= 0;
+  }
+  EXPECT_GT(on_pieces, static_cast<int>(n_gauss) / 2);
+  for (int a = 0; a < bodies[0].mesh.n_nodes(); ++a)
+    x[dofs.dof(0, a, 0)] = 0.4;
+  const DiscreteState after = evaluate(1, -1.0);
+  EXPECT_EQ(after.flags, before.flags);
+  int moved = 0;
+  for (std::size_t g = 0; g < n_gauss; ++g)
+    moved += after.branches[g] != before.branches[g];
+  EXPECT_GT(moved, 0);
+  EXPECT_LT(moved, static_cast<int>(n_gauss));
+  const DiscreteState open = evaluate(2, 10.0);
+  EXPECT_EQ(open.flags, std::vector<char>(n_points, 0));
+  EXPECT_EQ(open.branches, std::vector<int>(n_gauss, -1));
+}
+
 TEST(MortarContact, TheOpenSupportRuleIsASettingThatKeepsNurbsPointsOf41) {
   // The block lowered 0.05 off the cylinder, every gap open, with compressive multipliers
   // lambda_A = -1: lambda_hat_A = -1 + 10 g_NA <= 0 makes them active by (41). The open-support
