@@ -413,20 +413,11 @@ DiscreteState MortarContact::discrete_state() const {
   for (std::size_t k = 0; k < pairs_.size(); ++k) {
     const ContactState& s = states_[k];
     state.flags.insert(state.flags.end(), s.active.begin(), s.active.end());
-    // The pieces under the facets that carry contact force (some active point in their support):
-    // elsewhere a point's piece does not enter the residual.
-    const std::vector<SlaveFacet>& facets = pairs_[k].slave.facets;
-    const std::vector<std::vector<MasterPiece>>& pieces = latest_[k].pieces;
-    for (std::size_t f = 0; f < facets.size(); ++f) {
-      const bool loaded = f < pieces.size() &&
-                          std::any_of(facets[f].points.begin(), facets[f].points.end(), [&](int a) {
-                            return static_cast<std::size_t>(a) < s.active.size() && s.active[a];
-                          });
-      const int n_g = static_cast<int>(facets[f].values.rows());
-      for (int g = 0; g < n_g; ++g)
-        state.branches.push_back(
-            loaded && g < static_cast<int>(pieces[f].size()) ? pieces[f][g].index : -1);
-    }
+    // Every Gauss point's piece, whether its facet carries force or not: a mask by the active
+    // set would turn every switch of a flag into a change of branches.
+    for (const std::vector<MasterPiece>& facet : latest_[k].pieces)
+      for (const MasterPiece& piece : facet)
+        state.branches.push_back(piece.index);
   }
   return state;
 }

@@ -136,8 +136,7 @@ public:
            std::vector<Eigen::Triplet<double>>* K) override;
   std::string status() const override;
   /// Pair after pair: the active flags of the control points, and the master piece of each
-  /// Gauss point of the facets that carry contact force (-1 on the edge of a convex kink, and
-  /// on the facets without an active point).
+  /// slave Gauss point (-1: none, on the edge of a convex kink or not projected).
   DiscreteState discrete_state() const override;
   bool settled() override;
 

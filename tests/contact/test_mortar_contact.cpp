@@ -532,12 +532,12 @@ TEST(MasterConfiguration, ASlavePointKeepsItsPieceAcrossAConcaveKinkWithinTheHys
   }
 }
 
-TEST(MortarContact, ItsDiscreteStateNamesTheMasterPieceOfEveryLoadedSlavePoint) {
+TEST(MortarContact, ItsDiscreteStateNamesTheMasterPieceOfEverySlavePoint) {
   // The block of the kink test above on the trilinear valley slab (2 x 2 C1 pieces), every
   // control point active; moved 0.4 along x, the points left of the valley go beyond the
   // hysteresis' reach onto the right pieces: the flags stay, the branches change (Newton's line
   // search lets such an update through as a new branch). With tensile multipliers nothing is
-  // active and no piece is reported (-1, as for a point on the valley line: no piece).
+  // active, and the pieces are the same.
   MultiPatch block = box({-0.3, -0.3, -0.55}, {0.6, 0.6, 0.3});
   for (int d = 0; d < 2; ++d)
     block.patches[0] = refine_uniformly(block.patches[0], d, 3);
@@ -587,7 +587,7 @@ TEST(MortarContact, ItsDiscreteStateNamesTheMasterPieceOfEveryLoadedSlavePoint) 
   EXPECT_LT(moved, static_cast<int>(n_gauss));
   const DiscreteState open = evaluate(2, 10.0);
   EXPECT_EQ(open.flags, std::vector<char>(n_points, 0));
-  EXPECT_EQ(open.branches, std::vector<int>(n_gauss, -1));
+  EXPECT_EQ(open.branches, after.branches) << "the pieces do not depend on the active set";
 }
 
 TEST(MortarContact, TheOpenSupportRuleIsASettingThatKeepsNurbsPointsOf41) {
