@@ -75,7 +75,7 @@ public:
     case State::side:
       return {{beyond_}, {}};
     case State::fresh:
-      return {{}, {evaluations_}};
+      return {{static_cast<char>(evaluations_ % 128), static_cast<char>(evaluations_ / 128)}, {}};
     default:
       return {};
     }
@@ -332,7 +332,7 @@ TEST(Newton, ATrialOnAnotherMasterPieceHalvesTheStep) {
   // atan(x - 3) + 5 [x > 3.2] from x = 0: every full update overshoots beyond the jump, where
   // |r| exceeds its start (the growth rule damps it). The quadratic model through that residual
   // takes its bound 0.1 each time, and Newton creeps up on the root; halving lands before the
-  // jump at the second trial.
+  // jump after two halvings (x = 3.12).
   const LameParameters lame = LameParameters::from_young_poisson(1.0, 0.3);
   const std::vector<Body> bodies = cube(1, 1, LinearElastic{lame});
   std::array<std::size_t, 2> iterations{};
