@@ -108,6 +108,31 @@ MultiPatch valley_slab() {
   return slab;
 }
 
+/// A block 0.6 x 0.6 x 0.3 (3 x 3 facets below) whose bottom face lies at z = -0.55, 0.05 below
+/// the valley line of valley_slab(), and the pair of its bottom (slave) on the slab's top.
+struct BlockOnValley {
+  MultiPatch slab = valley_slab();
+  std::vector<Body> bodies;
+  BlockOnValley() {
+    MultiPatch block = box({-0.3, -0.3, -0.55}, {0.6, 0.6, 0.3});
+    for (int d = 0; d < 2; ++d)
+      block.patches[0] = refine_uniformly(block.patches[0], d, 3);
+    const Material material = LinearElastic{LameParameters::from_young_poisson(1.0, 0.3)};
+    bodies.push_back({"block", discretize(block, QuadratureChoice::p_plus_1), material});
+    bodies.push_back({"slab", discretize(slab, QuadratureChoice::p_plus_1), material});
+  }
+  ContactPair pair() const {
+    int n_global = 0;
+    ContactPair p;
+    p.name = "block-slab";
+    p.slave = slave_surface(bodies[0].mesh, 0, "zmin", 6);
+    p.master.name = "zmax";
+    p.master.body = 1;
+    p.master.patches = master_patches(slab, global_control_points(slab, n_global), "zmax");
+    return p;
+  }
+};
+
 struct TangentCase {
   CylinderScene scene;
   DofMap dofs{scene.bodies};
@@ -436,26 +461,12 @@ TEST(MortarContact, TangentEqualsFiniteDifferencesAtTheConvexKinksOfATrilinearMa
   // 0.05 below the valley line: seen from inside the slab the valley is a convex kink, and the
   // Gauss points near x = 0 project onto neither facet but onto the valley line, the others
   // onto the facets. Every point penetrates, every control point is active.
-  MultiPatch block = box({-0.3, -0.3, -0.55}, {0.6, 0.6, 0.3});
-  for (int d = 0; d < 2; ++d)
-    block.patches[0] = refine_uniformly(block.patches[0], d, 3);
-  const MultiPatch slab = valley_slab();
-  const Material material = LinearElastic{LameParameters::from_young_poisson(1.0, 0.3)};
-  std::vector<Body> bodies;
-  bodies.push_back({"block", discretize(block, QuadratureChoice::p_plus_1), material});
-  bodies.push_back({"slab", discretize(slab, QuadratureChoice::p_plus_1), material});
-  int n_global = 0;
-  const std::vector<std::vector<int>> slab_nodes = global_control_points(slab, n_global);
+  const BlockOnValley scene;
+  const std::vector<Body>& bodies = scene.bodies;
   const DofMap dofs(bodies);
-  ContactPair pair;
-  pair.name = "block-slab";
-  pair.slave = slave_surface(bodies[0].mesh, 0, "zmin", 6);
-  pair.master.name = "zmax";
-  pair.master.body = 1;
-  pair.master.patches = master_patches(slab, slab_nodes, "zmax");
-  EXPECT_EQ(pair.master.patches.size(), 4u); // 2 x 2 C1 pieces
   std::vector<ContactPair> pairs;
-  pairs.push_back(std::move(pair));
+  pairs.push_back(scene.pair());
+  EXPECT_EQ(pairs[0].master.patches.size(), 4u); // 2 x 2 C1 pieces
   MortarContact contact(std::move(pairs), dofs);
   const int n = dofs.n_dofs + contact.n_unknowns();
   Eigen::VectorXd x = Eigen::VectorXd::Zero(n);
@@ -538,24 +549,11 @@ TEST(MortarContact, ItsDiscreteStateNamesTheMasterPieceOfEverySlavePoint) {
   // hysteresis' reach onto the right pieces: the flags stay, the branches change (Newton's line
   // search lets such an update through as a new branch). With tensile multipliers nothing is
   // active, and the pieces are the same.
-  MultiPatch block = box({-0.3, -0.3, -0.55}, {0.6, 0.6, 0.3});
-  for (int d = 0; d < 2; ++d)
-    block.patches[0] = refine_uniformly(block.patches[0], d, 3);
-  const MultiPatch slab = valley_slab();
-  const Material material = LinearElastic{LameParameters::from_young_poisson(1.0, 0.3)};
-  std::vector<Body> bodies;
-  bodies.push_back({"block", discretize(block, QuadratureChoice::p_plus_1), material});
-  bodies.push_back({"slab", discretize(slab, QuadratureChoice::p_plus_1), material});
-  int n_global = 0;
+  const BlockOnValley scene;
+  const std::vector<Body>& bodies = scene.bodies;
   const DofMap dofs(bodies);
-  ContactPair pair;
-  pair.name = "block-slab";
-  pair.slave = slave_surface(bodies[0].mesh, 0, "zmin", 6);
-  pair.master.name = "zmax";
-  pair.master.body = 1;
-  pair.master.patches = master_patches(slab, global_control_points(slab, n_global), "zmax");
   std::vector<ContactPair> pairs;
-  pairs.push_back(std::move(pair));
+  pairs.push_back(scene.pair());
   MortarContact contact(std::move(pairs), dofs);
   const int n_points = contact.pairs()[0].slave.n_points();
   const std::size_t n_gauss = contact.pairs()[0].slave.facets.size() * 36;
