@@ -255,7 +255,8 @@ StepRecord StaticSolver::solve_to(double t, Verbosity verbosity, std::ostream& l
       for (int d = 0; d < n; ++d)
         if (constrained[d])
           r[d] = 0.0;
-      norm = r.stableNorm();
+      // (stableNorm's blockwise scaling can miss a NaN: 0 for (0, ..., 0, NaN))
+      norm = r.allFinite() ? r.stableNorm() : std::numeric_limits<double>::quiet_NaN();
       scale = std::max(f.head(n).stableNorm(), R_bulk.stableNorm());
     }
     const bool usable = assembled.valid && std::isfinite(norm);
@@ -409,7 +410,8 @@ StepRecord StaticSolver::solve_to(double t, Verbosity verbosity, std::ostream& l
     if (!du_free.allFinite() ||
         du_free.head(n).lpNorm<Eigen::Infinity>() > settings_.singular_factor * model_size_)
       return fail("the tangent is singular: the update is " +
-                      scientific(du_free.head(n).lpNorm<Eigen::Infinity>()) +
+                      (du_free.allFinite() ? scientific(du_free.head(n).lpNorm<Eigen::Infinity>())
+                                           : std::string("not a number")) +
                       " for a model of size " + scientific(model_size_) +
                       (first ? " (a rigid body mode that nothing restrains; a body held only "
                                "by contact needs the pair's initial_gap)"
@@ -443,6 +445,10 @@ StepRecord StaticSolver::solve_to(double t, Verbosity verbosity, std::ostream& l
   return fail("no convergence");
 }
 
+double increment_end(double time, double dt, double target, double nominal) {
+  return time + dt >= target - 1e-9 * nominal ? target : time + dt;
+}
+
 StepRecord StaticSolver::run(int n_steps, const std::function<void(const StepRecord&)>& on_step,
                              Verbosity verbosity, std::ostream& log) {
   MORTISE_CHECK(n_steps >= 1, "the number of steps must be at least 1, got " << n_steps);
@@ -454,8 +460,9 @@ StepRecord StaticSolver::run(int n_steps, const std::function<void(const StepRec
     int cutbacks = 0;
     double seconds = 0.0;
     const PhaseTimes at_start = phase_times();
-    while (time_ < target - 1e-14) {
-      const double t = std::min(target, time_ + dt);
+    std::vector<int> substeps; // the iterations of each converged solve of the step
+    while (time_ < target) {
+      const double t = increment_end(time_, dt, target, nominal);
       if (verbosity != Verbosity::quiet)
         log << "step " << step << "/" << n_steps << "  t = " << t
             << (cutbacks ? "  (cut back " + std::to_string(cutbacks) + "x)" : "") << "\n";
@@ -466,6 +473,7 @@ StepRecord StaticSolver::run(int n_steps, const std::function<void(const StepRec
           log << "  step " << step << " failed at t = " << t << ": " << attempt.failure << "\n";
         if (attempt.fatal || ++cutbacks > settings_.max_cutbacks) {
           attempt.step = step;
+          attempt.substep_iterations = substeps;
           attempt.cutbacks = attempt.fatal ? cutbacks : cutbacks - 1;
           attempt.seconds = seconds;
           attempt.times = phase_times() - at_start;
@@ -475,10 +483,12 @@ StepRecord StaticSolver::run(int n_steps, const std::function<void(const StepRec
         continue;
       }
       last = attempt;
+      substeps.push_back(static_cast<int>(attempt.iterations.size()) - 1);
       if (static_cast<int>(attempt.iterations.size()) <= settings_.easy_iterations)
         dt = std::min(nominal, 2 * dt);
     }
     last.step = step;
+    last.substep_iterations = substeps;
     last.cutbacks = cutbacks;
     last.seconds = seconds;
     last.times = phase_times() - at_start;

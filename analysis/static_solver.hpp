@@ -102,12 +102,22 @@ struct StepRecord {
   bool converged = false;
   int cutbacks = 0;
   std::vector<IterationRecord> iterations; ///< of the final, successful attempt
-  std::string failure;                     ///< why the last attempt failed, if it did
-  bool fatal = false; ///< a failure that a smaller step cannot mend (a singular first tangent)
+  /// From run(): the Newton iterations of every converged solve of the step, in order (one
+  /// entry, that of `iterations`, unless the step was cut back into several increments; a failed
+  /// step: those of its increments that converged before it failed).
+  std::vector<int> substep_iterations;
+  std::string failure; ///< why the last attempt failed, if it did
+  bool fatal = false;  ///< a failure that a smaller step cannot mend (a singular first tangent)
   bool interrupted = false; ///< stopped on request (set_stop_request) before it converged
   double seconds = 0.0;
   PhaseTimes times; ///< spent in each phase by the step (its failed attempts too), from run()
 };
+
+/// Where an increment of size dt from `time` ends within a step that ends at `target` (of size
+/// `nominal`): at the target if it reaches it or falls short of it by less than 1e-9 of a step.
+/// (Increments halved by cutbacks and doubled again add up to the target only up to rounding;
+/// the sliver left, of the order of 1e-14, would be a Newton solve of its own.)
+double increment_end(double time, double dt, double target, double nominal);
 
 class StaticSolver {
 public:

@@ -44,6 +44,17 @@ void stop_on_signals() {
   sigaction(SIGTERM, &action, nullptr);
 }
 
+/// The iterations of each increment of a step cut back into several ("" for one increment): the
+/// step's line counts only its last.
+std::string substeps_text(const StepRecord& step) {
+  if (step.substep_iterations.size() < 2)
+    return {};
+  std::string text = "  (increments of";
+  for (const int n : step.substep_iterations)
+    text += " " + std::to_string(n);
+  return text + " iterations)";
+}
+
 /// `analyze --check`: what the scene would run, its size and the memory in use, and nothing else.
 void report_check(const std::string& file, const Scene& scene, const StaticSolver& solver,
                   const MortarContact* contact) {
@@ -208,7 +219,7 @@ void add_analysis_command(CLI::App& app, std::function<int()>& run) {
                           << step.iterations.back().residual << std::defaultfloat
                           << (step.cutbacks ? "  (" + std::to_string(step.cutbacks) + " cutbacks)"
                                             : "")
-                          << "  " << readable_seconds(elapsed) << "\n";
+                          << substeps_text(step) << "  " << readable_seconds(elapsed) << "\n";
                 if (contact)
                   for (std::size_t k = 0; k < contact->pairs().size(); ++k) {
                     const ContactState& c = contact->states()[k];

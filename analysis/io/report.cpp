@@ -143,6 +143,8 @@ std::string html_report(const Json& summary, const std::vector<ReportFigure>& fi
     int most = 0, cutbacks = 0;
     for (const Json& s : steps) {
       most = std::max(most, s["iterations"].get<int>());
+      for (const Json& n : s.value("substep_iterations", Json::array())) // (a cut-back step)
+        most = std::max(most, n.get<int>());
       cutbacks += s["cutbacks"].get<int>();
     }
     h << "<p>At most " << most << " iterations in a step; " << cutbacks << " cutbacks.</p>\n";

@@ -364,6 +364,7 @@ void ResultWriter::write_summary(const StaticSolver& solver, const StepRecord* f
     steps.push_back({{"step", r.step},
                      {"time", r.time},
                      {"iterations", static_cast<int>(r.iterations.size()) - 1},
+                     {"substep_iterations", r.substep_iterations},
                      {"cutbacks", r.cutbacks},
                      {"residuals", residuals},
                      {"reactions", reactions},

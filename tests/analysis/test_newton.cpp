@@ -108,6 +108,27 @@ private:
   bool beyond_ = false;
 };
 
+/// One unknown x of its own that follows the time, residual x - t, but whose residual is not a
+/// number where an increment exceeds `largest` (x - t > largest at the solve's start): a model
+/// of a step that converges only when cut back.
+class FragileContribution final : public SystemContribution {
+public:
+  explicit FragileContribution(double largest) : largest_(largest) {}
+  int n_unknowns() const override { return 1; }
+  void add(const Eigen::VectorXd& x, int first, const Evaluation& at, Eigen::VectorXd& R,
+           std::vector<Eigen::Triplet<double>>* K) override {
+    if (at.iteration == 0)
+      start_ = x[first];
+    R[first] +=
+        at.time - start_ > largest_ ? std::numeric_limits<double>::quiet_NaN() : x[first] - at.time;
+    if (K)
+      K->emplace_back(first, first, 1.0);
+  }
+
+private:
+  double largest_, start_ = 0.0;
+};
+
 /// One unknown x of its own with the residual x - 1 while it holds a discrete state against its
 /// rule, x - 2 once settled() has let go of it (a model of a contact point kept from cycling).
 class HoldingContribution final : public SystemContribution {
@@ -406,4 +427,40 @@ TEST(Newton, AHeldDiscreteStateIsLetGoBeforeTheSolveConverges) {
   // so no line search goes back along the update that reached the held state.
   EXPECT_EQ(log.str().find("line search"), std::string::npos) << log.str();
   EXPECT_EQ(step.iterations.size(), 3u) << log.str(); // r_0, the held state, x = 2
+}
+
+TEST(Newton, AStepCutBackReportsTheIterationsOfEveryIncrement) {
+  // Two steps of 0.5 whose increments may not exceed 0.3: each is solved as two increments of
+  // 0.25 (one cutback), one iteration each, and ends exactly at its target. (The residual that
+  // is not a number at the start of a too large increment is cut back, not taken for a singular
+  // tangent, which would end the run.)
+  const LameParameters lame = LameParameters::from_young_poisson(1.0, 0.3);
+  const std::vector<Body> bodies = cube(1, 1, LinearElastic{lame});
+  NewtonSettings settings;
+  settings.extrapolate = false;
+  StaticSolver solver(bodies, clamped(bodies[0].mesh), settings);
+  FragileContribution fragile(0.3);
+  solver.add_contribution(fragile);
+  std::vector<StepRecord> steps;
+  std::ostringstream log;
+  const StepRecord last = solver.run(
+      2, [&](const StepRecord& s) { steps.push_back(s); }, Verbosity::verbose, log);
+  ASSERT_TRUE(last.converged) << last.failure << "\n" << log.str();
+  ASSERT_EQ(steps.size(), 2u);
+  for (const StepRecord& s : steps) {
+    EXPECT_EQ(s.cutbacks, 1);
+    EXPECT_EQ(s.substep_iterations, (std::vector<int>{1, 1})) << log.str();
+  }
+  EXPECT_EQ(steps[0].time, 0.5);
+  EXPECT_EQ(steps[1].time, 1.0);
+  EXPECT_NEAR(solver.displacement()[solver.contribution_offset(0)], 1.0, 1e-12);
+}
+
+TEST(Newton, AnIncrementThatFallsShortOfTheStepByRoundingEndsAtIt) {
+  // Increments halved and doubled add up to a step's end only up to rounding: an increment that
+  // ends 1e-14 before it ends at it, instead of leaving a sliver for a solve of its own.
+  const double nominal = 1.0 / 52, target = 18.0 / 52, dt = nominal / 32;
+  EXPECT_EQ(increment_end(target - dt - 1e-14, dt, target, nominal), target);
+  EXPECT_DOUBLE_EQ(increment_end(target - 2 * dt, dt, target, nominal), target - 2 * dt + dt);
+  EXPECT_EQ(increment_end(target - dt / 2, dt, target, nominal), target);
 }
