@@ -8,13 +8,19 @@ derives, body by body:
   N3  "elevate": ["u=2", "v=2"]
   L2  no elevation, half the "h" spans in u and v, Lagrange elements of order 2 (the same nodes
       per direction as N2's control points, plus one)
-runs `mortise analyze` on each and prints one table row per variant: steps converged, the
-Newton iterations per step (median / max), cutbacks, seconds and the oscillation measure of the
-reactions that `mortise` writes to summary.json.
+runs `mortise analyze` on each and prints one table row per variant: steps converged (of the
+scene's), the Newton iterations per step (median of the steps, and the most of any increment a
+step was cut back into), cutbacks, seconds and the oscillation measure of the reactions that
+`mortise` writes to summary.json.
+
+--max-iterations sets the scenes' solver.max_iterations (the issue's limit is 10). --eps-n runs
+each variant once per value of the contact pairs' eps_N (AL's answer does not depend on it, its
+Newton path does: an ensemble that tells a rule from the luck of one path).
 
 Usage: bench/ironing_study.py SCENE [--mortise build/cli/mortise] [--out out/ironing_study]
-       [--variants N1,L2,N2,N3]
-Writes OUT/VARIANT.json (the scene), OUT/VARIANT/ (the run) and OUT/study.json.
+       [--variants N1,L2,N2,N3] [--max-iterations N] [--eps-n 8,9,11,12]
+Writes OUT/RUN.json (the scene), OUT/RUN/ (the run) and OUT/study.json, RUN the variant's name
+(with _epsX for --eps-n).
 """
 import argparse
 import json
@@ -57,6 +63,8 @@ def main():
     parser.add_argument("--mortise", default="build/cli/mortise")
     parser.add_argument("--out", default="out/ironing_study")
     parser.add_argument("--variants", default="N1,L2,N2,N3")
+    parser.add_argument("--max-iterations", type=int)
+    parser.add_argument("--eps-n", help="comma-separated values of the pairs' eps_N")
     args = parser.parse_args()
     with open(args.scene) as f:
         scene = json.load(f)
@@ -65,11 +73,23 @@ def main():
     print("| variant | dofs | steps converged | iterations per step (median / max) | cutbacks "
           "| seconds | oscillation Rz / Rx |")
     print("| --- | --- | --- | --- | --- | --- | --- |")
+    runs = []
     for name in args.variants.split(","):
+        derived = variant(scene, name, os.path.dirname(os.path.abspath(args.scene)))
+        if args.max_iterations:
+            derived.setdefault("solver", {})["max_iterations"] = args.max_iterations
+        if not args.eps_n:
+            runs.append((name, derived))
+            continue
+        for eps in args.eps_n.split(","):
+            copy = json.loads(json.dumps(derived))
+            for pair in copy.get("contact", []):
+                pair["eps_N"] = float(eps)
+            runs.append((f"{name}_eps{eps}", copy))
+    for name, derived in runs:
         path = os.path.join(args.out, name + ".json")
         with open(path, "w") as f:
-            json.dump(variant(scene, name, os.path.dirname(os.path.abspath(args.scene))), f,
-                      indent=1)
+            json.dump(derived, f, indent=1)
         run = subprocess.run([args.mortise, "analyze", path, "-q", "-o",
                               os.path.join(args.out, name)], capture_output=True, text=True)
         summary_path = os.path.join(args.out, name, "summary.json")
@@ -79,16 +99,21 @@ def main():
             summary = json.load(f)
         steps = summary.get("steps", [])
         iterations = [s["iterations"] for s in steps]
+        most = max((max(s.get("substep_iterations") or [s["iterations"]]) for s in steps),
+                   default=None)
         oscillation = next(iter(summary.get("oscillation", {}).values()), {})
         rows[name] = {"status": summary["status"], "dofs": summary["dofs"],
-                      "steps_converged": len(steps), "iterations": iterations,
+                      "steps_converged": len(steps), "steps": derived["steps"],
+                      "iterations": iterations,
+                      "substep_iterations": [s.get("substep_iterations") for s in steps],
                       "cutbacks": sum(s["cutbacks"] for s in steps),
                       "seconds": summary.get("seconds"), "oscillation": oscillation,
                       "error": run.stderr.strip() if run.returncode else ""}
-        it = (f"{statistics.median(iterations):g} / {max(iterations)}" if iterations else "-")
+        it = (f"{statistics.median(iterations):g} / {most}" if iterations else "-")
         osc = (f"{oscillation.get('Rz', float('nan')):.2%} / "
                f"{oscillation.get('Rx', float('nan')):.2%}" if oscillation else "-")
-        print(f"| {name} | {summary['dofs']} | {len(steps)} | {it} | {rows[name]['cutbacks']} "
+        print(f"| {name} | {summary['dofs']} | {len(steps)} / {derived['steps']} | {it} "
+              f"| {rows[name]['cutbacks']} "
               f"| {summary.get('seconds', 0):.0f} | {osc} |", flush=True)
         if run.returncode:
             print(f"  {name}: {run.stderr.strip()}", flush=True)
