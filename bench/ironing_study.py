@@ -110,8 +110,10 @@ def main():
                       "seconds": summary.get("seconds"), "oscillation": oscillation,
                       "error": run.stderr.strip() if run.returncode else ""}
         it = (f"{statistics.median(iterations):g} / {most}" if iterations else "-")
-        osc = (f"{oscillation.get('Rz', float('nan')):.2%} / "
-               f"{oscillation.get('Rx', float('nan')):.2%}" if oscillation else "-")
+        def percent(value):  # (null where the sliding part is shorter than one window)
+            return "-" if value is None else f"{value:.2%}"
+        osc = (f"{percent(oscillation.get('Rz'))} / {percent(oscillation.get('Rx'))}"
+               if oscillation else "-")
         print(f"| {name} | {summary['dofs']} | {len(steps)} / {derived['steps']} | {it} "
               f"| {rows[name]['cutbacks']} "
               f"| {summary.get('seconds', 0):.0f} | {osc} |", flush=True)

@@ -163,7 +163,7 @@ std::string svg_chart(const Plot& plot, int width, int height) {
 double oscillation_measure(const std::vector<double>& y, int window) {
   const int n = static_cast<int>(y.size()), half = window / 2;
   if (n < window)
-    return 0.0;
+    return std::numeric_limits<double>::quiet_NaN();
   double mean = 0.0;
   for (const double v : y)
     mean += v;

@@ -33,7 +33,8 @@ std::string svg_charts(const std::vector<Plot>& plots, int width = 640, int heig
 
 /// RMS of y minus its centred moving average over `window` points (where the whole window
 /// exists), divided by |mean of y|: the oscillation of a reaction history (0 for a straight
-/// line; infinite for a curve of mean 0).
+/// line; infinite for a curve of mean 0; not a number for fewer than `window` points, which do
+/// not make one window: summary.json writes null, not an oscillation of 0).
 double oscillation_measure(const std::vector<double>& y, int window = 5);
 
 } // namespace mortise

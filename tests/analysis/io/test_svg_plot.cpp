@@ -20,7 +20,7 @@ TEST(OscillationMeasure, IsZeroOnAStraightLineAndTheRmsOfTheRippleOtherwise) {
   // y - average = 1.2 amplitude s_k, whose RMS is 1.2 amplitude / sqrt(2) (over whole periods).
   std::vector<double> periods(ripple.begin(), ripple.begin() + 4 * 9 + 4);
   EXPECT_NEAR(oscillation_measure(periods), 1.2 * amplitude / std::sqrt(2.0) / mean, 1e-12);
-  EXPECT_EQ(oscillation_measure({1.0, 2.0}), 0.0); // too short for a window
+  EXPECT_TRUE(std::isnan(oscillation_measure({1.0, 2.0, 1.0, 2.0}))); // too short for a window
 }
 
 TEST(SvgChart, DrawsEverySeriesAndEscapesText) {
