@@ -29,6 +29,10 @@ public:
   virtual std::string name() const = 0;
   /// Forget the analyzed pattern (call when the pattern changes).
   virtual void reset() = 0;
+  /// After factorize(): the number of negative pivots of the LDL^T factorization, i.e. of
+  /// negative eigenvalues of K (Sylvester's law of inertia), where the solver counts them
+  /// (MUMPS: INFOG(12)); -1 where it does not.
+  virtual int negative_pivots() const { return -1; }
 };
 
 std::unique_ptr<LinearSolver> make_linear_solver(LinearSolverKind kind);

@@ -105,6 +105,7 @@ public:
 
   std::string name() const override { return "MUMPS LDL^T"; }
   void reset() override { analyzed_ = false; }
+  int negative_pivots() const override { return id_.infog[11]; } // INFOG(12)
 
 private:
   void check(const char* what) const {

@@ -399,6 +399,8 @@ StepRecord StaticSolver::solve_to(double t, Verbosity verbosity, std::ostream& l
                              : ""),
                   first);
     }
+    if (first && solver_->negative_pivots() >= 0)
+      record.unstable_directions = solver_->negative_pivots() - (n_total - n);
     du_free = solver_->solve(rhs);
     ++n_solves_;
     du_fixed = Eigen::VectorXd::Zero(n_total);
@@ -422,6 +424,9 @@ StepRecord StaticSolver::solve_to(double t, Verbosity verbosity, std::ostream& l
       r0 = rhs.stableNorm();
       e0 = energy;
       print(r0);
+      if (record.unstable_directions > 0 && verbosity == Verbosity::verbose)
+        log << "      the tangent has " << record.unstable_directions
+            << " negative eigenvalue(s) beyond the multipliers: an unstable state\n";
     } else if (energy <= settings_.energy_tolerance * e0 && norm <= r0) {
       // (a huge tangent makes |du . r| small whatever r: never accept a residual above the first)
       if (!contributions_settled()) {
@@ -472,6 +477,16 @@ StepRecord StaticSolver::run(int n_steps, const std::function<void(const StepRec
         if (verbosity != Verbosity::quiet)
           log << "  step " << step << " failed at t = " << t << ": " << attempt.failure << "\n";
         if (attempt.fatal || ++cutbacks > settings_.max_cutbacks) {
+          if (attempt.unstable_directions > 0 && !attempt.fatal) {
+            std::ostringstream why;
+            why << "; the tangent at the start of the last increment (from the state converged "
+                   "at t = "
+                << time_ << ") has " << attempt.unstable_directions
+                << " negative eigenvalue(s) beyond the contact multipliers: that equilibrium is "
+                   "unstable, and the discrete problem's path folds or branches near it, which "
+                   "smaller increments do not pass";
+            attempt.failure += why.str();
+          }
           attempt.step = step;
           attempt.substep_iterations = substeps;
           attempt.cutbacks = attempt.fatal ? cutbacks : cutbacks - 1;

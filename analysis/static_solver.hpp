@@ -5,7 +5,9 @@
 // A step that fails (NaN, an inverted element, too many iterations, divergence) is cut back by
 // bisection a limited number of times; after easy steps the step grows again. A singular tangent
 // at a step's start (an unrestrained rigid body mode) does not depend on the step size: it ends
-// the run at once.
+// the run at once. A step that fails after every cutback from an unstable equilibrium (its
+// tangent with more negative eigenvalues than contact multipliers, where the linear solver
+// counts them) says so: smaller increments do not pass a fold of the discrete path.
 
 #include "analysis/boundary_conditions.hpp"
 #include "analysis/linear_solver.hpp"
@@ -109,6 +111,11 @@ struct StepRecord {
   std::string failure; ///< why the last attempt failed, if it did
   bool fatal = false;  ///< a failure that a smaller step cannot mend (a singular first tangent)
   bool interrupted = false; ///< stopped on request (set_stop_request) before it converged
+  /// The negative eigenvalues of the tangent where the attempt started, beyond one per unknown
+  /// of the contributions (a stable saddle point of displacements and contact multipliers has
+  /// exactly that many: the second-order condition of a constrained minimum); > 0: the state it
+  /// started from is an unstable equilibrium. -1 where the linear solver does not count them.
+  int unstable_directions = -1;
   double seconds = 0.0;
   PhaseTimes times; ///< spent in each phase by the step (its failed attempts too), from run()
 };

@@ -390,11 +390,14 @@ void ResultWriter::write_summary(const StaticSolver& solver, const StepRecord* f
   }
   if (!oscillation.empty())
     summary["oscillation"] = oscillation;
-  if (failed)
+  if (failed) {
     summary["failure"] = {{"step", failed->step},
                           {"time", failed->time},
                           {"reason", failed->failure},
                           {"cutbacks", failed->cutbacks}};
+    if (failed->unstable_directions >= 0) // (where the linear solver counts them)
+      summary["failure"]["unstable_directions"] = failed->unstable_directions;
+  }
   for (const auto& [key, text] : sections_)
     summary[key] = Json::parse(text);
   if (seconds >= 0)

@@ -129,6 +129,31 @@ private:
   double largest_, start_ = 0.0;
 };
 
+/// A softening spring on one displacement dof, force -c u (an unstable state where c exceeds
+/// the solid's stiffness there), and one unknown y of its own with the residual -y, like an
+/// inactive contact multiplier (one negative eigenvalue of a stable saddle point); beyond t = 0.5
+/// the residual after the first update is not a number, so a step past it fails after every
+/// cutback (each attempt factorizes the tangent at its start).
+class SofteningContribution final : public SystemContribution {
+public:
+  SofteningContribution(int dof, double c) : dof_(dof), c_(c) {}
+  int n_unknowns() const override { return 1; }
+  void add(const Eigen::VectorXd& x, int first, const Evaluation& at, Eigen::VectorXd& R,
+           std::vector<Eigen::Triplet<double>>* K) override {
+    R[dof_] += -c_ * x[dof_];
+    R[first] +=
+        at.time > 0.5 && at.iteration > 0 ? std::numeric_limits<double>::quiet_NaN() : -x[first];
+    if (K) {
+      K->emplace_back(dof_, dof_, -c_);
+      K->emplace_back(first, first, -1.0);
+    }
+  }
+
+private:
+  int dof_;
+  double c_;
+};
+
 /// One unknown x of its own with the residual x - 1 while it holds a discrete state against its
 /// rule, x - 2 once settled() has let go of it (a model of a contact point kept from cycling).
 class HoldingContribution final : public SystemContribution {
@@ -463,4 +488,34 @@ TEST(Newton, AnIncrementThatFallsShortOfTheStepByRoundingEndsAtIt) {
   EXPECT_EQ(increment_end(target - dt - 1e-14, dt, target, nominal), target);
   EXPECT_DOUBLE_EQ(increment_end(target - 2 * dt, dt, target, nominal), target - 2 * dt + dt);
   EXPECT_EQ(increment_end(target - dt / 2, dt, target, nominal), target);
+}
+
+TEST(Newton, AStepThatFailsFromAnUnstableStateSaysSo) {
+  // The cube's state at t = 0.5 (a stretch along x) with a softening spring stronger than the
+  // solid on one free dof: the tangent has one negative eigenvalue more than the contribution's
+  // unknowns, which MUMPS's LDL^T counts; the step beyond, which cannot converge, says so.
+  const LameParameters lame = LameParameters::from_young_poisson(1.0, 0.3);
+  const std::vector<Body> bodies = cube(1, 1, LinearElastic{lame});
+  LoadCase loads = symmetry_planes(bodies[0].mesh);
+  loads.displacements.push_back({0, bodies[0].mesh.boundary_nodes("xmax"), 0, 0.01, {}});
+  int corner = 0; // the node at (1, 1, 1): its y is free
+  bodies[0].mesh.reference_nodes.rowwise().sum().maxCoeff(&corner);
+  const int free_dof = 3 * corner + 1;
+  for (const double c : {0.0, 100.0}) {
+    NewtonSettings settings;
+    settings.max_cutbacks = 2;
+    StaticSolver solver(bodies, loads, settings);
+    SofteningContribution spring(free_dof, c);
+    solver.add_contribution(spring);
+    if (solver.linear_solver_name() != "MUMPS LDL^T")
+      GTEST_SKIP() << "the inertia is counted by MUMPS only; this build solves with "
+                   << solver.linear_solver_name();
+    std::ostringstream log;
+    const StepRecord last = solver.run(
+        2, [](const StepRecord&) {}, Verbosity::verbose, log);
+    ASSERT_FALSE(last.converged) << log.str();
+    EXPECT_EQ(last.step, 2);
+    EXPECT_EQ(last.unstable_directions, c > 0 ? 1 : 0) << log.str();
+    EXPECT_EQ(last.failure.find("unstable") != std::string::npos, c > 0) << last.failure;
+  }
 }
