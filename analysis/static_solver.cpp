@@ -129,6 +129,46 @@ bool all_linear_elastic(const std::vector<Body>& bodies) {
 
 } // namespace
 
+bool StaticSolver::contributions_settled() {
+  bool all = true;
+  for (SystemContribution* c : contributions_)
+    all = c->settled() && all; // (every one lets go of what it held)
+  return all;
+}
+
+StaticSolver::Residual
+StaticSolver::complete_residual(const Eigen::VectorXd& u, const Eigen::VectorXd& R_bulk,
+                                const SystemContribution::Evaluation& at,
+                                const std::vector<char>& constrained, const Eigen::VectorXd& f_ext,
+                                Eigen::VectorXd& r, Eigen::VectorXd& out_of_balance,
+                                std::vector<Eigen::Triplet<double>>& entries) {
+  const int n = assembler_.dofs().n_dofs;
+  Residual result;
+  Eigen::VectorXd R = Eigen::VectorXd::Zero(u.size());
+  R.head(n) = R_bulk;
+  entries.clear();
+  for (std::size_t k = 0; k < contributions_.size(); ++k) {
+    contributions_[k]->add(u, offsets_[k], at, R, &entries);
+    result.status += (result.status.empty() ? "" : ", ") + contributions_[k]->status();
+    result.state.append(contributions_[k]->discrete_state());
+  }
+  Eigen::VectorXd f = f_ext;
+  if (has_follower_loads(loads_)) {
+    Eigen::VectorXd f_u = f.head(n);
+    add_follower_loads(bodies_, assembler_.dofs(), loads_, at.time, u.head(n), f_u, &assembler_);
+    f.head(n) = f_u;
+  }
+  r = R - f;
+  out_of_balance = r;
+  for (int d = 0; d < n; ++d)
+    if (constrained[d])
+      r[d] = 0.0;
+  // (stableNorm's blockwise scaling can miss a NaN: 0 for (0, ..., 0, NaN))
+  result.norm = r.allFinite() ? r.stableNorm() : std::numeric_limits<double>::quiet_NaN();
+  result.scale = std::max(f.head(n).stableNorm(), R_bulk.stableNorm());
+  return result;
+}
+
 StepRecord StaticSolver::solve_to(double t, Verbosity verbosity, std::ostream& log) {
   const auto start = std::chrono::steady_clock::now();
   StepRecord record;
@@ -171,7 +211,7 @@ StepRecord StaticSolver::solve_to(double t, Verbosity verbosity, std::ostream& l
   };
   prescribed_increment();
   const bool follower = has_follower_loads(loads_);
-  Eigen::VectorXd R_bulk, R(n_total), r(n_total), out_of_balance;
+  Eigen::VectorXd R_bulk, r(n_total), out_of_balance;
   std::vector<Eigen::Triplet<double>> entries;
   auto fail = [&](const std::string& why, bool fatal = false) {
     record.failure = why;
@@ -190,18 +230,14 @@ StepRecord StaticSolver::solve_to(double t, Verbosity verbosity, std::ostream& l
     reactions_ = out_of_balance;
     constrained_ = constrained;
     time_ = t;
+    for (SystemContribution* c : contributions_)
+      c->save_history(); // (where a continuation from this state starts)
     record.converged = true;
     record.seconds =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     return record;
   };
 
-  auto contributions_settled = [&] {
-    bool all = true;
-    for (SystemContribution* c : contributions_)
-      all = c->settled() && all; // (every one lets go of what it held)
-    return all;
-  };
   Eigen::VectorXd u_start, du_free, du_fixed; // the last update: u = u_start + du_fixed + s du_free
   double norm_start = 0.0, step_length = 1.0, r0 = 0.0, e0 = 0.0;
   DiscreteState state_start;
@@ -235,29 +271,13 @@ StepRecord StaticSolver::solve_to(double t, Verbosity verbosity, std::ostream& l
     std::string status;
     DiscreteState discrete_state;
     if (assembled.valid) {
-      R.setZero();
-      R.head(n) = R_bulk;
-      entries.clear();
-      for (std::size_t k = 0; k < contributions_.size(); ++k) {
-        contributions_[k]->add(u, offsets_[k], {iteration, t, replaces_last}, R, &entries);
-        status += (status.empty() ? "" : ", ") + contributions_[k]->status();
-        discrete_state.append(contributions_[k]->discrete_state());
-      }
+      const Residual at = complete_residual(u, R_bulk, {iteration, t, replaces_last}, constrained,
+                                            f_ext, r, out_of_balance, entries);
       replaces_last = false;
-      Eigen::VectorXd f = f_ext;
-      if (follower) {
-        Eigen::VectorXd f_u = f.head(n);
-        add_follower_loads(bodies_, assembler_.dofs(), loads_, t, u.head(n), f_u, &assembler_);
-        f.head(n) = f_u;
-      }
-      r = R - f;
-      out_of_balance = r;
-      for (int d = 0; d < n; ++d)
-        if (constrained[d])
-          r[d] = 0.0;
-      // (stableNorm's blockwise scaling can miss a NaN: 0 for (0, ..., 0, NaN))
-      norm = r.allFinite() ? r.stableNorm() : std::numeric_limits<double>::quiet_NaN();
-      scale = std::max(f.head(n).stableNorm(), R_bulk.stableNorm());
+      norm = at.norm;
+      scale = at.scale;
+      status = at.status;
+      discrete_state = at.state;
     }
     const bool usable = assembled.valid && std::isfinite(norm);
     if (iteration == 0 && extrapolated && !usable) { // start again from u_n
@@ -450,6 +470,245 @@ StepRecord StaticSolver::solve_to(double t, Verbosity verbosity, std::ostream& l
   return fail("no convergence");
 }
 
+StaticSolver::Continuation StaticSolver::continue_along_path(double beyond, double end,
+                                                             double nominal, Verbosity verbosity,
+                                                             std::ostream& log) {
+  Continuation result;
+  result.lowest = result.highest = time_;
+  const int n = assembler_.dofs().n_dofs;
+  const int n_total = static_cast<int>(u_.size());
+  if (time_before_ < 0 || u_before_.size() != u_.size()) {
+    result.failure = "no earlier converged state gives the path's direction";
+    return result;
+  }
+  auto length = [n](const Eigen::VectorXd& v) { return v.head(n).stableNorm(); };
+  Eigen::VectorXd x_before = u_before_, x = u_;
+  double t_before = time_before_, t = time_;
+  for (SystemContribution* c : contributions_)
+    c->restore_history(); // (that of the converged state, not of the attempts that failed)
+  if (t_before > t) {     // (a solve back from a continuation's state: the path goes on towards it)
+    x_before = 2 * x - x_before;
+    t_before = 2 * t - t_before;
+  }
+  // The first length: the secant's, scaled to the time of the increment that failed.
+  double ds = length(x - x_before) * std::min(1.0, (beyond - t) / (t - t_before));
+  const double ds_min = 1e-4 * ds;
+  const bool verbose = verbosity == Verbosity::verbose;
+  std::vector<char> constrained, constrained_h;
+  Eigen::VectorXd prescribed, prescribed_h, R_bulk, r, out_of_balance, f_ext, accepted_balance;
+  std::vector<Eigen::Triplet<double>> entries;
+  // The prescribed dofs and external loads at t, and their rates (one-sided differences: the
+  // time functions are piecewise linear).
+  Eigen::VectorXd g_rate(n_total), f_rate(n_total);
+  auto motion_at = [&](double time) {
+    const double h = 1e-7;
+    prescribed_dofs(bodies_, assembler_.dofs(), loads_, time, constrained, prescribed);
+    prescribed_dofs(bodies_, assembler_.dofs(), loads_, time + h, constrained_h, prescribed_h);
+    constrained.resize(n_total, 0);
+    g_rate.setZero();
+    for (int d = 0; d < n; ++d)
+      if (constrained[d])
+        g_rate[d] = (prescribed_h[d] - prescribed[d]) / h;
+    f_ext = Eigen::VectorXd::Zero(n_total);
+    f_ext.head(n) = external_forces(bodies_, assembler_.dofs(), loads_, time);
+    f_rate.setZero();
+    f_rate.head(n) =
+        (external_forces(bodies_, assembler_.dofs(), loads_, time + h) - f_ext.head(n)) / h;
+  };
+  int increments = 0, overshoots = 0;
+  while (increments < settings_.max_arc_increments) {
+    if (stop_requested_ && stop_requested_()) {
+      result.failure = "interrupted";
+      return result;
+    }
+    // Riks' normal plane: d . (x - x_n) = ds, d the last increment's direction (unit in the
+    // displacements), the predictor x_n + ds d.
+    const double span = length(x - x_before);
+    if (!(span > 0)) {
+      result.failure = "the last two states are the same: no direction for the path";
+      return result;
+    }
+    const Eigen::VectorXd d = (x - x_before) / span;
+    const double d_t = (t - t_before) / span;
+    if (std::abs(d_t) * ds > nominal) // (at most a step's time per increment)
+      ds = nominal / std::abs(d_t);
+    for (SystemContribution* c : contributions_)
+      c->save_history();
+    Eigen::VectorXd y = x + ds * d;
+    double s = t + ds * d_t, r0 = 0.0;
+    bool converged = false, replaces_last = false;
+    int iteration = 0, negative = -1, backtracks = 0;
+    // The last correction: (y, s) = (y_start, s_start) + step (correction, correction_t).
+    Eigen::VectorXd correction, y_start;
+    double correction_t = 0.0, s_start = 0.0, step = 1.0, norm_start = 0.0;
+    DiscreteState state_start;
+    std::set<DiscreteState> seen;
+    std::string why;
+    auto shorten = [&] {
+      step /= 2;
+      y = y_start + step * correction;
+      s = s_start + step * correction_t;
+    };
+    while (true) {
+      motion_at(s);
+      for (int k = 0; k < n; ++k)
+        if (constrained[k])
+          y[k] = prescribed[k];
+      const SystemAssembler::Result assembled = assembler_.assemble(y.head(n), R_bulk, true);
+      if (!assembled.valid) {
+        if (iteration == 0 || ++backtracks > settings_.max_line_search) {
+          why = "element " + std::to_string(assembled.element) + " of body \"" +
+                bodies_[assembled.body].name + "\" is inverted";
+          break;
+        }
+        shorten(); // (no contribution saw this state)
+        continue;
+      }
+      const Residual at = complete_residual(y, R_bulk, {iteration, s, replaces_last}, constrained,
+                                            f_ext, r, out_of_balance, entries);
+      replaces_last = false;
+      if (!std::isfinite(at.norm)) {
+        why = "the residual is not a number";
+        break;
+      }
+      // The line search of solve_to(), on the corrections: shortened where |r| does not
+      // decrease enough, unless the discrete state is new in this increment (and |r| not above
+      // the growth bound).
+      if (iteration > 0 && backtracks < settings_.max_line_search) {
+        const bool sufficient =
+            at.norm * at.norm <=
+            (1 - 2 * settings_.sufficient_decrease * step) * norm_start * norm_start;
+        const bool new_branch = at.state != state_start && seen.count(at.state) == 0 &&
+                                at.norm <= settings_.branch_growth * std::max(norm_start, r0);
+        if (!sufficient && !new_branch) {
+          ++backtracks;
+          shorten();
+          replaces_last = true; // (a rejected trial leaves no trace)
+          continue;
+        }
+      }
+      const double plane = d.head(n).dot((y - x).head(n)) - ds;
+      if (iteration == 0)
+        r0 = at.norm;
+      if (verbose)
+        log << "      path increment " << increments + 1 << ", iteration " << iteration
+            << ": t = " << std::setprecision(7) << s << std::setprecision(6)
+            << ", |r| = " << scientific(at.norm)
+            << (step < 1 ? ", step length " + std::to_string(step) : "") << "  " << at.status
+            << "\n";
+      if (iteration > 0 && (at.norm <= settings_.residual_tolerance * r0 ||
+                            at.norm <= settings_.force_tolerance * at.scale)) {
+        if (contributions_settled()) {
+          converged = true;
+          break;
+        }
+        replaces_last = true; // (evaluated again at the same state: what it held let go)
+        continue;
+      }
+      if (iteration == settings_.max_iterations) {
+        why = "no convergence in " + std::to_string(iteration) +
+              " iterations, |r| = " + scientific(at.norm);
+        break;
+      }
+      SparseMatrix* K = &assembler_.tangent();
+      if (!contributions_.empty()) {
+        const PhaseTimer timer(Phase::contact_assembly);
+        if (combine_tangent(*K, entries, n_total, full_tangent_))
+          solver_->reset();
+        K = &full_tangent_;
+      }
+      // Bordering: K a = -r, K b = -dr/dt (the prescribed motion's rate through K, the loads'),
+      // the increment of t from the linearised plane d . (a + dt b + g' dt) = -plane.
+      Eigen::VectorXd rate = *K * g_rate - f_rate;
+      for (int k = 0; k < n; ++k)
+        if (constrained[k])
+          rate[k] = 0.0;
+      eliminate_dofs(*K, constrained);
+      try {
+        solver_->factorize(*K);
+      } catch (const Error& e) {
+        why = e.what();
+        break;
+      }
+      negative = solver_->negative_pivots();
+      const Eigen::VectorXd a = solver_->solve(-r), b = solver_->solve(-rate);
+      n_solves_ += 2;
+      correction = a;
+      Eigen::VectorXd b_free = b;
+      for (int k = 0; k < n; ++k)
+        if (constrained[k])
+          correction[k] = b_free[k] = 0.0;
+      const double slope = d.head(n).dot(b_free.head(n) + g_rate.head(n));
+      correction_t = -(plane + d.head(n).dot(correction.head(n))) / slope;
+      correction += correction_t * b_free;
+      if (!correction.allFinite() || !std::isfinite(correction_t)) {
+        why = "the bordered system is singular";
+        break;
+      }
+      y_start = y;
+      s_start = s;
+      norm_start = at.norm;
+      state_start = at.state;
+      seen.insert(at.state);
+      step = 1.0;
+      backtracks = 0;
+      y += correction;
+      s += correction_t;
+      ++iteration;
+    }
+    // Past the step's end: shorter, to stop within the step (the path crosses t in between),
+    // up to 8 times; then the caller solves back to the step's end.
+    if (converged && s > end && ++overshoots <= 8) {
+      converged = false;
+      why = "past the step's end";
+    }
+    if (!converged) {
+      for (SystemContribution* c : contributions_)
+        c->restore_history();
+      if (verbose)
+        log << "      path increment " << increments + 1 << " failed (" << why
+            << "): its length halved\n";
+      ds /= 2;
+      if (ds < ds_min) {
+        result.failure = why;
+        return result;
+      }
+      continue;
+    }
+    ++increments;
+    result.iterations.push_back(iteration);
+    result.lowest = std::min(result.lowest, s);
+    result.highest = std::max(result.highest, s);
+    x_before = x;
+    t_before = t;
+    x = y;
+    t = s;
+    accepted_balance = out_of_balance;
+    if (iteration <= settings_.easy_iterations)
+      ds *= 2;
+    // Stable: no negative eigenvalue beyond one per contribution unknown (the last
+    // factorization, one Newton correction before the converged state).
+    const bool stable = negative < 0 || negative - (n_total - n) <= 0;
+    if (verbosity != Verbosity::quiet)
+      log << "    path increment " << increments << ": t = " << std::setprecision(7) << t
+          << std::setprecision(6) << " in " << iteration << " iterations"
+          << (negative >= 0 ? (stable ? ", stable" : ", unstable") : "") << "\n";
+    if (t > beyond && stable) {
+      u_before_ = x_before;
+      time_before_ = t_before;
+      u_ = x;
+      time_ = t;
+      reactions_ = accepted_balance;
+      constrained_ = constrained;
+      result.passed = true;
+      return result;
+    }
+  }
+  result.failure = "not past t = " + std::to_string(beyond) + " at a stable state in " +
+                   std::to_string(settings_.max_arc_increments) + " increments";
+  return result;
+}
+
 double increment_end(double time, double dt, double target, double nominal) {
   return time + dt >= target - 1e-9 * nominal ? target : time + dt;
 }
@@ -462,21 +721,69 @@ StepRecord StaticSolver::run(int n_steps, const std::function<void(const StepRec
   StepRecord last;
   for (int step = 1; step <= n_steps; ++step) {
     const double target = static_cast<double>(step) / n_steps;
-    int cutbacks = 0;
+    int cutbacks = 0;       // since the step's start or its last continuation
+    int all_cutbacks = 0;   // in the step
+    int continuations = 0;  // past a fold, in the step
+    int arc_increments = 0; // of those continuations
     double seconds = 0.0;
     const PhaseTimes at_start = phase_times();
     std::vector<int> substeps; // the iterations of each converged solve of the step
-    while (time_ < target) {
-      const double t = increment_end(time_, dt, target, nominal);
+    std::string continued;     // what the continuations did, for a failure's message
+    // Where a state was reached beyond the step's end (a continuation), a solve back to it.
+    auto finish = [&](StepRecord& attempt) {
+      attempt.step = step;
+      attempt.substep_iterations = substeps;
+      attempt.arc_increments = arc_increments;
+      attempt.seconds = seconds;
+      attempt.times = phase_times() - at_start;
+    };
+    bool from_path = false; // the state is a continuation's (no solve has reported it)
+    while (time_ != target || from_path) {
+      const double t = time_ > target ? target : increment_end(time_, dt, target, nominal);
       if (verbosity != Verbosity::quiet)
         log << "step " << step << "/" << n_steps << "  t = " << t
-            << (cutbacks ? "  (cut back " + std::to_string(cutbacks) + "x)" : "") << "\n";
+            << (cutbacks ? "  (cut back " + std::to_string(cutbacks) + "x)" : "")
+            << (time_ > target
+                    ? "  (back from the path's state at t = " + std::to_string(time_) + ")"
+                    : "")
+            << "\n";
+      const bool back = time_ > target;
       StepRecord attempt = solve_to(t, verbosity, log);
+      from_path = from_path && !attempt.converged;
       seconds += attempt.seconds;
       if (!attempt.converged) {
         if (verbosity != Verbosity::quiet)
           log << "  step " << step << " failed at t = " << t << ": " << attempt.failure << "\n";
-        if (attempt.fatal || ++cutbacks > settings_.max_cutbacks) {
+        const bool exhausted = back || attempt.fatal || ++cutbacks > settings_.max_cutbacks;
+        if (exhausted && !back && !attempt.fatal && settings_.max_arc_increments > 0 &&
+            continuations < settings_.max_continuations) {
+          // Past a fold: along the path until it passes t at a stable state.
+          ++continuations;
+          if (verbosity != Verbosity::quiet)
+            log << "  step " << step << ": continued along the path from t = " << time_
+                << " (arc length)\n";
+          const auto clock = std::chrono::steady_clock::now();
+          const double from = time_;
+          const Continuation path = continue_along_path(t, target, nominal, verbosity, log);
+          seconds +=
+              std::chrono::duration<double>(std::chrono::steady_clock::now() - clock).count();
+          substeps.insert(substeps.end(), path.iterations.begin(), path.iterations.end());
+          arc_increments += static_cast<int>(path.iterations.size());
+          std::ostringstream what;
+          what << "; continued along the path from t = " << from << " for "
+               << path.iterations.size() << " increments (t from " << path.lowest << " to "
+               << path.highest << ")";
+          if (path.passed) {
+            all_cutbacks += cutbacks - 1;
+            cutbacks = 0;
+            dt = nominal;
+            from_path = true;
+            continue;
+          }
+          continued +=
+              what.str() + ", without passing t = " + std::to_string(t) + ": " + path.failure;
+        }
+        if (exhausted) {
           if (attempt.unstable_directions > 0 && !attempt.fatal) {
             std::ostringstream why;
             why << "; the tangent at the start of the last increment (from the state converged "
@@ -487,11 +794,12 @@ StepRecord StaticSolver::run(int n_steps, const std::function<void(const StepRec
                    "smaller increments do not pass";
             attempt.failure += why.str();
           }
-          attempt.step = step;
-          attempt.substep_iterations = substeps;
-          attempt.cutbacks = attempt.fatal ? cutbacks : cutbacks - 1;
-          attempt.seconds = seconds;
-          attempt.times = phase_times() - at_start;
+          if (back)
+            attempt.failure = "the solve back to the step's end from the path's state at t = " +
+                              std::to_string(time_) + " did not converge: " + attempt.failure;
+          attempt.failure += continued;
+          finish(attempt);
+          attempt.cutbacks = all_cutbacks + (attempt.fatal || back ? cutbacks : cutbacks - 1);
           return attempt;
         }
         dt = (t - time_) / 2; // (dt may have grown past the increment that failed)
@@ -502,11 +810,8 @@ StepRecord StaticSolver::run(int n_steps, const std::function<void(const StepRec
       if (static_cast<int>(attempt.iterations.size()) <= settings_.easy_iterations)
         dt = std::min(nominal, 2 * dt);
     }
-    last.step = step;
-    last.substep_iterations = substeps;
-    last.cutbacks = cutbacks;
-    last.seconds = seconds;
-    last.times = phase_times() - at_start;
+    finish(last);
+    last.cutbacks = all_cutbacks + cutbacks;
     on_step(last); // (which reports the step: one line per step, not one here and one there)
   }
   return last;

@@ -8,6 +8,10 @@
 // the run at once. A step that fails after every cutback from an unstable equilibrium (its
 // tangent with more negative eigenvalues than contact multipliers, where the linear solver
 // counts them) says so: smaller increments do not pass a fold of the discrete path.
+// Such a step is continued along its equilibrium path instead (an arc length with the
+// prescribed motion's time as an unknown, Riks' normal plane), back in time where the path
+// turns back and on until it passes the failed increment's end at a stable state; the steps go
+// on from there.
 
 #include "analysis/boundary_conditions.hpp"
 #include "analysis/linear_solver.hpp"
@@ -85,6 +89,22 @@ struct NewtonSettings {
   /// element, the step starts from u_n. Off: always from u_n.
   bool extrapolate = true;
   int max_cutbacks = 8;
+  /// Continuation past a fold (0: off). A step that fails after max_cutbacks (not fatally) is
+  /// continued along its equilibrium path from the last converged state: the unknowns and the
+  /// pseudo-time t, the prescribed dofs at their values g(t), each increment a Newton solve of
+  /// the equilibrium and Riks' normal plane d . (x - x_n) = ds (d the direction of the last
+  /// increment, unit in the displacements, prescribed ones included; its length ds first that of
+  /// the last converged increment, halved after a failed increment, doubled after an easy one),
+  /// by bordering: K a = -r, K b = -dr/dt with dr/dt = K g'(t) - f'(t), one factorization. Where
+  /// the path turns back (a fold: the solid snaps under the prescribed motion) t falls, and rises
+  /// again on the next stable branch. The continuation ends at the first state past the failed
+  /// increment's end whose tangent is stable (no negative eigenvalue beyond the contributions'
+  /// unknowns, where the linear solver counts them) and the steps go on from there (a state past
+  /// the step's end is brought back to it by a Newton solve at the step's time), or fails after
+  /// this many increments, or when ds falls below 1e-4 of its start. At most
+  /// max_continuations per step.
+  int max_arc_increments = 40;
+  int max_continuations = 4;
   /// A step that converges in at most this many iterations lets the next one grow (doubling, up
   /// to the nominal step). A failed attempt is retried with half of its own increment.
   int easy_iterations = 5;
@@ -116,6 +136,9 @@ struct StepRecord {
   /// exactly that many: the second-order condition of a constrained minimum); > 0: the state it
   /// started from is an unstable equilibrium. -1 where the linear solver does not count them.
   int unstable_directions = -1;
+  /// From run(): the increments along the path by continuation past a fold in the step (their
+  /// Newton iterations are among substep_iterations).
+  int arc_increments = 0;
   double seconds = 0.0;
   PhaseTimes times; ///< spent in each phase by the step (its failed attempts too), from run()
 };
@@ -151,6 +174,19 @@ public:
   /// One Newton solve from the current state to time t (no cutback). Restores the state on failure.
   StepRecord solve_to(double t, Verbosity verbosity, std::ostream& log);
 
+  struct Continuation {
+    bool passed = false;
+    std::vector<int> iterations;        ///< of each converged increment along the path
+    double lowest = 0.0, highest = 0.0; ///< the range of t the path went through
+    std::string failure;                ///< why it did not pass, if it did not
+  };
+  /// Continuation along the equilibrium path from the last converged state until it passes
+  /// `beyond` at a stable state, which becomes the converged state (NewtonSettings::
+  /// max_arc_increments); an increment that would end past `end` (the step's) is shortened.
+  /// `nominal`: the size of a step, the most an increment's t may change.
+  Continuation continue_along_path(double beyond, double end, double nominal, Verbosity verbosity,
+                                   std::ostream& log);
+
   /// The last converged state: the displacements (the first dofs().n_dofs entries), then the
   /// unknowns of the contributions in the order they were added.
   const Eigen::VectorXd& displacement() const { return u_; }
@@ -184,6 +220,24 @@ public:
   std::string linear_solver_name() const { return solver_->name(); }
 
 private:
+  /// The residual at (u, t) once the bulk's part R_bulk is known: the contributions' parts
+  /// (their tangent entries into `entries`) and the external loads f_ext (follower loads added
+  /// at u). r is zero at the constrained dofs, out_of_balance keeps them (the reactions); the
+  /// norm is NaN unless every entry is finite.
+  struct Residual {
+    double norm = 0.0, scale = 0.0; ///< |r|, and the force scale max(|f|, |R_bulk|)
+    std::string status;             ///< the contributions' status lines
+    DiscreteState state;            ///< the contributions' discrete states
+  };
+  Residual complete_residual(const Eigen::VectorXd& u, const Eigen::VectorXd& R_bulk,
+                             const SystemContribution::Evaluation& at,
+                             const std::vector<char>& constrained, const Eigen::VectorXd& f_ext,
+                             Eigen::VectorXd& r, Eigen::VectorXd& out_of_balance,
+                             std::vector<Eigen::Triplet<double>>& entries);
+
+  /// Whether every contribution accepts its last evaluation (SystemContribution::settled()).
+  bool contributions_settled();
+
   std::function<bool()> stop_requested_;
   const std::vector<Body>& bodies_;
   LoadCase loads_;

@@ -58,6 +58,13 @@ public:
   /// cycling): it then lets go of them, and the solver evaluates again at the same state.
   virtual bool settled() { return true; }
 
+  /// Keeps the history its next evaluation would start from (the master pieces of its slave
+  /// points, say), and goes back to it: StaticSolver keeps it at each converged state, and its
+  /// continuation past a fold starts from there (not from the attempts that failed), and an
+  /// increment along the path that fails leaves no trace in the next one.
+  virtual void save_history() {}
+  virtual void restore_history() {}
+
   /// One line on the state of the last evaluation for the Newton printout (e.g. active points).
   virtual std::string status() const { return {}; }
 };

@@ -44,15 +44,18 @@ void stop_on_signals() {
   sigaction(SIGTERM, &action, nullptr);
 }
 
-/// The iterations of each increment of a step cut back into several ("" for one increment): the
-/// step's line counts only its last.
+/// The iterations of each increment of a step cut back into several ("" for one increment), and
+/// how many were continuation increments: the step's line counts only its last.
 std::string substeps_text(const StepRecord& step) {
   if (step.substep_iterations.size() < 2)
     return {};
   std::string text = "  (increments of";
   for (const int n : step.substep_iterations)
     text += " " + std::to_string(n);
-  return text + " iterations)";
+  text += " iterations";
+  if (step.arc_increments)
+    text += "; " + std::to_string(step.arc_increments) + " of them along the path past a fold";
+  return text + ")";
 }
 
 /// `analyze --check`: what the scene would run, its size and the memory in use, and nothing else.

@@ -366,6 +366,7 @@ void ResultWriter::write_summary(const StaticSolver& solver, const StepRecord* f
                      {"iterations", static_cast<int>(r.iterations.size()) - 1},
                      {"substep_iterations", r.substep_iterations},
                      {"cutbacks", r.cutbacks},
+                     {"arc_increments", r.arc_increments},
                      {"residuals", residuals},
                      {"reactions", reactions},
                      {"seconds", r.seconds},

@@ -154,6 +154,33 @@ private:
   double c_;
 };
 
+/// A snapping spring between a free displacement dof y and a prescribed one x_p: the energy
+/// c H(y) - (a x_p + q) y with H' = h(y - 2w) + 2 w^3, h(s) = s^3 - 3 w^2 s, so that
+/// R_y = c (h(s) + 2 w^3) - a x_p - q. Its equilibrium path y(x_p) is an S: stable for
+/// s < -w and s > w, unstable between; under a growing x_p the lower branch ends at a fold
+/// (s = -w, a x_p + q = 4 c w^3) and the upper one begins at a x_p + q = 0 (s = w).
+class SnappingSpring final : public SystemContribution {
+public:
+  SnappingSpring(int free_dof, int prescribed_dof, double c, double w, double a, double q)
+      : y_(free_dof), p_(prescribed_dof), c_(c), w_(w), a_(a), q_(q) {}
+  int n_unknowns() const override { return 0; }
+  void add(const Eigen::VectorXd& x, int, const Evaluation&, Eigen::VectorXd& R,
+           std::vector<Eigen::Triplet<double>>* K) override {
+    const double s = x[y_] - 2 * w_;
+    R[y_] += c_ * (s * s * s - 3 * w_ * w_ * s + 2 * w_ * w_ * w_) - a_ * x[p_] - q_;
+    R[p_] += -a_ * x[y_];
+    if (K) {
+      K->emplace_back(y_, y_, c_ * (3 * s * s - 3 * w_ * w_));
+      K->emplace_back(y_, p_, -a_);
+      K->emplace_back(p_, y_, -a_);
+    }
+  }
+
+private:
+  int y_, p_;
+  double c_, w_, a_, q_;
+};
+
 /// One unknown x of its own with the residual x - 1 while it holds a discrete state against its
 /// rule, x - 2 once settled() has let go of it (a model of a contact point kept from cycling).
 class HoldingContribution final : public SystemContribution {
@@ -517,5 +544,50 @@ TEST(Newton, AStepThatFailsFromAnUnstableStateSaysSo) {
     EXPECT_EQ(last.step, 2);
     EXPECT_EQ(last.unstable_directions, c > 0 ? 1 : 0) << log.str();
     EXPECT_EQ(last.failure.find("unstable") != std::string::npos, c > 0) << last.failure;
+  }
+}
+
+TEST(Newton, AContinuationAlongThePathPassesAFoldWhereTheSolidSnaps) {
+  // A soft cube stretched along x by 0.01 t, and a snapping spring on the free y of its corner
+  // (1, 1, 1) driven by that corner's prescribed x: with c = 1000, w = 0.1, a x_p + q = 10 t - 2.5
+  // the lower branch ends at the fold t = 0.65 (in step 4 of 5), the upper one starts at t = 0.25.
+  // Displacement control stops at the fold whatever the cutbacks; the continuation goes back
+  // along the unstable branch to t = 0.25 and on along the upper one, and the steps go on from
+  // there. At t = 1 the spring is at the upper root of c (h(s) + 2 w^3) = 7.5 (the cube's
+  // forces, with E = 1e-3, are 1e-6 of the spring's).
+  const LameParameters lame = LameParameters::from_young_poisson(1e-3, 0.3);
+  const std::vector<Body> bodies = cube(1, 1, LinearElastic{lame});
+  LoadCase loads = symmetry_planes(bodies[0].mesh);
+  loads.displacements.push_back({0, bodies[0].mesh.boundary_nodes("xmax"), 0, 0.01, {}});
+  int corner = 0;
+  bodies[0].mesh.reference_nodes.rowwise().sum().maxCoeff(&corner);
+  const double c = 1000, w = 0.1, a = 1000, q = -2.5;
+  double s = 2 * w; // the upper root: s^3 - 3 w^2 s + 2 w^3 = (a 0.01 + q) / c
+  for (int k = 0; k < 50; ++k)
+    s -= (s * s * s - 3 * w * w * s + 2 * w * w * w - (a * 0.01 + q) / c) / (3 * s * s - 3 * w * w);
+  for (const int arc : {0, 40}) {
+    NewtonSettings settings;
+    settings.max_arc_increments = arc;
+    StaticSolver solver(bodies, loads, settings);
+    SnappingSpring spring(3 * corner + 1, 3 * corner, c, w, a, q);
+    solver.add_contribution(spring);
+    std::vector<StepRecord> steps;
+    std::ostringstream log;
+    const StepRecord last = solver.run(
+        5, [&](const StepRecord& step) { steps.push_back(step); }, Verbosity::verbose, log);
+    if (arc == 0) {
+      EXPECT_FALSE(last.converged);
+      EXPECT_EQ(last.step, 4) << log.str();
+      continue;
+    }
+    ASSERT_TRUE(last.converged) << last.failure << "\n" << log.str();
+    ASSERT_EQ(steps.size(), 5u);
+    for (int k = 0; k < 5; ++k)
+      EXPECT_EQ(steps[k].time, (k + 1) / 5.0);
+    EXPECT_EQ(steps[2].arc_increments, 0);
+    EXPECT_GT(steps[3].arc_increments, 0) << log.str();
+    EXPECT_EQ(steps[4].arc_increments, 0);
+    EXPECT_NEAR(solver.displacement()[3 * corner + 1], s + 2 * w, 1e-4);
+    EXPECT_NE(log.str().find("unstable"), std::string::npos) << log.str(); // (the way back)
   }
 }
