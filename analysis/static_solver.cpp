@@ -631,6 +631,8 @@ StaticSolver::Continuation StaticSolver::continue_along_path(double beyond, doub
         break;
       }
       negative = solver_->negative_pivots();
+      if (iteration == 0) // (as solve_to()'s r_0: with the load of the predicted time increment)
+        r0 = std::max(r0, rate.stableNorm() * std::abs(s - t));
       const Eigen::VectorXd a = solver_->solve(-r), b = solver_->solve(-rate);
       n_solves_ += 2;
       correction = a;

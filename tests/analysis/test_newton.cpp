@@ -550,11 +550,11 @@ TEST(Newton, AStepThatFailsFromAnUnstableStateSaysSo) {
 TEST(Newton, AContinuationAlongThePathPassesAFoldWhereTheSolidSnaps) {
   // A soft cube stretched along x by 0.01 t, and a snapping spring on the free y of its corner
   // (1, 1, 1) driven by that corner's prescribed x: with c = 1000, w = 0.1, a x_p + q = 10 t - 2.5
-  // the lower branch ends at the fold t = 0.65 (in step 4 of 5), the upper one starts at t = 0.25.
+  // the lower branch ends at the fold t = 0.65 (in step 3 of 4), the upper one starts at t = 0.25.
   // Displacement control stops at the fold whatever the cutbacks; the continuation goes back
-  // along the unstable branch to t = 0.25 and on along the upper one, and the steps go on from
-  // there. At t = 1 the spring is at the upper root of c (h(s) + 2 w^3) = 7.5 (the cube's
-  // forces, with E = 1e-3, are 1e-6 of the spring's).
+  // along the unstable branch to t = 0.25 and on along the upper
+  // one, and the steps go on from there. At t = 1 the spring is at the upper root of
+  // c (h(s) + 2 w^3) = 7.5 (the cube's forces, with E = 1e-3, are 1e-6 of the spring's).
   const LameParameters lame = LameParameters::from_young_poisson(1e-3, 0.3);
   const std::vector<Body> bodies = cube(1, 1, LinearElastic{lame});
   LoadCase loads = symmetry_planes(bodies[0].mesh);
@@ -574,19 +574,19 @@ TEST(Newton, AContinuationAlongThePathPassesAFoldWhereTheSolidSnaps) {
     std::vector<StepRecord> steps;
     std::ostringstream log;
     const StepRecord last = solver.run(
-        5, [&](const StepRecord& step) { steps.push_back(step); }, Verbosity::verbose, log);
+        4, [&](const StepRecord& step) { steps.push_back(step); }, Verbosity::verbose, log);
     if (arc == 0) {
       EXPECT_FALSE(last.converged);
-      EXPECT_EQ(last.step, 4) << log.str();
+      EXPECT_EQ(last.step, 3) << log.str();
       continue;
     }
     ASSERT_TRUE(last.converged) << last.failure << "\n" << log.str();
-    ASSERT_EQ(steps.size(), 5u);
-    for (int k = 0; k < 5; ++k)
-      EXPECT_EQ(steps[k].time, (k + 1) / 5.0);
-    EXPECT_EQ(steps[2].arc_increments, 0);
-    EXPECT_GT(steps[3].arc_increments, 0) << log.str();
-    EXPECT_EQ(steps[4].arc_increments, 0);
+    ASSERT_EQ(steps.size(), 4u);
+    for (int k = 0; k < 4; ++k)
+      EXPECT_EQ(steps[k].time, (k + 1) / 4.0);
+    EXPECT_EQ(steps[1].arc_increments, 0);
+    EXPECT_GT(steps[2].arc_increments, 0) << log.str();
+    EXPECT_EQ(steps[3].arc_increments, 0);
     EXPECT_NEAR(solver.displacement()[3 * corner + 1], s + 2 * w, 1e-4);
     EXPECT_NE(log.str().find("unstable"), std::string::npos) << log.str(); // (the way back)
   }
