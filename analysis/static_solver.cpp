@@ -477,7 +477,7 @@ StaticSolver::Continuation StaticSolver::continue_along_path(double beyond, doub
   result.lowest = result.highest = time_;
   const int n = assembler_.dofs().n_dofs;
   const int n_total = static_cast<int>(u_.size());
-  if (time_before_ < 0 || u_before_.size() != u_.size()) {
+  if (time_before_ < 0 || u_before_.size() != u_.size()) { // (run() does not ask then)
     result.failure = "no earlier converged state gives the path's direction";
     return result;
   }
@@ -758,7 +758,7 @@ StepRecord StaticSolver::run(int n_steps, const std::function<void(const StepRec
           log << "  step " << step << " failed at t = " << t << ": " << attempt.failure << "\n";
         const bool exhausted = back || attempt.fatal || ++cutbacks > settings_.max_cutbacks;
         if (exhausted && !back && !attempt.fatal && settings_.max_arc_increments > 0 &&
-            continuations < settings_.max_continuations) {
+            continuations < settings_.max_continuations && time_before_ >= 0) {
           // Past a fold: along the path until it passes t at a stable state.
           ++continuations;
           if (verbosity != Verbosity::quiet)

@@ -89,7 +89,8 @@ struct NewtonSettings {
   /// element, the step starts from u_n. Off: always from u_n.
   bool extrapolate = true;
   int max_cutbacks = 8;
-  /// Continuation past a fold (0: off). A step that fails after max_cutbacks (not fatally) is
+  /// Continuation past a fold (0: off). A step that fails after max_cutbacks (not fatally, and
+  /// not the first increment of a run: the path's direction is that of the last increment) is
   /// continued along its equilibrium path from the last converged state: the unknowns and the
   /// pseudo-time t, the prescribed dofs at their values g(t), each increment a Newton solve of
   /// the equilibrium and Riks' normal plane d . (x - x_n) = ds (d the direction of the last

@@ -87,6 +87,16 @@ TEST(SceneFile, ErrorsNameTheFileAndTheJsonPath) {
   EXPECT_NE(error_of(with(good, "\"steps\": 2", "\"steps\": 0")).find("steps: expected at least 1"),
             std::string::npos);
   EXPECT_NE(
+      error_of(with(good, "\"steps\": 2", "\"steps\": 2, \"solver\": {\"max_arc_increments\": -1}"))
+          .find("scene.json: solver.max_arc_increments: expected 0 (no continuation past a "
+                "fold) or more"),
+      std::string::npos);
+  EXPECT_EQ(parse_scene(
+                with(good, "\"steps\": 2", "\"steps\": 2, \"solver\": {\"max_arc_increments\": 0}"),
+                "scene.json", MORTISE_SAMPLES_DIR)
+                .newton.max_arc_increments,
+            0);
+  EXPECT_NE(
       error_of(with(good, "\"h\": [\"2\"]", "\"h\": [\"u=0\"]")).find("bodies[0].refine: --h u=0"),
       std::string::npos);
   EXPECT_NE(
