@@ -519,6 +519,7 @@ StaticSolver::Continuation StaticSolver::continue_along_path(double beyond, doub
   while (increments < settings_.max_arc_increments) {
     if (stop_requested_ && stop_requested_()) {
       result.failure = "interrupted";
+      result.interrupted = true;
       return result;
     }
     // Riks' normal plane: d . (x - x_n) = ds, d the last increment's direction (unit in the
@@ -729,10 +730,9 @@ StepRecord StaticSolver::run(int n_steps, const std::function<void(const StepRec
     int arc_increments = 0; // of those continuations
     double seconds = 0.0;
     const PhaseTimes at_start = phase_times();
-    std::vector<int> substeps; // the iterations of each converged solve of the step
-    std::string continued;     // what the continuations did, for a failure's message
-    // Where a state was reached beyond the step's end (a continuation), a solve back to it.
-    auto finish = [&](StepRecord& attempt) {
+    std::vector<int> substeps;               // the iterations of each converged solve of the step
+    std::string continued;                   // what the continuations did, for a failure's message
+    auto finish = [&](StepRecord& attempt) { // (what run() records of the step)
       attempt.step = step;
       attempt.substep_iterations = substeps;
       attempt.arc_increments = arc_increments;
@@ -740,6 +740,7 @@ StepRecord StaticSolver::run(int n_steps, const std::function<void(const StepRec
       attempt.times = phase_times() - at_start;
     };
     bool from_path = false; // the state is a continuation's (no solve has reported it)
+    // (a continuation's state beyond the step's end is brought back to it by a solve)
     while (time_ != target || from_path) {
       const double t = time_ > target ? target : increment_end(time_, dt, target, nominal);
       if (verbosity != Verbosity::quiet)
@@ -784,6 +785,8 @@ StepRecord StaticSolver::run(int n_steps, const std::function<void(const StepRec
           }
           continued +=
               what.str() + ", without passing t = " + std::to_string(t) + ": " + path.failure;
+          if (path.interrupted)
+            attempt.interrupted = true;
         }
         if (exhausted) {
           if (attempt.unstable_directions > 0 && !attempt.fatal) {

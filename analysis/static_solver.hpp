@@ -180,6 +180,7 @@ public:
     std::vector<int> iterations;        ///< of each converged increment along the path
     double lowest = 0.0, highest = 0.0; ///< the range of t the path went through
     std::string failure;                ///< why it did not pass, if it did not
+    bool interrupted = false;           ///< stopped on request (set_stop_request)
   };
   /// Continuation along the equilibrium path from the last converged state until it passes
   /// `beyond` at a stable state, which becomes the converged state (NewtonSettings::
