@@ -95,8 +95,10 @@ struct NewtonSettings {
   /// pseudo-time t, the prescribed dofs at their values g(t), each increment a Newton solve of
   /// the equilibrium and Riks' normal plane d . (x - x_n) = ds (d the direction of the last
   /// increment, unit in the displacements, prescribed ones included; its length ds first that of
-  /// the last converged increment, halved after a failed increment, doubled after an easy one),
-  /// by bordering: K a = -r, K b = -dr/dt with dr/dt = K g'(t) - f'(t), one factorization. Where
+  /// the last converged increment scaled to the failed one's time, halved after a failed
+  /// increment, doubled after an easy one), by bordering: K a = -r, K b = -dr/dt with
+  /// dr/dt = K g'(t) - f'(t), one factorization, and the line search of the Newton updates on
+  /// the corrections. The contributions start from their history at the converged state. Where
   /// the path turns back (a fold: the solid snaps under the prescribed motion) t falls, and rises
   /// again on the next stable branch. The continuation ends at the first state past the failed
   /// increment's end whose tangent is stable (no negative eigenvalue beyond the contributions'
