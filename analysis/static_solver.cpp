@@ -516,6 +516,7 @@ StaticSolver::Continuation StaticSolver::continue_along_path(double beyond, doub
         (external_forces(bodies_, assembler_.dofs(), loads_, time + h) - f_ext.head(n)) / h;
   };
   int increments = 0, overshoots = 0;
+  bool unstable_seen = false; // (the path has passed a fold)
   while (increments < settings_.max_arc_increments) {
     if (stop_requested_ && stop_requested_()) {
       result.failure = "interrupted";
@@ -692,11 +693,19 @@ StaticSolver::Continuation StaticSolver::continue_along_path(double beyond, doub
     // Stable: no negative eigenvalue beyond one per contribution unknown (the last
     // factorization, one Newton correction before the converged state).
     const bool stable = negative < 0 || negative - (n_total - n) <= 0;
+    const bool past_fold = unstable_seen;
+    unstable_seen = unstable_seen || !stable;
     if (verbosity != Verbosity::quiet)
       log << "    path increment " << increments << ": t = " << std::setprecision(7) << t
           << std::setprecision(6) << " in " << iteration << " iterations"
           << (negative >= 0 ? (stable ? ", stable" : ", unstable") : "") << "\n";
-    if (t > beyond && stable) {
+    // The end: a stable state past the failed increment's end, or the first stable state after
+    // an unstable one, wherever its time: the start of the next stable branch (the S of a snap:
+    // unstable going back, stable going forward again), which the steps can follow forward. (A
+    // stable state reached going back, past a corner of the piecewise smooth path, would
+    // otherwise lead the path to retrace the history: block ironing N1 short, eps_N 11, back to
+    // t = 2e-7.)
+    if (stable && (t > beyond || past_fold)) {
       u_before_ = x_before;
       time_before_ = t_before;
       u_ = x;

@@ -100,10 +100,11 @@ struct NewtonSettings {
   /// dr/dt = K g'(t) - f'(t), one factorization, and the line search of the Newton updates on
   /// the corrections. The contributions start from their history at the converged state. Where
   /// the path turns back (a fold: the solid snaps under the prescribed motion) t falls, and rises
-  /// again on the next stable branch. The continuation ends at the first state past the failed
-  /// increment's end whose tangent is stable (no negative eigenvalue beyond the contributions'
-  /// unknowns, where the linear solver counts them) and the steps go on from there (a state past
-  /// the step's end is brought back to it by a Newton solve at the step's time), or fails after
+  /// again on the next stable branch. The continuation ends at the first state whose tangent is
+  /// stable (no negative eigenvalue beyond the contributions' unknowns, where the linear solver
+  /// counts them) past the failed increment's end, or after an unstable one (the start of the
+  /// next stable branch, wherever its time), and the steps go on from there (a state past the
+  /// step's end is brought back to it by a Newton solve at the step's time), or fails after
   /// this many increments, or when ds falls below 1e-4 of its start. At most
   /// max_continuations per step.
   int max_arc_increments = 40;
