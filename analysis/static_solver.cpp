@@ -129,6 +129,19 @@ bool all_linear_elastic(const std::vector<Body>& bodies) {
 
 } // namespace
 
+void StaticSolver::converge_to(const Eigen::VectorXd& before, double time_before,
+                               const Eigen::VectorXd& u, double t, const Eigen::VectorXd& reactions,
+                               const std::vector<char>& constrained) {
+  u_before_ = before; // (first: `before` may be u_)
+  time_before_ = time_before;
+  u_ = u;
+  time_ = t;
+  reactions_ = reactions;
+  constrained_ = constrained;
+  for (SystemContribution* c : contributions_)
+    c->save_history(); // (where a continuation from this state starts)
+}
+
 bool StaticSolver::contributions_settled() {
   bool all = true;
   for (SystemContribution* c : contributions_)
@@ -224,14 +237,7 @@ StepRecord StaticSolver::solve_to(double t, Verbosity verbosity, std::ostream& l
   auto accept = [&](const Eigen::VectorXd& u, double norm) {
     record.iterations.push_back(
         {norm, 0.0, record.iterations.empty() ? 1.0 : record.iterations.back().step_length});
-    u_before_ = u_;
-    time_before_ = time_;
-    u_ = u;
-    reactions_ = out_of_balance;
-    constrained_ = constrained;
-    time_ = t;
-    for (SystemContribution* c : contributions_)
-      c->save_history(); // (where a continuation from this state starts)
+    converge_to(u_, time_, u, t, out_of_balance, constrained);
     record.converged = true;
     record.seconds =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
@@ -495,7 +501,7 @@ StaticSolver::Continuation StaticSolver::continue_along_path(double beyond, doub
   const double ds_min = 1e-4 * ds;
   const bool verbose = verbosity == Verbosity::verbose;
   std::vector<char> constrained, constrained_h;
-  Eigen::VectorXd prescribed, prescribed_h, R_bulk, r, out_of_balance, f_ext, accepted_balance;
+  Eigen::VectorXd prescribed, prescribed_h, R_bulk, r, out_of_balance, f_ext;
   std::vector<Eigen::Triplet<double>> entries;
   // The prescribed dofs and external loads at t, and their rates (one-sided differences: the
   // time functions are piecewise linear).
@@ -687,7 +693,6 @@ StaticSolver::Continuation StaticSolver::continue_along_path(double beyond, doub
     t_before = t;
     x = y;
     t = s;
-    accepted_balance = out_of_balance;
     if (iteration <= settings_.easy_iterations)
       ds *= 2;
     // Stable: no negative eigenvalue beyond one per contribution unknown (the last
@@ -706,12 +711,7 @@ StaticSolver::Continuation StaticSolver::continue_along_path(double beyond, doub
     // otherwise lead the path to retrace the history: block ironing N1 short, eps_N 11, back to
     // t = 2e-7.)
     if (stable && (t > beyond || past_fold)) {
-      u_before_ = x_before;
-      time_before_ = t_before;
-      u_ = x;
-      time_ = t;
-      reactions_ = accepted_balance;
-      constrained_ = constrained;
+      converge_to(x_before, t_before, x, t, out_of_balance, constrained); // (its last evaluation's)
       result.passed = true;
       return result;
     }

@@ -242,6 +242,11 @@ private:
 
   /// Whether every contribution accepts its last evaluation (SystemContribution::settled()).
   bool contributions_settled();
+  /// u at time t becomes the converged state, `before` (at time_before) the one before it, with
+  /// its reactions and prescribed dofs; the contributions keep their history there.
+  void converge_to(const Eigen::VectorXd& before, double time_before, const Eigen::VectorXd& u,
+                   double t, const Eigen::VectorXd& reactions,
+                   const std::vector<char>& constrained);
 
   std::function<bool()> stop_requested_;
   const std::vector<Body>& bodies_;
