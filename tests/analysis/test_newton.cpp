@@ -552,9 +552,9 @@ TEST(Newton, AContinuationAlongThePathPassesAFoldWhereTheSolidSnaps) {
   // (1, 1, 1) driven by that corner's prescribed x: with c = 1000, w = 0.1, a x_p + q = 10 t - 2.5
   // the lower branch ends at the fold t = 0.65 (in step 3 of 4), the upper one starts at t = 0.25.
   // Displacement control stops at the fold whatever the cutbacks; the continuation goes back
-  // along the unstable branch to t = 0.25 and on along the upper
-  // one, and the steps go on from there. At t = 1 the spring is at the upper root of
-  // c (h(s) + 2 w^3) = 7.5 (the cube's forces, with E = 1e-3, are 1e-6 of the spring's).
+  // along the unstable branch to t = 0.25, where the upper one starts, and the steps go on along
+  // it from there. At t = 1 the spring is at the upper root of c (h(s) + 2 w^3) = 7.5 (the
+  // cube's forces, with E = 1e-3, are 1e-6 of the spring's).
   const LameParameters lame = LameParameters::from_young_poisson(1e-3, 0.3);
   const std::vector<Body> bodies = cube(1, 1, LinearElastic{lame});
   LoadCase loads = symmetry_planes(bodies[0].mesh);
