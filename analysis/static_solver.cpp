@@ -139,7 +139,7 @@ void StaticSolver::converge_to(const Eigen::VectorXd& before, double time_before
   reactions_ = reactions;
   constrained_ = constrained;
   for (SystemContribution* c : contributions_)
-    c->save_history(); // (where a continuation from this state starts)
+    c->save_history(SystemContribution::HistorySlot::converged); // (where a continuation starts)
 }
 
 bool StaticSolver::contributions_settled() {
@@ -490,9 +490,9 @@ StaticSolver::Continuation StaticSolver::continue_along_path(double beyond, doub
   auto length = [n](const Eigen::VectorXd& v) { return v.head(n).stableNorm(); };
   Eigen::VectorXd x_before = u_before_, x = u_;
   double t_before = time_before_, t = time_;
-  for (SystemContribution* c : contributions_)
-    c->restore_history(); // (that of the converged state, not of the attempts that failed)
-  if (t_before > t) {     // (a solve back from a continuation's state: the path goes on towards it)
+  for (SystemContribution* c : contributions_) // (the converged state's, not the failed attempts')
+    c->restore_history(SystemContribution::HistorySlot::converged);
+  if (t_before > t) { // (a solve back from a continuation's state: the path goes on towards it)
     x_before = 2 * x - x_before;
     t_before = 2 * t - t_before;
   }
@@ -541,7 +541,7 @@ StaticSolver::Continuation StaticSolver::continue_along_path(double beyond, doub
     if (std::abs(d_t) * ds > nominal) // (at most a step's time per increment)
       ds = nominal / std::abs(d_t);
     for (SystemContribution* c : contributions_)
-      c->save_history();
+      c->save_history(SystemContribution::HistorySlot::path);
     Eigen::VectorXd y = x + ds * d;
     double s = t + ds * d_t, r0 = 0.0;
     bool converged = false, replaces_last = false;
@@ -674,7 +674,7 @@ StaticSolver::Continuation StaticSolver::continue_along_path(double beyond, doub
     }
     if (!converged) {
       for (SystemContribution* c : contributions_)
-        c->restore_history();
+        c->restore_history(SystemContribution::HistorySlot::path);
       if (verbose)
         log << "      path increment " << increments + 1 << " failed (" << why
             << "): its length halved\n";
@@ -721,6 +721,204 @@ StaticSolver::Continuation StaticSolver::continue_along_path(double beyond, doub
   return result;
 }
 
+StepRecord StaticSolver::relax_to(double t, Verbosity verbosity, std::ostream& log) {
+  const auto start = std::chrono::steady_clock::now();
+  StepRecord record;
+  record.time = t;
+  const int n = assembler_.dofs().n_dofs;
+  const int n_total = static_cast<int>(u_.size());
+  std::vector<char> constrained;
+  Eigen::VectorXd prescribed;
+  prescribed_dofs(bodies_, assembler_.dofs(), loads_, t, constrained, prescribed);
+  constrained.resize(n_total, 0);
+  Eigen::VectorXd f_ext = Eigen::VectorXd::Zero(n_total);
+  f_ext.head(n) = external_forces(bodies_, assembler_.dofs(), loads_, t);
+  for (SystemContribution* c : contributions_) // (the converged state's, not the failed attempts')
+    c->restore_history(SystemContribution::HistorySlot::converged);
+  auto fail = [&](const std::string& why) {
+    for (SystemContribution* c : contributions_)
+      c->restore_history(SystemContribution::HistorySlot::converged);
+    record.failure = why;
+    record.converged = false;
+    record.seconds =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    return record;
+  };
+  // The first update carries the prescribed increment, as solve_to()'s predictor.
+  Eigen::VectorXd increment = Eigen::VectorXd::Zero(n_total);
+  for (int d = 0; d < n; ++d)
+    if (constrained[d])
+      increment[d] = prescribed[d] - u_[d];
+  Eigen::VectorXd u = u_, u_start = u_, R_bulk, r(n_total), out_of_balance, damping;
+  std::vector<Eigen::Triplet<double>> entries;
+  double mu = settings_.relaxation_damping, r0 = 0.0, norm_start = 0.0;
+  double mu_accepted = mu, rejected_norm = 0.0; // (the last accepted damping, the last rejection)
+  bool replaces_last = false, released = false;
+  bool retry = false;  // (at an update's start again, after its update was rejected)
+  bool saddle = false; // (the last update's K + mu D needed a larger mu to be stable)
+  int iteration = 0, rejections = 0;
+  const bool verbose = verbosity == Verbosity::verbose;
+  while (iteration <= settings_.max_relaxation_iterations) {
+    if (stop_requested_ && stop_requested_()) {
+      record.interrupted = true;
+      return fail("interrupted");
+    }
+    const SystemAssembler::Result assembled = assembler_.assemble(u.head(n), R_bulk, true);
+    double norm = std::numeric_limits<double>::quiet_NaN(), scale = 0.0;
+    std::string status;
+    if (assembled.valid) {
+      const Residual at = complete_residual(u, R_bulk, {iteration, t, replaces_last}, constrained,
+                                            f_ext, r, out_of_balance, entries);
+      norm = at.norm;
+      scale = at.scale;
+      status = at.status;
+    }
+    replaces_last = false;
+    const bool usable = assembled.valid && std::isfinite(norm);
+    if ((iteration == 0 || retry) && !usable)
+      return fail("the converged state does not evaluate");
+    // An update that inverts an element, or lets |r| grow past 4 times, is rejected: from its
+    // start again (evaluated again there) with 4 times the damping. Unless |r| grew as much
+    // after an update 4 times shorter: a jump of the residual (a slave point handed to another
+    // master piece), which no damping makes smaller; the update crosses it, with the damping
+    // of the last accepted one.
+    const bool jump = usable && rejected_norm > 0 && norm >= 0.9 * rejected_norm;
+    if (iteration > 0 && !released && !retry && (!usable || norm > 4 * norm_start) && !jump) {
+      if (++rejections > 20)
+        return fail("the damped updates are rejected 20 times in a row (mu = " + scientific(mu) +
+                    ")");
+      rejected_norm = usable ? norm : 0.0;
+      mu *= 4;
+      if (verbose)
+        log << "      relaxation: update rejected ("
+            << (usable ? "|r| = " + scientific(norm) : std::string("inverted or not a number"))
+            << "), mu = " << scientific(mu) << "\n";
+      u = u_start;
+      replaces_last = true;
+      retry = true;
+      --iteration;
+      continue;
+    }
+    if (iteration > 0 && !released && !retry) {
+      if (jump)
+        mu = mu_accepted;
+      else
+        mu *= std::min(0.7, norm / norm_start); // (switched evolution relaxation, shrinking)
+      mu_accepted = mu;
+      rejections = 0;
+      rejected_norm = 0.0;
+    }
+    released = false;
+    const double force_floor = settings_.force_tolerance * scale;
+    if (iteration > 0 && !retry) {
+      if (verbosity != Verbosity::quiet)
+        log << "    relaxation " << std::setw(3) << iteration << "  |r| = " << scientific(norm)
+            << "  |r|/|r0| = " << scientific(r0 > 0 ? norm / r0 : 0.0)
+            << "  mu = " << scientific(mu) << (status.empty() ? "" : "  " + status) << "\n";
+      record.iterations.push_back({norm, 0.0, 1.0});
+      if ((norm <= settings_.release_tolerance * r0 || norm <= force_floor) &&
+          !contributions_settled()) {
+        replaces_last = true;
+        released = true;
+        continue;
+      }
+      if (norm <= settings_.residual_tolerance * r0 || norm <= force_floor) {
+        if (saddle || record.unstable_directions > 0)
+          return fail("the relaxation converged to an unstable state (its tangent has negative "
+                      "eigenvalues beyond the multipliers)");
+        // (no state before it: the snap is no secant for the next predictor or path)
+        converge_to(u_, -1.0, u, t, out_of_balance, constrained);
+        record.converged = true;
+        record.seconds =
+            std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+        return record;
+      }
+      if (iteration == settings_.max_relaxation_iterations)
+        break;
+    }
+    SparseMatrix* K = &assembler_.tangent();
+    if (!contributions_.empty()) {
+      const PhaseTimer timer(Phase::contact_assembly);
+      if (combine_tangent(*K, entries, n_total, full_tangent_))
+        solver_->reset();
+      K = &full_tangent_;
+    }
+    Eigen::VectorXd rhs = -r;
+    if (iteration == 0) {
+      rhs -= *K * increment;
+      for (int d = 0; d < n; ++d)
+        if (constrained[d])
+          rhs[d] = 0.0;
+      damping = Eigen::VectorXd::Zero(n_total); // D: the displacement block's diagonal
+      for (int d = 0; d < n; ++d)
+        if (!constrained[d])
+          damping[d] = std::abs(K->coeff(d, d));
+    }
+    // The damped tangent K + mu diag(D, -S) (its pattern holds every diagonal entry). The
+    // contributions' unknowns (multipliers of constraints B^T u) are damped by the Schur scale
+    // S_i = sum_j B_ji^2 / D_j of the damping they see: a proximal term, without which the
+    // constraints' residual, met through the damped displacements alone, would need multiplier
+    // updates growing with mu.
+    Eigen::VectorXd schur = Eigen::VectorXd::Zero(n_total);
+    for (int c = n; c < n_total; ++c)
+      for (SparseMatrix::InnerIterator it(*K, c); it; ++it)
+        if (it.row() < n && damping[it.row()] > 0)
+          schur[c] += it.value() * it.value() / damping[it.row()];
+    auto damp = [&](double amount) {
+      for (int d = 0; d < n_total; ++d)
+        if (damping[d] > 0 || schur[d] > 0)
+          K->coeffRef(d, d) += amount * (damping[d] - schur[d]);
+    };
+    double mu_now = mu < 1e-12 ? 0.0 : mu;
+    damp(mu_now);
+    eliminate_dofs(*K, constrained);
+    // Each update a descent: where K + mu D has a negative eigenvalue beyond the multipliers (the
+    // linear solver counts them), mu grows until it has none, so that the updates leave an
+    // unstable equilibrium (a saddle of the energy) instead of converging to it.
+    saddle = false;
+    for (int attempt = 0;; ++attempt) {
+      try {
+        solver_->factorize(*K);
+      } catch (const Error& e) {
+        return fail(e.what());
+      }
+      const int unstable =
+          solver_->negative_pivots() >= 0 ? solver_->negative_pivots() - (n_total - n) : 0;
+      record.unstable_directions = unstable;
+      if (unstable <= 0 || attempt == 30)
+        break;
+      const double more = std::max(4 * mu_now, 1e-3 * settings_.relaxation_damping);
+      damp(more - mu_now);
+      mu_now = more;
+      mu = more;
+      saddle = true;
+    }
+    Eigen::VectorXd du = solver_->solve(rhs);
+    ++n_solves_;
+    for (int d = 0; d < n; ++d)
+      if (constrained[d])
+        du[d] = iteration == 0 ? increment[d] : 0.0;
+    if (!du.allFinite())
+      return fail("the damped tangent is singular");
+    if (iteration == 0 && !retry) {
+      r0 = rhs.stableNorm();
+      record.iterations.push_back({r0, 0.0, 1.0});
+      if (verbosity != Verbosity::quiet)
+        log << "    relaxation   0  |r| = " << scientific(r0)
+            << " (the predictor's right-hand side)  mu = " << scientific(mu) << "\n";
+      norm_start = r0;
+    } else if (iteration > 0) {
+      norm_start = norm;
+    }
+    retry = false;
+    u_start = u;
+    u = u_start + du;
+    ++iteration;
+  }
+  return fail("the relaxation did not converge in " +
+              std::to_string(settings_.max_relaxation_iterations) + " damped updates");
+}
+
 double increment_end(double time, double dt, double target, double nominal) {
   return time + dt >= target - 1e-9 * nominal ? target : time + dt;
 }
@@ -737,6 +935,7 @@ StepRecord StaticSolver::run(int n_steps, const std::function<void(const StepRec
     int all_cutbacks = 0;   // in the step
     int continuations = 0;  // past a fold, in the step
     int arc_increments = 0; // of those continuations
+    int relaxations = 0, relaxation_iterations = 0; // in the step, and their damped updates
     double seconds = 0.0;
     const PhaseTimes at_start = phase_times();
     std::vector<int> substeps;               // the iterations of each converged solve of the step
@@ -745,6 +944,7 @@ StepRecord StaticSolver::run(int n_steps, const std::function<void(const StepRec
       attempt.step = step;
       attempt.substep_iterations = substeps;
       attempt.arc_increments = arc_increments;
+      attempt.relaxation_iterations = relaxation_iterations;
       attempt.seconds = seconds;
       attempt.times = phase_times() - at_start;
     };
@@ -795,6 +995,29 @@ StepRecord StaticSolver::run(int n_steps, const std::function<void(const StepRec
           continued +=
               what.str() + ", without passing t = " + std::to_string(t) + ": " + path.failure;
           if (path.interrupted)
+            attempt.interrupted = true;
+        }
+        if (exhausted && !back && !attempt.fatal && !attempt.interrupted &&
+            settings_.max_relaxation_iterations > 0 && relaxations < settings_.max_continuations) {
+          // The last resort: damped updates down the energy to a stable state at t.
+          ++relaxations;
+          if (verbosity != Verbosity::quiet)
+            log << "  step " << step << ": relaxed to t = " << target << " from t = " << time_
+                << " (damped updates)\n";
+          StepRecord relaxed = relax_to(target, verbosity, log);
+          seconds += relaxed.seconds;
+          const int updates = std::max(0, static_cast<int>(relaxed.iterations.size()) - 1);
+          relaxation_iterations += updates;
+          if (relaxed.converged) {
+            all_cutbacks += cutbacks - 1;
+            cutbacks = 0;
+            dt = nominal;
+            last = relaxed;
+            continue;
+          }
+          continued += "; relaxed to t = " + std::to_string(target) + " for " +
+                       std::to_string(updates) + " damped updates: " + relaxed.failure;
+          if (relaxed.interrupted)
             attempt.interrupted = true;
         }
         if (exhausted) {

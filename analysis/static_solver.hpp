@@ -109,6 +109,20 @@ struct NewtonSettings {
   /// max_continuations per step.
   int max_arc_increments = 40;
   int max_continuations = 4;
+  /// Relaxation, the last resort (0: off): a step that fails after its cutbacks and
+  /// continuations (or on a run's first increment, where no path's direction is known) is
+  /// solved at its failed increment's end by pseudo-transient continuation (Kelley and Keyes
+  /// 1998): from the last converged state, updates (K + mu D) du = -r with D the diagonal of the
+  /// displacement block of the first tangent (the multipliers undamped), mu first
+  /// `relaxation_damping`, then mu |r_k| / |r_k-1| after each accepted update (switched
+  /// evolution relaxation: mu -> 0 and Newton's convergence near the solution), times 4 after
+  /// an update that inverts an element or lets |r| grow past 4 times. The damped updates are a
+  /// gradient flow's implicit steps: they go down the energy across the snap that a fold of the
+  /// static path is, where a state is no longer a local minimum, to the stable state the solid
+  /// snaps to. At most this many updates; the converged state must be stable where the linear
+  /// solver counts negative eigenvalues.
+  int max_relaxation_iterations = 300;
+  double relaxation_damping = 1.0;
   /// A step that converges in at most this many iterations lets the next one grow (doubling, up
   /// to the nominal step). A failed attempt is retried with half of its own increment.
   int easy_iterations = 5;
@@ -143,6 +157,9 @@ struct StepRecord {
   /// From run(): the increments along the path by continuation past a fold in the step (their
   /// Newton iterations are among substep_iterations).
   int arc_increments = 0;
+  /// From run(): the damped updates of the relaxations in the step (NewtonSettings::
+  /// max_relaxation_iterations), not among substep_iterations.
+  int relaxation_iterations = 0;
   double seconds = 0.0;
   PhaseTimes times; ///< spent in each phase by the step (its failed attempts too), from run()
 };
@@ -191,6 +208,11 @@ public:
   /// `nominal`: the size of a step, the most an increment's t may change.
   Continuation continue_along_path(double beyond, double end, double nominal, Verbosity verbosity,
                                    std::ostream& log);
+
+  /// Relaxation to time t from the last converged state (NewtonSettings::
+  /// max_relaxation_iterations); its iterations are the damped updates. Restores the state on
+  /// failure.
+  StepRecord relax_to(double t, Verbosity verbosity, std::ostream& log);
 
   /// The last converged state: the displacements (the first dofs().n_dofs entries), then the
   /// unknowns of the contributions in the order they were added.

@@ -58,12 +58,15 @@ public:
   /// cycling): it then lets go of them, and the solver evaluates again at the same state.
   virtual bool settled() { return true; }
 
+  /// Where a history is kept: at the last converged state, or at a continuation's last state
+  /// along the path.
+  enum class HistorySlot { converged, path };
   /// Keeps the history its next evaluation would start from (the master pieces of its slave
-  /// points, say), and goes back to it: StaticSolver keeps it at each converged state, and its
-  /// continuation past a fold starts from there (not from the attempts that failed), and an
-  /// increment along the path that fails leaves no trace in the next one.
-  virtual void save_history() {}
-  virtual void restore_history() {}
+  /// points, say), and goes back to it: StaticSolver keeps it at each converged state, where its
+  /// continuation past a fold and its relaxation start (not from the attempts that failed), and
+  /// at each state along the path, so that an increment that fails leaves no trace in the next.
+  virtual void save_history(HistorySlot) {}
+  virtual void restore_history(HistorySlot) {}
 
   /// One line on the state of the last evaluation for the Newton printout (e.g. active points).
   virtual std::string status() const { return {}; }

@@ -47,15 +47,20 @@ void stop_on_signals() {
 /// The iterations of each increment of a step cut back into several ("" for one increment), and
 /// how many were continuation increments: the step's line counts only its last.
 std::string substeps_text(const StepRecord& step) {
-  if (step.substep_iterations.size() < 2)
-    return {};
-  std::string text = "  (increments of";
-  for (const int n : step.substep_iterations)
-    text += " " + std::to_string(n);
-  text += " iterations";
-  if (step.arc_increments)
-    text += "; " + std::to_string(step.arc_increments) + " of them along the path past a fold";
-  return text + ")";
+  std::string text;
+  if (step.substep_iterations.size() >= 2) {
+    text = "  (increments of";
+    for (const int n : step.substep_iterations)
+      text += " " + std::to_string(n);
+    text += " iterations";
+    if (step.arc_increments)
+      text += "; " + std::to_string(step.arc_increments) + " of them along the path past a fold";
+    text += ")";
+  }
+  if (step.relaxation_iterations)
+    text += "  (relaxed across a snap in " + std::to_string(step.relaxation_iterations) +
+            " damped updates)";
+  return text;
 }
 
 /// `analyze --check`: what the scene would run, its size and the memory in use, and nothing else.

@@ -68,6 +68,7 @@
 #include "contact/master_surface.hpp"
 #include "contact/slave_surface.hpp"
 
+#include <array>
 #include <memory>
 #include <string>
 #include <vector>
@@ -139,8 +140,8 @@ public:
   /// slave Gauss point (-1: none, on the edge of a convex kink or not projected).
   DiscreteState discrete_state() const override;
   bool settled() override;
-  void save_history() override { saved_ = latest_; }
-  void restore_history() override { latest_ = saved_; }
+  void save_history(HistorySlot slot) override { saved_[static_cast<int>(slot)] = latest_; }
+  void restore_history(HistorySlot slot) override { latest_ = saved_[static_cast<int>(slot)]; }
 
   const std::vector<ContactPair>& pairs() const { return pairs_; }
   const std::vector<ContactState>& states() const { return states_; }
@@ -172,7 +173,7 @@ private:
   /// search's rejected trial leaves no trace, so the residual at an iterate does not depend on
   /// the trials that were made from it).
   std::vector<History> latest_, committed_;
-  std::vector<History> saved_; ///< latest_ as save_history() found it
+  std::array<std::vector<History>, 2> saved_; ///< latest_ as save_history() found it, per slot
   /// Per pair: the step being solved started with no active point (the growth limit applies).
   std::vector<char> establishing_;
   /// Per pair and control point: let go by settled() in this solve (not held again).

@@ -367,6 +367,7 @@ void ResultWriter::write_summary(const StaticSolver& solver, const StepRecord* f
                      {"substep_iterations", r.substep_iterations},
                      {"cutbacks", r.cutbacks},
                      {"arc_increments", r.arc_increments},
+                     {"relaxation_iterations", r.relaxation_iterations},
                      {"residuals", residuals},
                      {"reactions", reactions},
                      {"seconds", r.seconds},

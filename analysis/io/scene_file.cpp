@@ -581,8 +581,8 @@ Scene parse_scene(const std::string& text, const std::string& source,
                                     "scale of the problem (docs/scene-format.md)");
     json::expect_keys(s, sc, {},
                       {"max_iterations", "residual_tolerance", "force_tolerance",
-                       "energy_tolerance", "max_cutbacks", "max_arc_increments", "line_search",
-                       "linear_solver"});
+                       "energy_tolerance", "max_cutbacks", "max_arc_increments",
+                       "max_relaxation_iterations", "line_search", "linear_solver"});
     NewtonSettings& n = scene.newton;
     if (s.contains("max_iterations"))
       n.max_iterations = json::integer_at(s["max_iterations"], sc["max_iterations"]);
@@ -608,6 +608,12 @@ Scene parse_scene(const std::string& text, const std::string& source,
       n.max_arc_increments = json::integer_at(s["max_arc_increments"], sc["max_arc_increments"]);
       if (n.max_arc_increments < 0)
         sc["max_arc_increments"].fail("expected 0 (no continuation past a fold) or more");
+    }
+    if (s.contains("max_relaxation_iterations")) {
+      n.max_relaxation_iterations =
+          json::integer_at(s["max_relaxation_iterations"], sc["max_relaxation_iterations"]);
+      if (n.max_relaxation_iterations < 0)
+        sc["max_relaxation_iterations"].fail("expected 0 (no relaxation) or more");
     }
     if (s.contains("linear_solver")) {
       const std::string solver = json::string_at(s["linear_solver"], sc["linear_solver"]);

@@ -531,6 +531,7 @@ TEST(Newton, AStepThatFailsFromAnUnstableStateSaysSo) {
   for (const double c : {0.0, 100.0}) {
     NewtonSettings settings;
     settings.max_cutbacks = 2;
+    settings.max_relaxation_iterations = 0;
     StaticSolver solver(bodies, loads, settings);
     SofteningContribution spring(free_dof, c);
     solver.add_contribution(spring);
@@ -568,6 +569,7 @@ TEST(Newton, AContinuationAlongThePathPassesAFoldWhereTheSolidSnaps) {
   for (const int arc : {0, 40}) {
     NewtonSettings settings;
     settings.max_arc_increments = arc;
+    settings.max_relaxation_iterations = 0; // (the continuation alone)
     StaticSolver solver(bodies, loads, settings);
     SnappingSpring spring(3 * corner + 1, 3 * corner, c, w, a, q);
     solver.add_contribution(spring);
@@ -589,5 +591,59 @@ TEST(Newton, AContinuationAlongThePathPassesAFoldWhereTheSolidSnaps) {
     EXPECT_EQ(steps[3].arc_increments, 0);
     EXPECT_NEAR(solver.displacement()[3 * corner + 1], s + 2 * w, 1e-4);
     EXPECT_NE(log.str().find("unstable"), std::string::npos) << log.str(); // (the way back)
+  }
+}
+
+TEST(Newton, ARelaxationCrossesTheSnapToTheStableBranch) {
+  // The snapping spring of the test above, without the continuation: past the fold (t = 0.65,
+  // in step 3 of 4) no increment converges, and the relaxation's damped updates go down the
+  // energy from the last converged state to the upper branch at the step's end; the steps go on
+  // along it. At t = 0.75 and t = 1 the spring is at the upper roots of
+  // c (h(s) + 2 w^3) = 10 t - 2.5 (the cube's forces are 1e-6 of the spring's).
+  const LameParameters lame = LameParameters::from_young_poisson(1e-3, 0.3);
+  const std::vector<Body> bodies = cube(1, 1, LinearElastic{lame});
+  LoadCase loads = symmetry_planes(bodies[0].mesh);
+  loads.displacements.push_back({0, bodies[0].mesh.boundary_nodes("xmax"), 0, 0.01, {}});
+  int corner = 0;
+  bodies[0].mesh.reference_nodes.rowwise().sum().maxCoeff(&corner);
+  const double c = 1000, w = 0.1, a = 1000, q = -2.5;
+  auto upper_root = [&](double t) { // of s^3 - 3 w^2 s + 2 w^3 = (a 0.01 t + q) / c
+    double s = 2 * w;
+    for (int k = 0; k < 50; ++k)
+      s -= (s * s * s - 3 * w * w * s + 2 * w * w * w - (a * 0.01 * t + q) / c) /
+           (3 * s * s - 3 * w * w);
+    return s + 2 * w;
+  };
+  for (const int relaxation : {0, 300}) {
+    NewtonSettings settings;
+    settings.max_arc_increments = 0;
+    settings.max_relaxation_iterations = relaxation;
+    StaticSolver solver(bodies, loads, settings);
+    SnappingSpring spring(3 * corner + 1, 3 * corner, c, w, a, q);
+    solver.add_contribution(spring);
+    std::vector<StepRecord> steps;
+    std::vector<double> y;
+    std::ostringstream log;
+    const StepRecord last = solver.run(
+        4,
+        [&](const StepRecord& step) {
+          steps.push_back(step);
+          y.push_back(solver.displacement()[3 * corner + 1]);
+        },
+        Verbosity::verbose, log);
+    if (relaxation == 0) {
+      EXPECT_FALSE(last.converged);
+      EXPECT_EQ(last.step, 3) << log.str();
+      continue;
+    }
+    ASSERT_TRUE(last.converged) << last.failure << "\n" << log.str();
+    ASSERT_EQ(steps.size(), 4u);
+    EXPECT_EQ(steps[1].relaxation_iterations, 0);
+    EXPECT_GT(steps[2].relaxation_iterations, 0) << log.str();
+    EXPECT_EQ(steps[2].arc_increments, 0);
+    EXPECT_EQ(steps[3].relaxation_iterations, 0);
+    EXPECT_EQ(steps[2].time, 0.75);
+    EXPECT_NEAR(y[2], upper_root(0.75), 1e-4) << log.str();
+    EXPECT_NEAR(y[3], upper_root(1.0), 1e-4);
   }
 }

@@ -96,6 +96,16 @@ TEST(SceneFile, ErrorsNameTheFileAndTheJsonPath) {
                 "scene.json", MORTISE_SAMPLES_DIR)
                 .newton.max_arc_increments,
             0);
+  EXPECT_NE(error_of(with(good, "\"steps\": 2",
+                          "\"steps\": 2, \"solver\": {\"max_relaxation_iterations\": -2}"))
+                .find("scene.json: solver.max_relaxation_iterations: expected 0 (no relaxation) "
+                      "or more"),
+            std::string::npos);
+  EXPECT_EQ(parse_scene(with(good, "\"steps\": 2",
+                             "\"steps\": 2, \"solver\": {\"max_relaxation_iterations\": 50}"),
+                        "scene.json", MORTISE_SAMPLES_DIR)
+                .newton.max_relaxation_iterations,
+            50);
   EXPECT_NE(
       error_of(with(good, "\"h\": [\"2\"]", "\"h\": [\"u=0\"]")).find("bodies[0].refine: --h u=0"),
       std::string::npos);
