@@ -999,7 +999,7 @@ StepRecord StaticSolver::run(int n_steps, const std::function<void(const StepRec
         }
         if (exhausted && !back && !attempt.fatal && !attempt.interrupted &&
             settings_.max_relaxation_iterations > 0 && relaxations < settings_.max_continuations) {
-          // The last resort: damped updates down the energy to a stable state at t.
+          // The last resort: damped updates down the energy to a stable state at the step's end.
           ++relaxations;
           if (verbosity != Verbosity::quiet)
             log << "  step " << step << ": relaxed to t = " << target << " from t = " << time_

@@ -11,7 +11,9 @@
 // Such a step is continued along its equilibrium path instead (an arc length with the
 // prescribed motion's time as an unknown, Riks' normal plane), back in time where the path
 // turns back and on until it passes the failed increment's end at a stable state; the steps go
-// on from there.
+// on from there. Where that does not pass either, a relaxation (damped updates, pseudo-transient
+// continuation) takes the state down the energy across the snap to a stable state at the step's
+// end.
 
 #include "analysis/boundary_conditions.hpp"
 #include "analysis/linear_solver.hpp"
@@ -111,16 +113,19 @@ struct NewtonSettings {
   int max_continuations = 4;
   /// Relaxation, the last resort (0: off): a step that fails after its cutbacks and
   /// continuations (or on a run's first increment, where no path's direction is known) is
-  /// solved at its failed increment's end by pseudo-transient continuation (Kelley and Keyes
-  /// 1998): from the last converged state, updates (K + mu D) du = -r with D the diagonal of the
-  /// displacement block of the first tangent (the multipliers undamped), mu first
-  /// `relaxation_damping`, then mu |r_k| / |r_k-1| after each accepted update (switched
-  /// evolution relaxation: mu -> 0 and Newton's convergence near the solution), times 4 after
-  /// an update that inverts an element or lets |r| grow past 4 times. The damped updates are a
-  /// gradient flow's implicit steps: they go down the energy across the snap that a fold of the
-  /// static path is, where a state is no longer a local minimum, to the stable state the solid
-  /// snaps to. At most this many updates; the converged state must be stable where the linear
-  /// solver counts negative eigenvalues.
+  /// solved at its end by pseudo-transient continuation (Kelley and Keyes 1998): from the last
+  /// converged state, updates (K + mu diag(D, -S)) du = -r, D the diagonal of the displacement
+  /// block of the first tangent, S_i = sum_j B_ji^2 / D_j on the contributions' unknowns (B their
+  /// coupling to the displacements: a proximal term on the multipliers); mu first
+  /// `relaxation_damping`, then mu min(0.7, |r_k| / |r_k-1|) after each accepted update (switched
+  /// evolution relaxation: mu -> 0 and Newton's convergence near the solution), times 4 after an
+  /// update that inverts an element or lets |r| grow past 4 times (unless |r| grew as much after
+  /// an update 4 times shorter: a jump of the residual, which is crossed), and raised wherever
+  /// K + mu D has a negative eigenvalue beyond the contributions' unknowns. The damped updates are
+  /// the implicit steps of a damped motion: each a descent, they go down the energy across the
+  /// snap that a fold of the static path is, to the stable state the solid snaps to, not to an
+  /// unstable equilibrium. At most this many updates, 20 rejections in a row, and
+  /// max_continuations relaxations per step.
   int max_relaxation_iterations = 300;
   double relaxation_damping = 1.0;
   /// A step that converges in at most this many iterations lets the next one grow (doubling, up
@@ -210,8 +215,8 @@ public:
                                    std::ostream& log);
 
   /// Relaxation to time t from the last converged state (NewtonSettings::
-  /// max_relaxation_iterations); its iterations are the damped updates. Restores the state on
-  /// failure.
+  /// max_relaxation_iterations); its iterations are the damped updates (the first entry: the
+  /// first update's right-hand side). Restores the state on failure.
   StepRecord relax_to(double t, Verbosity verbosity, std::ostream& log);
 
   /// The last converged state: the displacements (the first dofs().n_dofs entries), then the

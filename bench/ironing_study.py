@@ -10,8 +10,9 @@ derives, body by body:
       per direction as N2's control points, plus one)
 runs `mortise analyze` on each and prints one table row per variant: steps converged (of the
 scene's), the Newton iterations per step (median of the steps, and the most of any increment a
-step was cut back into), cutbacks, seconds and the oscillation measure of the reactions that
-`mortise` writes to summary.json.
+step was cut back into; a step that ends with a relaxation counts its Newton solves, not its
+damped updates), cutbacks, the damped updates of each relaxation across a snap, seconds and the
+oscillation measure of the reactions that `mortise` writes to summary.json.
 
 --max-iterations sets the scenes' solver.max_iterations (the issue's limit is 10). --eps-n runs
 each variant once per value of the contact pairs' eps_N (AL's answer does not depend on it, its
@@ -57,6 +58,11 @@ def variant(scene, name, scene_dir):
     return result
 
 
+def percent(value):
+    """A fraction as a percentage ("-" where the sliding part is shorter than one window)."""
+    return "-" if value is None else f"{value:.2%}"
+
+
 def main():
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("scene")
@@ -71,8 +77,8 @@ def main():
     os.makedirs(args.out, exist_ok=True)
     rows = {}
     print("| variant | dofs | steps converged | iterations per step (median / max) | cutbacks "
-          "| seconds | oscillation Rz / Rx |")
-    print("| --- | --- | --- | --- | --- | --- | --- |")
+          "| relaxations (damped updates) | seconds | oscillation Rz / Rx |")
+    print("| --- | --- | --- | --- | --- | --- | --- | --- |")
     runs = []
     for name in args.variants.split(","):
         derived = variant(scene, name, os.path.dirname(os.path.abspath(args.scene)))
@@ -98,24 +104,31 @@ def main():
         with open(summary_path) as f:
             summary = json.load(f)
         steps = summary.get("steps", [])
-        iterations = [s["iterations"] for s in steps]
-        most = max((max(s.get("substep_iterations") or [s["iterations"]]) for s in steps),
-                   default=None)
+
+        def newton(step):  # (a step that ends with a relaxation: its Newton solves before it)
+            solves = step.get("substep_iterations") or []
+            if step.get("relaxation_iterations"):
+                return solves
+            return solves or [step["iterations"]]
+
+        iterations = [newton(s)[-1] for s in steps if newton(s)]
+        most = max((max(newton(s)) for s in steps if newton(s)), default=None)
+        relaxations = [s["relaxation_iterations"] for s in steps
+                       if s.get("relaxation_iterations")]
         oscillation = next(iter(summary.get("oscillation", {}).values()), {})
         rows[name] = {"status": summary["status"], "dofs": summary["dofs"],
                       "steps_converged": len(steps), "steps": derived["steps"],
                       "iterations": iterations,
                       "substep_iterations": [s.get("substep_iterations") for s in steps],
                       "cutbacks": sum(s["cutbacks"] for s in steps),
+                      "relaxation_iterations": relaxations,
                       "seconds": summary.get("seconds"), "oscillation": oscillation,
                       "error": run.stderr.strip() if run.returncode else ""}
         it = (f"{statistics.median(iterations):g} / {most}" if iterations else "-")
-        def percent(value):  # (null where the sliding part is shorter than one window)
-            return "-" if value is None else f"{value:.2%}"
         osc = (f"{percent(oscillation.get('Rz'))} / {percent(oscillation.get('Rx'))}"
                if oscillation else "-")
         print(f"| {name} | {summary['dofs']} | {len(steps)} / {derived['steps']} | {it} "
-              f"| {rows[name]['cutbacks']} "
+              f"| {rows[name]['cutbacks']} | {' '.join(map(str, relaxations)) or '-'} "
               f"| {summary.get('seconds', 0):.0f} | {osc} |", flush=True)
         if run.returncode:
             print(f"  {name}: {run.stderr.strip()}", flush=True)

@@ -31,13 +31,16 @@ def run(mortise, scene, out, name):
 
 
 def first_step(base, method, eps_N, size):
-    """The ring scene reduced to its first step, Uz = -size, no cutback, no VTK output."""
+    """The ring scene reduced to its first step, Uz = -size, no cutback, no VTK output.
+
+    Newton alone, as in the paper's Table 1: no relaxation (the damped updates would take any
+    step, and the table would measure them instead of the contact method)."""
     scene = json.loads(json.dumps(base))
     for c in scene["boundary_conditions"]:
         if "displacement" in c:
             c["displacement"]["z"] = -size
     scene["steps"] = 1
-    scene["solver"] = {"max_cutbacks": 0, "max_iterations": 20}
+    scene["solver"] = {"max_cutbacks": 0, "max_iterations": 20, "max_relaxation_iterations": 0}
     scene["output"] = {"vtu": False}
     pair = scene["contact"][0]
     pair["method"] = method

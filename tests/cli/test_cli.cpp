@@ -621,8 +621,9 @@ TEST_F(Cli, OnATerminalTheLiveLineShowsTheRunAliveEverySecond) {
 }
 
 TEST_F(Cli, OnATerminalAFailedRunClearsTheLiveLineBeforeItsMessages) {
-  // The stretch sample allowed one Newton iteration and no cutback fails in step 1 with the live
-  // line showing; the phase table and the error after it each start a line of their own.
+  // The stretch sample allowed one Newton iteration, no cutback and no relaxation fails in step 1
+  // with the live line showing; the phase table and the error after it each start a line of
+  // their own.
   if (std::system("command -v script > /dev/null 2>&1") != 0)
     GTEST_SKIP() << "util-linux script is not installed";
   nlohmann::json stretch = read_json(std::string(MORTISE_SAMPLES_DIR) + "/stretch/stretch.json");
@@ -630,7 +631,8 @@ TEST_F(Cli, OnATerminalAFailedRunClearsTheLiveLineBeforeItsMessages) {
     if (body["geometry"].is_string())
       body["geometry"] =
           std::string(MORTISE_SAMPLES_DIR) + "/stretch/" + body["geometry"].get<std::string>();
-  stretch["solver"] = {{"max_iterations", 1}, {"max_cutbacks", 0}};
+  stretch["solver"] = {
+      {"max_iterations", 1}, {"max_cutbacks", 0}, {"max_relaxation_iterations", 0}};
   const std::string command = std::string("script -qec \"") + MORTISE_BINARY + " analyze " +
                               write("stretch_1.json", stretch.dump()) + " -o " + path("out") +
                               "\" /dev/null > " + path("terminal.txt") + " 2>&1";
