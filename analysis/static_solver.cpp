@@ -753,6 +753,7 @@ StepRecord StaticSolver::relax_to(double t, Verbosity verbosity, std::ostream& l
   std::vector<Eigen::Triplet<double>> entries;
   double mu = settings_.relaxation_damping, r0 = 0.0, norm_start = 0.0;
   double mu_accepted = mu, rejected_norm = 0.0; // (the last accepted damping, the last rejection)
+  Eigen::VectorXd r_start, du_last; // (the residual where the last update started, the update)
   bool replaces_last = false, released = false;
   bool retry = false;  // (at an update's start again, after its update was rejected)
   bool saddle = false; // (the last update's K + mu D needed a larger mu to be stable)
@@ -783,7 +784,14 @@ StepRecord StaticSolver::relax_to(double t, Verbosity verbosity, std::ostream& l
     // master piece), which no damping makes smaller; the update crosses it, with the damping
     // of the last accepted one.
     const bool jump = usable && rejected_norm > 0 && norm >= 0.9 * rejected_norm;
-    if (iteration > 0 && !released && !retry && (!usable || norm > 4 * norm_start) && !jump) {
+    // The energy's change along the update, by the trapezoidal rule on the displacements'
+    // residual (its gradient): the update is a descent at its start, and must end lower.
+    const double energy_change =
+        usable && iteration > 1 ? 0.5 * (r_start.head(n).dot(du_last.head(n)) +
+                                         r.head(n).dot(du_last.head(n)))
+                                : 0.0;
+    if (iteration > 0 && !released && !retry &&
+        (!usable || norm > 4 * norm_start || energy_change > 0) && !jump) {
       if (++rejections > 20)
         return fail("the damped updates are rejected 20 times in a row (mu = " + scientific(mu) +
                     ")");
@@ -912,6 +920,8 @@ StepRecord StaticSolver::relax_to(double t, Verbosity verbosity, std::ostream& l
     }
     retry = false;
     u_start = u;
+    r_start = r;
+    du_last = du;
     u = u_start + du;
     ++iteration;
   }

@@ -116,16 +116,18 @@ struct NewtonSettings {
   /// solved at its end by pseudo-transient continuation (Kelley and Keyes 1998): from the last
   /// converged state, updates (K + mu diag(D, -S)) du = -r, D the diagonal of the displacement
   /// block of the first tangent, S_i = sum_j B_ji^2 / D_j on the contributions' unknowns (B their
-  /// coupling to the displacements: a proximal term on the multipliers); mu first
+  /// coupling to the displacements: a proximal term on the multipliers). mu is first
   /// `relaxation_damping`, then mu min(0.7, |r_k| / |r_k-1|) after each accepted update (switched
-  /// evolution relaxation: mu -> 0 and Newton's convergence near the solution), times 4 after an
-  /// update that inverts an element or lets |r| grow past 4 times (unless |r| grew as much after
-  /// an update 4 times shorter: a jump of the residual, which is crossed), and raised wherever
-  /// K + mu D has a negative eigenvalue beyond the contributions' unknowns. The damped updates are
-  /// the implicit steps of a damped motion: each a descent, they go down the energy across the
-  /// snap that a fold of the static path is, to the stable state the solid snaps to, not to an
-  /// unstable equilibrium. At most this many updates, 20 rejections in a row, and
-  /// max_continuations relaxations per step.
+  /// evolution relaxation: mu -> 0 and Newton's convergence near the solution); times 4 after an
+  /// update that inverts an element, lets |r| grow past 4 times, or raises the energy (its change
+  /// along the update by the trapezoidal rule on r . du, r being its gradient; from the second
+  /// update on, the first carrying the prescribed increment). Where |r| grows as much after an
+  /// update 4 times shorter, the residual jumps (a slave point handed to another master piece),
+  /// and the update crosses the jump. mu is also raised wherever K + mu D has a negative
+  /// eigenvalue beyond the contributions' unknowns. The damped updates are the implicit steps of
+  /// a damped motion: each a descent, they go down the energy across the snap that a fold of the
+  /// static path is, to the stable state the solid snaps to, not to an unstable equilibrium. At
+  /// most this many updates, 20 rejections in a row, and max_continuations relaxations per step.
   int max_relaxation_iterations = 300;
   double relaxation_damping = 1.0;
   /// A step that converges in at most this many iterations lets the next one grow (doubling, up
