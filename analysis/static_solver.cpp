@@ -778,18 +778,18 @@ StepRecord StaticSolver::relax_to(double t, Verbosity verbosity, std::ostream& l
     const bool usable = assembled.valid && std::isfinite(norm);
     if ((iteration == 0 || retry) && !usable)
       return fail("the converged state does not evaluate");
-    // An update that inverts an element, or lets |r| grow past 4 times, is rejected: from its
-    // start again (evaluated again there) with 4 times the damping. Unless |r| grew as much
-    // after an update 4 times shorter: a jump of the residual (a slave point handed to another
-    // master piece), which no damping makes smaller; the update crosses it, with the damping
-    // of the last accepted one.
+    // An update that inverts an element, lets |r| grow past 4 times or raises the energy is
+    // rejected: from its start again (evaluated again there) with 4 times the damping. Unless
+    // |r| grew as much after an update 4 times shorter: a jump of the residual (a slave point
+    // handed to another master piece), which no damping makes smaller; the update crosses it,
+    // with the damping of the last accepted one.
     const bool jump = usable && rejected_norm > 0 && norm >= 0.9 * rejected_norm;
     // The energy's change along the update, by the trapezoidal rule on the displacements'
     // residual (its gradient): the update is a descent at its start, and must end lower.
     const double energy_change =
-        usable && iteration > 1 ? 0.5 * (r_start.head(n).dot(du_last.head(n)) +
-                                         r.head(n).dot(du_last.head(n)))
-                                : 0.0;
+        usable && iteration > 1
+            ? 0.5 * (r_start.head(n).dot(du_last.head(n)) + r.head(n).dot(du_last.head(n)))
+            : 0.0;
     if (iteration > 0 && !released && !retry &&
         (!usable || norm > 4 * norm_start || energy_change > 0) && !jump) {
       if (++rejections > 20)
@@ -816,6 +816,7 @@ StepRecord StaticSolver::relax_to(double t, Verbosity verbosity, std::ostream& l
       rejections = 0;
       rejected_norm = 0.0;
     }
+    const bool after_release = released; // (the same state again: no update of its own)
     released = false;
     const double force_floor = settings_.force_tolerance * scale;
     if (iteration > 0 && !retry) {
@@ -823,7 +824,10 @@ StepRecord StaticSolver::relax_to(double t, Verbosity verbosity, std::ostream& l
         log << "    relaxation " << std::setw(3) << iteration << "  |r| = " << scientific(norm)
             << "  |r|/|r0| = " << scientific(r0 > 0 ? norm / r0 : 0.0)
             << "  mu = " << scientific(mu) << (status.empty() ? "" : "  " + status) << "\n";
-      record.iterations.push_back({norm, 0.0, 1.0});
+      if (after_release)
+        record.iterations.back() = {norm, 0.0, 1.0};
+      else
+        record.iterations.push_back({norm, 0.0, 1.0});
       if ((norm <= settings_.release_tolerance * r0 || norm <= force_floor) &&
           !contributions_settled()) {
         replaces_last = true;
