@@ -182,6 +182,24 @@ StaticSolver::complete_residual(const Eigen::VectorXd& u, const Eigen::VectorXd&
   return result;
 }
 
+void StaticSolver::motion_at(double t, std::vector<char>& constrained, Eigen::VectorXd& prescribed,
+                             Eigen::VectorXd& f_ext) const {
+  const int n = assembler_.dofs().n_dofs;
+  prescribed_dofs(bodies_, assembler_.dofs(), loads_, t, constrained, prescribed);
+  constrained.resize(u_.size(), 0);
+  f_ext = Eigen::VectorXd::Zero(u_.size());
+  f_ext.head(n) = external_forces(bodies_, assembler_.dofs(), loads_, t);
+}
+
+SparseMatrix& StaticSolver::system_tangent(std::vector<Eigen::Triplet<double>>& entries) {
+  if (contributions_.empty())
+    return assembler_.tangent();
+  const PhaseTimer timer(Phase::contact_assembly); // (the contributions' share of K)
+  if (combine_tangent(assembler_.tangent(), entries, static_cast<int>(u_.size()), full_tangent_))
+    solver_->reset();
+  return full_tangent_;
+}
+
 StepRecord StaticSolver::solve_to(double t, Verbosity verbosity, std::ostream& log) {
   const auto start = std::chrono::steady_clock::now();
   StepRecord record;
@@ -189,11 +207,8 @@ StepRecord StaticSolver::solve_to(double t, Verbosity verbosity, std::ostream& l
   const int n = assembler_.dofs().n_dofs;
   const int n_total = static_cast<int>(u_.size());
   std::vector<char> constrained;
-  Eigen::VectorXd prescribed;
-  prescribed_dofs(bodies_, assembler_.dofs(), loads_, t, constrained, prescribed);
-  constrained.resize(n_total, 0);
-  Eigen::VectorXd f_ext = Eigen::VectorXd::Zero(n_total);
-  f_ext.head(n) = external_forces(bodies_, assembler_.dofs(), loads_, t);
+  Eigen::VectorXd prescribed, f_ext;
+  motion_at(t, constrained, prescribed, f_ext);
   // The start: u_n, or with the extrapolating predictor u_n + (t - t_n) / (t_n - t_n-1)
   // (u_n - u_n-1).
   Eigen::VectorXd u = u_;
@@ -398,13 +413,7 @@ StepRecord StaticSolver::solve_to(double t, Verbosity verbosity, std::ostream& l
                     scientific(std::max(settings_.residual_tolerance * r0, force_floor)) + ")");
     }
 
-    SparseMatrix* K = &assembler_.tangent();
-    if (!contributions_.empty()) {
-      const PhaseTimer timer(Phase::contact_assembly); // (the contributions' share of K)
-      if (combine_tangent(*K, entries, n_total, full_tangent_))
-        solver_->reset();
-      K = &full_tangent_;
-    }
+    SparseMatrix* K = &system_tangent(entries);
     Eigen::VectorXd rhs = -r;
     if (iteration == 0) {
       // Predictor: K_ff du_f = -r_f - K_fp du_p with du_p the prescribed increment.
@@ -501,25 +510,20 @@ StaticSolver::Continuation StaticSolver::continue_along_path(double beyond, doub
   const double ds_min = 1e-4 * ds;
   const bool verbose = verbosity == Verbosity::verbose;
   std::vector<char> constrained, constrained_h;
-  Eigen::VectorXd prescribed, prescribed_h, R_bulk, r, out_of_balance, f_ext;
+  Eigen::VectorXd prescribed, prescribed_h, R_bulk, r, out_of_balance, f_ext, f_ext_h;
   std::vector<Eigen::Triplet<double>> entries;
   // The prescribed dofs and external loads at t, and their rates (one-sided differences: the
   // time functions are piecewise linear).
   Eigen::VectorXd g_rate(n_total), f_rate(n_total);
-  auto motion_at = [&](double time) {
+  auto motion_and_rates_at = [&](double time) {
     const double h = 1e-7;
-    prescribed_dofs(bodies_, assembler_.dofs(), loads_, time, constrained, prescribed);
-    prescribed_dofs(bodies_, assembler_.dofs(), loads_, time + h, constrained_h, prescribed_h);
-    constrained.resize(n_total, 0);
+    motion_at(time, constrained, prescribed, f_ext);
+    motion_at(time + h, constrained_h, prescribed_h, f_ext_h);
     g_rate.setZero();
     for (int d = 0; d < n; ++d)
       if (constrained[d])
         g_rate[d] = (prescribed_h[d] - prescribed[d]) / h;
-    f_ext = Eigen::VectorXd::Zero(n_total);
-    f_ext.head(n) = external_forces(bodies_, assembler_.dofs(), loads_, time);
-    f_rate.setZero();
-    f_rate.head(n) =
-        (external_forces(bodies_, assembler_.dofs(), loads_, time + h) - f_ext.head(n)) / h;
+    f_rate = (f_ext_h - f_ext) / h;
   };
   int increments = 0, overshoots = 0;
   bool unstable_seen = false; // (the path has passed a fold)
@@ -558,7 +562,7 @@ StaticSolver::Continuation StaticSolver::continue_along_path(double beyond, doub
       s = s_start + step * correction_t;
     };
     while (true) {
-      motion_at(s);
+      motion_and_rates_at(s);
       for (int k = 0; k < n; ++k)
         if (constrained[k])
           y[k] = prescribed[k];
@@ -618,13 +622,7 @@ StaticSolver::Continuation StaticSolver::continue_along_path(double beyond, doub
               " iterations, |r| = " + scientific(at.norm);
         break;
       }
-      SparseMatrix* K = &assembler_.tangent();
-      if (!contributions_.empty()) {
-        const PhaseTimer timer(Phase::contact_assembly);
-        if (combine_tangent(*K, entries, n_total, full_tangent_))
-          solver_->reset();
-        K = &full_tangent_;
-      }
+      SparseMatrix* K = &system_tangent(entries);
       // Bordering: K a = -r, K b = -dr/dt (the prescribed motion's rate through K, the loads'),
       // the increment of t from the linearised plane d . (a + dt b + g' dt) = -plane.
       Eigen::VectorXd rate = *K * g_rate - f_rate;
@@ -728,11 +726,8 @@ StepRecord StaticSolver::relax_to(double t, Verbosity verbosity, std::ostream& l
   const int n = assembler_.dofs().n_dofs;
   const int n_total = static_cast<int>(u_.size());
   std::vector<char> constrained;
-  Eigen::VectorXd prescribed;
-  prescribed_dofs(bodies_, assembler_.dofs(), loads_, t, constrained, prescribed);
-  constrained.resize(n_total, 0);
-  Eigen::VectorXd f_ext = Eigen::VectorXd::Zero(n_total);
-  f_ext.head(n) = external_forces(bodies_, assembler_.dofs(), loads_, t);
+  Eigen::VectorXd prescribed, f_ext;
+  motion_at(t, constrained, prescribed, f_ext);
   for (SystemContribution* c : contributions_) // (the converged state's, not the failed attempts')
     c->restore_history(SystemContribution::HistorySlot::converged);
   auto fail = [&](const std::string& why) {
@@ -848,13 +843,7 @@ StepRecord StaticSolver::relax_to(double t, Verbosity verbosity, std::ostream& l
       if (iteration == settings_.max_relaxation_iterations)
         break;
     }
-    SparseMatrix* K = &assembler_.tangent();
-    if (!contributions_.empty()) {
-      const PhaseTimer timer(Phase::contact_assembly);
-      if (combine_tangent(*K, entries, n_total, full_tangent_))
-        solver_->reset();
-      K = &full_tangent_;
-    }
+    SparseMatrix* K = &system_tangent(entries);
     Eigen::VectorXd rhs = -r;
     if (iteration == 0) {
       rhs -= *K * increment;

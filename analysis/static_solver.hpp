@@ -269,6 +269,12 @@ private:
                              Eigen::VectorXd& r, Eigen::VectorXd& out_of_balance,
                              std::vector<Eigen::Triplet<double>>& entries);
 
+  /// The prescribed dofs (their flags over all unknowns and values) and external loads at t.
+  void motion_at(double t, std::vector<char>& constrained, Eigen::VectorXd& prescribed,
+                 Eigen::VectorXd& f_ext) const;
+  /// The tangent of the last assembly over all unknowns: the bulk's with the contributions'
+  /// `entries` (full_tangent_, whose pattern change resets the solver's analysis).
+  SparseMatrix& system_tangent(std::vector<Eigen::Triplet<double>>& entries);
   /// Whether every contribution accepts its last evaluation (SystemContribution::settled()).
   bool contributions_settled();
   /// u at time t becomes the converged state, `before` (at time_before) the one before it, with
