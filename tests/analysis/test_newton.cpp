@@ -548,30 +548,45 @@ TEST(Newton, AStepThatFailsFromAnUnstableStateSaysSo) {
   }
 }
 
+/// The snapping spring on a soft cube's corner of the two tests below: the cube (E = 1e-3)
+/// stretched along x by 0.01 t, the spring on the free y of its corner (1, 1, 1) driven by that
+/// corner's prescribed x; with c = 1000, w = 0.1, a x_p + q = 10 t - 2.5 the lower branch ends at
+/// the fold t = 0.65 (in step 3 of 4), the upper one starts at t = 0.25. The cube's forces are
+/// 1e-6 of the spring's.
+struct SnappingCorner {
+  static constexpr double c = 1000, w = 0.1, a = 1000, q = -2.5;
+  std::vector<Body> bodies =
+      cube(1, 1, LinearElastic{LameParameters::from_young_poisson(1e-3, 0.3)});
+  LoadCase loads = symmetry_planes(bodies[0].mesh);
+  int corner = 0;
+  SnappingCorner() {
+    loads.displacements.push_back({0, bodies[0].mesh.boundary_nodes("xmax"), 0, 0.01, {}});
+    bodies[0].mesh.reference_nodes.rowwise().sum().maxCoeff(&corner);
+  }
+  int y_dof() const { return 3 * corner + 1; }
+  SnappingSpring spring() const { return {y_dof(), 3 * corner, c, w, a, q}; }
+  /// The corner's y on the upper branch at t: s + 2 w, s the upper root of
+  /// s^3 - 3 w^2 s + 2 w^3 = (a 0.01 t + q) / c.
+  double upper_y(double t) const {
+    double s = 2 * w;
+    for (int k = 0; k < 50; ++k)
+      s -= (s * s * s - 3 * w * w * s + 2 * w * w * w - (a * 0.01 * t + q) / c) /
+           (3 * s * s - 3 * w * w);
+    return s + 2 * w;
+  }
+};
+
 TEST(Newton, AContinuationAlongThePathPassesAFoldWhereTheSolidSnaps) {
-  // A soft cube stretched along x by 0.01 t, and a snapping spring on the free y of its corner
-  // (1, 1, 1) driven by that corner's prescribed x: with c = 1000, w = 0.1, a x_p + q = 10 t - 2.5
-  // the lower branch ends at the fold t = 0.65 (in step 3 of 4), the upper one starts at t = 0.25.
   // Displacement control stops at the fold whatever the cutbacks; the continuation goes back
   // along the unstable branch to t = 0.25, where the upper one starts, and the steps go on along
-  // it from there. At t = 1 the spring is at the upper root of c (h(s) + 2 w^3) = 7.5 (the
-  // cube's forces, with E = 1e-3, are 1e-6 of the spring's).
-  const LameParameters lame = LameParameters::from_young_poisson(1e-3, 0.3);
-  const std::vector<Body> bodies = cube(1, 1, LinearElastic{lame});
-  LoadCase loads = symmetry_planes(bodies[0].mesh);
-  loads.displacements.push_back({0, bodies[0].mesh.boundary_nodes("xmax"), 0, 0.01, {}});
-  int corner = 0;
-  bodies[0].mesh.reference_nodes.rowwise().sum().maxCoeff(&corner);
-  const double c = 1000, w = 0.1, a = 1000, q = -2.5;
-  double s = 2 * w; // the upper root: s^3 - 3 w^2 s + 2 w^3 = (a 0.01 + q) / c
-  for (int k = 0; k < 50; ++k)
-    s -= (s * s * s - 3 * w * w * s + 2 * w * w * w - (a * 0.01 + q) / c) / (3 * s * s - 3 * w * w);
+  // it from there to the upper root at t = 1.
+  const SnappingCorner model;
   for (const int arc : {0, 40}) {
     NewtonSettings settings;
     settings.max_arc_increments = arc;
     settings.max_relaxation_iterations = 0; // (the continuation alone)
-    StaticSolver solver(bodies, loads, settings);
-    SnappingSpring spring(3 * corner + 1, 3 * corner, c, w, a, q);
+    StaticSolver solver(model.bodies, model.loads, settings);
+    SnappingSpring spring = model.spring();
     solver.add_contribution(spring);
     std::vector<StepRecord> steps;
     std::ostringstream log;
@@ -589,37 +604,22 @@ TEST(Newton, AContinuationAlongThePathPassesAFoldWhereTheSolidSnaps) {
     EXPECT_EQ(steps[1].arc_increments, 0);
     EXPECT_GT(steps[2].arc_increments, 0) << log.str();
     EXPECT_EQ(steps[3].arc_increments, 0);
-    EXPECT_NEAR(solver.displacement()[3 * corner + 1], s + 2 * w, 1e-4);
+    EXPECT_NEAR(solver.displacement()[model.y_dof()], model.upper_y(1.0), 1e-4);
     EXPECT_NE(log.str().find("unstable"), std::string::npos) << log.str(); // (the way back)
   }
 }
 
 TEST(Newton, ARelaxationCrossesTheSnapToTheStableBranch) {
-  // The snapping spring of the test above, without the continuation: past the fold (t = 0.65,
-  // in step 3 of 4) no increment converges, and the relaxation's damped updates go down the
-  // energy from the last converged state to the upper branch at the step's end; the steps go on
-  // along it. At t = 0.75 and t = 1 the spring is at the upper roots of
-  // c (h(s) + 2 w^3) = 10 t - 2.5 (the cube's forces are 1e-6 of the spring's).
-  const LameParameters lame = LameParameters::from_young_poisson(1e-3, 0.3);
-  const std::vector<Body> bodies = cube(1, 1, LinearElastic{lame});
-  LoadCase loads = symmetry_planes(bodies[0].mesh);
-  loads.displacements.push_back({0, bodies[0].mesh.boundary_nodes("xmax"), 0, 0.01, {}});
-  int corner = 0;
-  bodies[0].mesh.reference_nodes.rowwise().sum().maxCoeff(&corner);
-  const double c = 1000, w = 0.1, a = 1000, q = -2.5;
-  auto upper_root = [&](double t) { // of s^3 - 3 w^2 s + 2 w^3 = (a 0.01 t + q) / c
-    double s = 2 * w;
-    for (int k = 0; k < 50; ++k)
-      s -= (s * s * s - 3 * w * w * s + 2 * w * w * w - (a * 0.01 * t + q) / c) /
-           (3 * s * s - 3 * w * w);
-    return s + 2 * w;
-  };
+  // Without the continuation: past the fold no increment converges, and the relaxation's damped
+  // updates go down the energy from the last converged state to the upper branch at the step's
+  // end (t = 0.75); the steps go on along it.
+  const SnappingCorner model;
   for (const int relaxation : {0, 300}) {
     NewtonSettings settings;
     settings.max_arc_increments = 0;
     settings.max_relaxation_iterations = relaxation;
-    StaticSolver solver(bodies, loads, settings);
-    SnappingSpring spring(3 * corner + 1, 3 * corner, c, w, a, q);
+    StaticSolver solver(model.bodies, model.loads, settings);
+    SnappingSpring spring = model.spring();
     solver.add_contribution(spring);
     std::vector<StepRecord> steps;
     std::vector<double> y;
@@ -628,7 +628,7 @@ TEST(Newton, ARelaxationCrossesTheSnapToTheStableBranch) {
         4,
         [&](const StepRecord& step) {
           steps.push_back(step);
-          y.push_back(solver.displacement()[3 * corner + 1]);
+          y.push_back(solver.displacement()[model.y_dof()]);
         },
         Verbosity::verbose, log);
     if (relaxation == 0) {
@@ -643,7 +643,7 @@ TEST(Newton, ARelaxationCrossesTheSnapToTheStableBranch) {
     EXPECT_EQ(steps[2].arc_increments, 0);
     EXPECT_EQ(steps[3].relaxation_iterations, 0);
     EXPECT_EQ(steps[2].time, 0.75);
-    EXPECT_NEAR(y[2], upper_root(0.75), 1e-4) << log.str();
-    EXPECT_NEAR(y[3], upper_root(1.0), 1e-4);
+    EXPECT_NEAR(y[2], model.upper_y(0.75), 1e-4) << log.str();
+    EXPECT_NEAR(y[3], model.upper_y(1.0), 1e-4);
   }
 }
