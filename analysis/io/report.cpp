@@ -142,14 +142,15 @@ std::string html_report(const Json& summary, const std::vector<ReportFigure>& fi
     h << "<h2>Newton</h2>\n<figure id=\"newton\">\n" << newton_charts(steps) << "\n</figure>\n";
     int most = 0, cutbacks = 0, arc = 0, relaxation = 0;
     for (const Json& s : steps) {
-      most = std::max(most, s["iterations"].get<int>());
+      if (s.value("relaxation_iterations", 0) == 0) // (else its damped updates, counted below)
+        most = std::max(most, s["iterations"].get<int>());
       for (const Json& n : s.value("substep_iterations", Json::array())) // (a cut-back step)
         most = std::max(most, n.get<int>());
       cutbacks += s["cutbacks"].get<int>();
       arc += s.value("arc_increments", 0);
       relaxation += s.value("relaxation_iterations", 0);
     }
-    h << "<p>At most " << most << " iterations in a step; " << cutbacks << " cutbacks";
+    h << "<p>At most " << most << " Newton iterations in a step; " << cutbacks << " cutbacks";
     if (arc)
       h << "; " << arc << " increments along the path past a fold (arc length)";
     if (relaxation)
