@@ -26,6 +26,23 @@ Eigen::MatrixXd slave_points(const SlaveSurface& slave, int facet, const Eigen::
   return f.points_x + f.values * current;
 }
 
+namespace {
+
+/// Every piece of the master is bilinear (N1, L1): a piece continued beyond its edge is its own
+/// plane, which leaves the neighbouring piece at most reach x sin(kink angle) away; a curved piece
+/// continued as a polynomial departs from the surface faster (BENCHMARKS.md, session 20).
+bool flat_pieces(const MasterSurface& master) {
+  for (const MasterPatch& piece : master.patches)
+    if (piece.reference.degree(0) > 1 || piece.reference.degree(1) > 1)
+      return false;
+  for (const MasterFacet& facet : master.facets)
+    if (facet.basis.degree[0] > 1 || facet.basis.degree[1] > 1)
+      return false;
+  return true;
+}
+
+} // namespace
+
 MortarContact::MortarContact(std::vector<ContactPair> pairs, const DofMap& dofs)
     : pairs_(std::move(pairs)), dofs_(dofs), states_(pairs_.size()), latest_(pairs_.size()),
       committed_(pairs_.size()), establishing_(pairs_.size(), 0), released_(pairs_.size()),
@@ -35,7 +52,7 @@ MortarContact::MortarContact(std::vector<ContactPair> pairs, const DofMap& dofs)
     if (pair.search_margin <= 0)
       pair.search_margin = 2 * pair.slave.largest_facet;
     if (pair.kink_hysteresis < 0)
-      pair.kink_hysteresis = 0.1 * pair.slave.largest_facet;
+      pair.kink_hysteresis = (flat_pieces(pair.master) ? 0.15 : 0.1) * pair.slave.largest_facet;
     const bool al = pair.method == ContactMethod::augmented_lagrangian;
     multiplier_offset_.push_back(al ? n_unknowns_ : -1);
     if (al)

@@ -102,8 +102,9 @@ struct ContactPair {
   bool geometric_tangent = true;
   /// Hysteresis at the C0 edges of a master (MasterConfiguration::project): a slave Gauss point
   /// stays on the piece that carried it at the last evaluation, continued across its shared
-  /// edges, while its projection lies within this distance of that piece. Negative: a tenth of
-  /// the largest slave facet; 0: off (every evaluation takes the nearest piece).
+  /// edges, while its projection lies within this distance of that piece. Negative: 0.15 of
+  /// the largest slave facet on a master of bilinear pieces (N1, L1), a tenth on curved pieces;
+  /// 0: off (every evaluation takes the nearest piece).
   double kink_hysteresis = -1.0;
   /// The open-support rule (above): a control point is active only if its support was touched
   /// in the step. For slaves whose functions have negative lobes (Lagrange).
