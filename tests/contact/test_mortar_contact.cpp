@@ -543,6 +543,29 @@ TEST(MasterConfiguration, ASlavePointKeepsItsPieceAcrossAConcaveKinkWithinTheHys
   }
 }
 
+TEST(MortarContact, TheKinkHysteresisReachesFartherOnABilinearMaster) {
+  // Unset (negative), the reach is 0.15 of the largest slave facet on a master of bilinear pieces
+  // (the trilinear valley slab), a tenth on curved ones (the L2 and the NURBS cylinder); a value
+  // given stays.
+  auto reach = [](ContactPair pair, const std::vector<Body>& bodies) {
+    const DofMap dofs(bodies);
+    MortarContact contact({std::move(pair)}, dofs);
+    return contact.pairs()[0].kink_hysteresis / contact.pairs()[0].slave.largest_facet;
+  };
+  const BlockOnValley valley;
+  EXPECT_DOUBLE_EQ(reach(valley.pair(), valley.bodies), 0.15);
+  for (const MasterKind kind : {MasterKind::lagrange, MasterKind::nurbs}) {
+    const CylinderScene cylinder(kind);
+    EXPECT_DOUBLE_EQ(reach(cylinder.pair(ContactMethod::augmented_lagrangian), cylinder.bodies),
+                     0.1);
+  }
+  ContactPair given = valley.pair();
+  given.kink_hysteresis = 0.02;
+  const DofMap dofs(valley.bodies);
+  MortarContact contact({given}, dofs);
+  EXPECT_EQ(contact.pairs()[0].kink_hysteresis, 0.02);
+}
+
 TEST(MortarContact, ItsDiscreteStateNamesTheMasterPieceOfEverySlavePoint) {
   // The block of the kink test above on the trilinear valley slab (2 x 2 C1 pieces), every
   // control point active; moved 0.4 along x, the points left of the valley go beyond the
