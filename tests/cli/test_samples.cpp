@@ -41,6 +41,22 @@ protected:
     return scene;
   }
 
+  /// A rotating ironing sample shortened to its indentation and `sliding` steps of the paper's
+  /// size (0.25 and 0.9 degrees each).
+  static Json rotating_first_steps(const std::string& name, int sliding) {
+    Json scene = sample(name);
+    const double indented = 2.0 / (2 + sliding);
+    Json& motion = scene["boundary_conditions"][2];
+    scene["boundary_conditions"][1]["function"] = {{0, 0}, {indented, 1}, {1, 1}};
+    motion["rigid_motion"]["translation"] = {0.25 * sliding, 0, 0};
+    motion["rigid_motion"]["angle_degrees"] = 0.9 * sliding;
+    motion["translation_function"] = {{0, 0}, {indented, 0}, {1, 1}};
+    motion["rotation_function"] = {{0, 0}, {indented, 0}, {1, 1}};
+    scene["reactions"][0].erase("oscillation_from");
+    scene["steps"] = 2 + sliding;
+    return scene;
+  }
+
   /// Runs a scene; returns its summary.json (and fails the test if the run failed).
   Json analyze(const Json& scene, const std::string& name) {
     const fs::path file = dir / (name + ".json");
@@ -156,6 +172,22 @@ TEST_F(Samples, RotatingBlockIroningReportsItsTorque) {
   // The support turns the block counter-clockwise against the slab: its torque on the block is
   // counter-clockwise too.
   EXPECT_GT(top["moment"][2].get<double>(), 0.0);
+}
+
+TEST_F(Samples, RotatingBlockIroningWithTrilinearNurbsAndLagrangeElementsTurnsTheBlock) {
+  // The N1 and L2 samples' indentation and first sliding steps: C0 contact surfaces whose kinks
+  // the turning block's slave points cross at an angle; each step within 10 Newton iterations.
+  for (const auto& [name, sliding] :
+       {std::pair{"rotating_ironing_n1_short", 2}, std::pair{"rotating_ironing_l2_short", 1}}) {
+    SCOPED_TRACE(name);
+    const Json summary = analyze(
+        rotating_first_steps(std::string("rotating-ironing/") + name + ".json", sliding), name);
+    const double Rz = last_force(summary, "block_top", 2);
+    EXPECT_LT(Rz, -5.0);
+    EXPECT_GT(Rz, -12.0);
+    // The support turns the block counter-clockwise against the slab.
+    EXPECT_GT(summary["steps"].back()["reactions"]["block_top"]["moment"][2].get<double>(), 0.0);
+  }
 }
 
 TEST_F(Samples, CylinderIroningDragsTheDie) {
