@@ -52,7 +52,7 @@ protected:
     motion["rigid_motion"]["angle_degrees"] = 0.9 * sliding;
     motion["translation_function"] = {{0, 0}, {indented, 0}, {1, 1}};
     motion["rotation_function"] = {{0, 0}, {indented, 0}, {1, 1}};
-    scene["reactions"][0].erase("oscillation_from");
+    scene["reactions"][0]["oscillation_from"] = indented;
     scene["steps"] = 2 + sliding;
     return scene;
   }
@@ -158,15 +158,8 @@ TEST_F(Samples, BlockIroningWithLagrangeElementsSlides) {
 }
 
 TEST_F(Samples, RotatingBlockIroningReportsItsTorque) {
-  Json scene = sample("rotating-ironing/rotating_ironing_n2_short.json");
-  scene["boundary_conditions"][1]["function"] = {{0, 0}, {0.5, 1}, {1, 1}};
-  scene["boundary_conditions"][2]["rigid_motion"]["translation"] = {0.5, 0, 0};
-  scene["boundary_conditions"][2]["rigid_motion"]["angle_degrees"] = 1.8;
-  scene["boundary_conditions"][2]["translation_function"] = {{0, 0}, {0.5, 0}, {1, 1}};
-  scene["boundary_conditions"][2]["rotation_function"] = {{0, 0}, {0.5, 0}, {1, 1}};
-  scene["reactions"][0]["oscillation_from"] = 0.5;
-  scene["steps"] = 4;
-  const Json summary = analyze(scene, "rotating");
+  const Json summary = analyze(
+      rotating_first_steps("rotating-ironing/rotating_ironing_n2_short.json", 2), "rotating");
   const Json& top = summary["steps"].back()["reactions"]["block_top"];
   ASSERT_TRUE(top.contains("moment"));
   // The support turns the block counter-clockwise against the slab: its torque on the block is
