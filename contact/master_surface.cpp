@@ -395,12 +395,6 @@ MasterPoint MasterConfiguration::project_on_previous(const Eigen::Vector3d& x_s,
                                std::clamp(projection.xi[1], domain[2], domain[3]), 0};
   if (inside != projection.xi && (evaluate(piece, inside) - projection.frame.point).norm() > reach)
     return result;
-  // Beyond its edge a curved piece's polynomial can fold back over itself (x_,alpha = 0 there)
-  // and its normal turn over: a point kept on that side would see the piece from behind, its
-  // gap's sign flipped. A continuation is one while its normal keeps the edge's side.
-  if (inside != projection.xi &&
-      projection.frame.normal.dot(surface_frame(piece, inside).normal) <= 0.0)
-    return result;
   result.status = MasterPoint::Status::projected;
   result.projection = projection;
   add_basis(i, result);

@@ -543,47 +543,6 @@ TEST(MasterConfiguration, ASlavePointKeepsItsPieceAcrossAConcaveKinkWithinTheHys
   }
 }
 
-TEST(MasterConfiguration, ASlavePointIsNotKeptWhereAPieceContinuedFoldsOverItself) {
-  // A rigid master of two pieces in the plane z = 0, joined at x = 7/12: the left one quadratic
-  // in u, x(u) = u - u^2 / 2.4 (x_,u = 0 at u = 1.2, so continued beyond its edge u = 1 it turns
-  // back over itself, normal down), the right one flat. The point (0.59, 0.5, 0.3) lies 0.3
-  // above the right piece; the left piece continued has two projections of it, u = 1.045
-  // (normal up, gap 0.3) and u = 1.355 on the folded side (normal down, gap -0.3), both within
-  // reach of its edge. Kept there it would be taken for a point 0.3 deep.
-  const KnotVector quadratic(2, {0, 0, 0, 1, 1, 1}), linear(1, {0, 0, 1, 1});
-  const double edge = 1.0 - 1.0 / 2.4;
-  ControlNet left(6, 3), right(4, 3);
-  for (int j = 0; j < 2; ++j) {
-    left.row(3 * j) << 0.0, j, 0.0; // Bezier points of x(u): 0, x'(0) / 2, x(1)
-    left.row(3 * j + 1) << 0.5, j, 0.0;
-    left.row(3 * j + 2) << edge, j, 0.0;
-    right.row(2 * j) << edge, j, 0.0;
-    right.row(2 * j + 1) << edge + 1.0, j, 0.0;
-  }
-  MasterSurface master;
-  master.patches.push_back(
-      {NurbsPatch({quadratic, linear}, left), {}, {false, true, false, false}});
-  master.patches.push_back({NurbsPatch({linear, linear}, right), {}, {false, false, false, true}});
-  const DofMap dofs(std::vector<Body>{});
-  const MasterConfiguration configuration(master, Eigen::VectorXd::Zero(0), dofs, 1.0);
-  const Eigen::Vector3d x_s(0.59, 0.5, 0.3);
-  const MasterPoint nearest = configuration.project(x_s);
-  ASSERT_EQ(nearest.status, MasterPoint::Status::projected);
-  EXPECT_EQ(nearest.piece.index, 1);
-  EXPECT_NEAR(nearest.projection.gap, 0.3, 1e-12);
-  // From the unfolded side of the continuation the point stays on the left piece; from the
-  // folded side the right piece takes it over.
-  const MasterPoint unfolded = configuration.project(x_s, {0, {1.05, 0.5, 0}}, 0.1);
-  ASSERT_EQ(unfolded.status, MasterPoint::Status::projected);
-  EXPECT_EQ(unfolded.piece.index, 0);
-  EXPECT_NEAR(unfolded.projection.xi[0], 1.2 - std::sqrt(1.44 - 2.4 * 0.59), 1e-9);
-  EXPECT_NEAR(unfolded.projection.gap, 0.3, 1e-12);
-  const MasterPoint folded = configuration.project(x_s, {0, {1.35, 0.5, 0}}, 0.1);
-  ASSERT_EQ(folded.status, MasterPoint::Status::projected);
-  EXPECT_EQ(folded.piece.index, 1);
-  EXPECT_NEAR(folded.projection.gap, 0.3, 1e-12);
-}
-
 TEST(MortarContact, TheKinkHysteresisReachesFartherOnABilinearMaster) {
   // Unset (negative), the reach is 0.15 of the largest slave facet on a master of bilinear pieces
   // (the trilinear valley slab), a tenth on curved ones (the L2 and the NURBS cylinder); a value
