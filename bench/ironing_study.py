@@ -6,8 +6,9 @@ derives, body by body:
   N1  no elevation (the same knot spans: trilinear, C0 at every knot line)
   N2  the scene as it is
   N3  "elevate": ["u=2", "v=2"]
-  L2  no elevation, half the "h" spans in u and v, Lagrange elements of order 2 (the same nodes
-      per direction as N2's control points, plus one)
+  L2  no elevation, floor((n + 1) / 2) of N2's n "h" spans in u and v (half the elements, as
+      `mortise convert` halves them), Lagrange elements of order 2 (as many nodes per direction
+      as N2 has control points, or one fewer)
 runs `mortise analyze` on each and prints one table row per variant: steps converged (of the
 scene's), the Newton iterations per step (median of the steps, and the most of any increment a
 step was cut back into; a step that ends with a relaxation counts its Newton solves, not its
@@ -48,7 +49,7 @@ def variant(scene, name, scene_dir):
             for entry in refine.get("h", []):
                 direction, count = entry.split("=")
                 if direction in ("u", "v"):
-                    count = str(max(1, int(count) // 2))
+                    count = str(max(1, (int(count) + 1) // 2))
                 spans.append(direction + "=" + count)
             refine["h"] = spans
             body["discretization"] = {"type": "lagrange", "order": 2}

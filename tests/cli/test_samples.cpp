@@ -128,7 +128,7 @@ TEST_F(Samples, BlockIroningSlidesWithTheIndentationHeld) {
 
 TEST_F(Samples, BlockIroningWithTrilinearNurbsIndentsLikeN2) {
   // The N1 sample's indentation (its first 2 steps, Uz = -1): C0 contact surfaces whose kinks
-  // the slave points cross; the force within 3% of N2's -8.10 (N3: -8.15).
+  // the slave points cross; the force within 3% of N2's -7.905 (N3: -8.10).
   Json scene = sample("ironing/ironing_n1_short.json");
   scene["steps"] = 2;
   scene["boundary_conditions"][1]["function"] = {{0, 0}, {1, 1}};
@@ -136,7 +136,7 @@ TEST_F(Samples, BlockIroningWithTrilinearNurbsIndentsLikeN2) {
   scene["reactions"][0].erase("oscillation_from");
   const Json summary = analyze(scene, "ironing_n1");
   const double Rz = last_force(summary, "block_top", 2);
-  EXPECT_NEAR(Rz, -8.10, 0.03 * 8.10);
+  EXPECT_NEAR(Rz, -7.905, 0.03 * 7.905);
   EXPECT_LT(std::abs(last_force(summary, "block_top", 1)), 1e-8 * std::abs(Rz)); // symmetric in y
 }
 
@@ -155,6 +155,29 @@ TEST_F(Samples, BlockIroningWithLagrangeElementsSlides) {
   EXPECT_LT(Rz, -5.0);
   EXPECT_GT(Rz, -12.0);
   EXPECT_GT(last_force(summary, "block_top", 0), 0.0); // the trough ahead drags the block
+}
+
+/// The oscillation measure of Rz over a short sample's sliding steps (summary.json).
+double rz_oscillation(const Json& summary) {
+  return summary["oscillation"]["block_top"]["Rz"].get<double>();
+}
+
+TEST_F(Samples, BlockIroningOscillatesLessWithCubicThanWithQuadraticNurbs) {
+  // The N2 and N3 short samples whole (10 sliding steps): the paper's Fig. 8, the oscillation
+  // falling with the order (here 0.46% and 0.13%; on a block of unit elements, as fine as the
+  // slab's, N3's was above N2's: BENCHMARKS.md, session 22).
+  const double n2 = rz_oscillation(analyze(sample("ironing/ironing_n2_short.json"), "n2"));
+  const double n3 = rz_oscillation(analyze(sample("ironing/ironing_n3_short.json"), "n3"));
+  EXPECT_LT(n3, n2);
+}
+
+TEST_F(Samples, RotatingBlockIroningOscillatesLessWithCubicThanWithQuadraticNurbs) {
+  // As above for the paper's Fig. 11 (here 0.35% and 0.10%).
+  const double n2 =
+      rz_oscillation(analyze(sample("rotating-ironing/rotating_ironing_n2_short.json"), "n2"));
+  const double n3 =
+      rz_oscillation(analyze(sample("rotating-ironing/rotating_ironing_n3_short.json"), "n3"));
+  EXPECT_LT(n3, n2);
 }
 
 TEST_F(Samples, RotatingBlockIroningReportsItsTorque) {
