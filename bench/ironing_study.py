@@ -6,9 +6,12 @@ derives, body by body:
   N1  no elevation (the same knot spans: trilinear, C0 at every knot line)
   N2  the scene as it is
   N3  "elevate": ["u=2", "v=2"]
-  L2  no elevation, floor((n + 1) / 2) of N2's n "h" spans in u and v (half the elements, as
-      `mortise convert` halves them), Lagrange elements of order 2 (as many nodes per direction
-      as N2 has control points, or one fewer)
+  L2  no elevation, Lagrange elements of order 2, in every direction the most elements whose
+      nodes are no more than N2's control points there (`mortise convert --matched`'s rule):
+      floor((n + 1) / 2) of n spans where N2 is quadratic (half the elements, the paper's
+      comparison at one contact surface resolution), floor(n / 2) (at least 1) where it is
+      linear (through the thickness: the slab's 2 linear spans, 3 control points, become 1
+      quadratic element, 3 nodes)
 runs `mortise analyze` on each and prints one table row per variant: steps converged (of the
 scene's), the Newton iterations per step (median of the steps, and the most of any increment a
 step was cut back into; a step that ends with a relaxation counts its Newton solves, not its
@@ -41,15 +44,17 @@ def variant(scene, name, scene_dir):
         refine = body.setdefault("refine", {})
         if name == "N2":
             continue
-        refine.pop("elevate", None)
+        elevation = dict(entry.split("=") for entry in refine.pop("elevate", []))
         if name == "N3":
             refine["elevate"] = ["u=2", "v=2"]
         elif name == "L2":
             spans = []
             for entry in refine.get("h", []):
                 direction, count = entry.split("=")
-                if direction in ("u", "v"):
-                    count = str(max(1, (int(count) + 1) // 2))
+                # N2's control points there: n + p (p = 1 + its elevation of the trilinear
+                # geometry); L2 gets the most elements whose 2 m + 1 nodes are no more.
+                points = int(count) + 1 + int(elevation.get(direction, 0))
+                count = str(max(1, (points - 1) // 2))
                 spans.append(direction + "=" + count)
             refine["h"] = spans
             body["discretization"] = {"type": "lagrange", "order": 2}
