@@ -3,11 +3,14 @@
 
 Table 1: the largest first step (the magnitude of the prescribed Uz) that converges without a
 cutback, for the augmented Lagrangian and for penalty with eps_N = 1e1 ... 1e4, found by
-bisection between a step that converges and one that does not.
+bisection between a step that converges and one that does not. The steps that converge need
+not form an interval (BENCHMARKS.md, session 23): --grid H also runs every first step H, 2 H,
+... up to 0.25 and reports, per method, the sizes that converge, the first that fails and the
+largest that converges.
 Table 2: the residual norms of one representative step of size 0.0071 (the 10th) with AL.
 
 Usage: bench/ring_tables.py [--mortise build/cli/mortise] [--scene samples/ring/ring_n2.json]
-       [--out out/ring_tables] [--bisections 7]
+       [--out out/ring_tables] [--bisections 7] [--grid 0.005]
 Writes OUT/tables.json and prints both tables. Each trial is one `mortise analyze` run.
 """
 import argparse
@@ -54,6 +57,7 @@ def main():
     parser.add_argument("--scene", default="samples/ring/ring_n2.json")
     parser.add_argument("--out", default="out/ring_tables")
     parser.add_argument("--bisections", type=int, default=7)
+    parser.add_argument("--grid", type=float, help="also every first step on this grid")
     args = parser.parse_args()
     os.makedirs(args.out, exist_ok=True)
     with open(args.scene) as f:
@@ -86,10 +90,25 @@ def main():
                 good = size
             else:
                 bad = size
-        table1.append({"method": method, "eps_N": eps_N, "largest_first_step": good,
-                       "first_failing": bad})
+        row = {"method": method, "eps_N": eps_N, "largest_first_step": good,
+               "first_failing": bad}
         print(f"Table 1: {method:8s} eps_N {eps_N:8g}: largest first step {good:.4f} "
               f"(fails at {bad:.4f})", flush=True)
+        if args.grid:
+            count = int(0.25 / args.grid + 1e-9)
+            sizes = [round(args.grid * k, 10) for k in range(1, count + 1)]
+            converged = [size for size in sizes if run(
+                args.mortise, first_step(base, method, eps_N, size), args.out,
+                f"grid_{method}_{eps_N:g}_{size:.6f}")["status"] == "converged"]
+            failing = [size for size in sizes if size not in converged]
+            row["grid"] = {"step": args.grid, "converged": converged,
+                           "first_failing": failing[0] if failing else None,
+                           "largest_converged": converged[-1] if converged else None}
+            print(f"  grid of {args.grid:g}: {len(converged)} of {len(sizes)} converge, the "
+                  f"first failing {row['grid']['first_failing']}, the largest converging "
+                  f"{row['grid']['largest_converged']}: " +
+                  " ".join(f"{size:g}" for size in converged), flush=True)
+        table1.append(row)
 
     scene = json.loads(json.dumps(base))
     n = 10
