@@ -142,8 +142,8 @@ TEST_F(Samples, BlockIroningWithTrilinearNurbsIndentsLikeN2) {
 
 TEST_F(Samples, BlockIroningWithLagrangeElementsSlides) {
   // The L2 sample's indentation and its first sliding step (Ux = 0.25, the paper's step size):
-  // C0 contact surfaces, and the active set at the block's trailing edge that used to cycle
-  // (the anti-cycling rule, `hold_after`).
+  // C0 contact surfaces, 9 Newton iterations in the sliding step (the anti-cycling rule's own
+  // tests are in tests/analysis/test_newton.cpp and tests/contact/test_mortar_contact.cpp).
   Json scene = sample("ironing/ironing_l2_short.json");
   scene["boundary_conditions"][1]["function"] = {{0, 0}, {2.0 / 3, 1}, {1, 1}};
   scene["boundary_conditions"][2]["rigid_motion"]["translation"] = {0.25, 0, 0};
