@@ -77,6 +77,11 @@ double last_force(const Json& summary, const std::string& group, int component) 
   return summary["steps"].back()["reactions"][group]["force"][component].get<double>();
 }
 
+/// The oscillation measure of Rz over a short sample's sliding steps (summary.json).
+double rz_oscillation(const Json& summary) {
+  return summary["oscillation"]["block_top"]["Rz"].get<double>();
+}
+
 } // namespace
 
 TEST_F(Samples, RingTwoLayersPressedIntoTheSlab) {
@@ -142,8 +147,8 @@ TEST_F(Samples, BlockIroningWithTrilinearNurbsIndentsLikeN2) {
 
 TEST_F(Samples, BlockIroningWithLagrangeElementsSlides) {
   // The L2 sample's indentation and its first sliding step (Ux = 0.25, the paper's step size):
-  // C0 contact surfaces, 9 Newton iterations in the sliding step (the anti-cycling rule's own
-  // tests are in tests/analysis/test_newton.cpp and tests/contact/test_mortar_contact.cpp).
+  // C0 contact surfaces; the sliding step takes 9 Newton iterations, analyze() checks at most 10
+  // (the anti-cycling rule's own tests: tests/analysis/test_newton.cpp, test_mortar_contact.cpp).
   Json scene = sample("ironing/ironing_l2_short.json");
   scene["boundary_conditions"][1]["function"] = {{0, 0}, {2.0 / 3, 1}, {1, 1}};
   scene["boundary_conditions"][2]["rigid_motion"]["translation"] = {0.25, 0, 0};
@@ -155,11 +160,6 @@ TEST_F(Samples, BlockIroningWithLagrangeElementsSlides) {
   EXPECT_LT(Rz, -5.0);
   EXPECT_GT(Rz, -12.0);
   EXPECT_GT(last_force(summary, "block_top", 0), 0.0); // the trough ahead drags the block
-}
-
-/// The oscillation measure of Rz over a short sample's sliding steps (summary.json).
-double rz_oscillation(const Json& summary) {
-  return summary["oscillation"]["block_top"]["Rz"].get<double>();
 }
 
 TEST_F(Samples, BlockIroningOscillatesLessWithCubicThanWithQuadraticNurbs) {
