@@ -2,15 +2,19 @@
 """The elastic ring's Tables 1 and 2 (the paper's sect. 6.2; benchmarks.md sect. 2).
 
 Table 1: the largest first step (the magnitude of the prescribed Uz) that converges without a
-cutback, for the augmented Lagrangian and for penalty with eps_N = 1e1 ... 1e4, found by
-bisection between a step that converges and one that does not. The steps that converge need
-not form an interval (BENCHMARKS.md, session 23): --grid H also runs every first step H, 2 H,
-... up to 0.25 and reports, per method, the sizes that converge, the first that fails and the
-largest that converges.
+cutback, for the augmented Lagrangian and for penalty with eps_N = 1e1 ... 1e4: the largest size
+below which every first step converges. The sizes that converge do not form an interval
+(BENCHMARKS.md, sessions 23 and 24: isolated failures among sizes that converge, for every
+method), so a bisection between a step that converges and one that does not finds some edge of
+that set, not its first one, unless the bracket holds no other failure: the sizes are scanned
+upward from 0.0005 by a factor of --growth (1.05) to the first that fails, and bisected between
+it and the last that converged. --grid H also runs every first step H, 2 H, ... up to 0.25 and
+reports, per method, the sizes that converge, the first that fails and the largest that
+converges.
 Table 2: the residual norms of one representative step of size 0.0071 (the 10th) with AL.
 
 Usage: bench/ring_tables.py [--mortise build/cli/mortise] [--scene samples/ring/ring_n2.json]
-       [--out out/ring_tables] [--bisections 7] [--grid 0.005]
+       [--out out/ring_tables] [--growth 1.05] [--bisections 7] [--grid 0.005]
 Writes OUT/tables.json and prints both tables. Each trial is one `mortise analyze` run.
 """
 import argparse
@@ -56,6 +60,8 @@ def main():
     parser.add_argument("--mortise", default="build/cli/mortise")
     parser.add_argument("--scene", default="samples/ring/ring_n2.json")
     parser.add_argument("--out", default="out/ring_tables")
+    parser.add_argument("--growth", type=float, default=1.05,
+                        help="the factor between scanned first steps")
     parser.add_argument("--bisections", type=int, default=7)
     parser.add_argument("--grid", type=float, help="also every first step on this grid")
     args = parser.parse_args()
@@ -71,18 +77,16 @@ def main():
     for method, eps_N in [("al", 10.0), ("penalty", 1e1), ("penalty", 1e2), ("penalty", 1e3),
                           ("penalty", 1e4)]:
         good, bad = 0.0, None
-        size = 0.0025
-        while bad is None and size < 0.25:  # grow until a step fails
+        size = 0.0005
+        while bad is None and size <= 0.25:  # up to the first step that fails
             name = f"t1_{method}_{eps_N:g}_{size:.6f}"
             ok = run(args.mortise, first_step(base, method, eps_N, size), args.out,
                      name)["status"] == "converged"
             if ok:
-                good, size = size, 2 * size
+                good, size = size, args.growth * size
             else:
                 bad = size
-        if bad is None:
-            bad = 0.25
-        for _ in range(args.bisections):
+        for _ in range(args.bisections if bad is not None else 0):
             size = 0.5 * (good + bad)
             name = f"t1_{method}_{eps_N:g}_{size:.6f}"
             if run(args.mortise, first_step(base, method, eps_N, size), args.out,
@@ -92,8 +96,9 @@ def main():
                 bad = size
         row = {"method": method, "eps_N": eps_N, "largest_first_step": good,
                "first_failing": bad}
-        print(f"Table 1: {method:8s} eps_N {eps_N:8g}: largest first step {good:.4f} "
-              f"(fails at {bad:.4f})", flush=True)
+        print(f"Table 1: {method:8s} eps_N {eps_N:8g}: largest first step {good:.4f} " +
+              (f"(fails at {bad:.4f})" if bad is not None else "(every size up to 0.25)"),
+              flush=True)
         if args.grid:
             count = int(0.25 / args.grid + 1e-9)
             sizes = [round(args.grid * k, 10) for k in range(1, count + 1)]

@@ -32,8 +32,16 @@
 // it penetrate; taken all at once, those points hold the outer rings in tension, and (41) then
 // releases one ring per iteration (the lever of the elastic surface keeps the next ring
 // pressed): 10 iterations on the Hertz mesh with u = 160 graded. Taking the deepest first does
-// not overshoot (4 iterations). The converged state obeys (41): the limit only withholds points
-// that the next evaluation offers again, and it never withholds the deepest.
+// not overshoot (4 iterations). Its mirror (`ContactPair::release_limit`): of the points that
+// (41) switches off in such a step, only the most tensile, lambda_hat_A >= 0.7 times the largest
+// lambda_hat_A among them, are let go. A first solve whose zone is too large (a prescribed
+// motion that pushes a body deep into another: the ring's first step, Table 1) closes every
+// penetrating point exactly and holds the outer ones in tension; letting all of them go at once
+// leaves too small a zone, whose points (41) then lets go of in turn (the ring at 0.035:
+// 18 -> 8 -> 0 active, then inverted slab elements and no convergence; with the limit 18 -> 16
+// -> 12, back to 16, converged in 8 iterations). A point either limit withholds is held like the
+// anti-cycling rule's (below): settled() lets go of it near convergence, and the converged state
+// obeys (41). Neither withholds the extreme point of its kind.
 //
 // Open supports (`ContactPair::open_support`, on for Lagrange slaves, off for NURBS: the scene's
 // default): a control point is active only if its support has been touched in the step:
@@ -97,6 +105,10 @@ struct ContactPair {
   /// them) are taken, the deepest new penetrations first; the others wait for the next
   /// evaluation. 0: off (every new point at once).
   double growth_limit = 0.7;
+  /// The same for the points that (41) switches off in such a step: only those with
+  /// lambda_hat_A >= release_limit * (the largest lambda_hat of them) are let go, the most
+  /// tensile first. 0: off (every such point at once).
+  double release_limit = 0.7;
   /// Off: the tangent has the main part only (for comparisons; the run then loses quadratic
   /// convergence on curved masters).
   bool geometric_tangent = true;
@@ -166,7 +178,7 @@ private:
   struct History {
     std::vector<char> touched, active;
     std::vector<int> switches; ///< per control point: changes of its active flag in the solve
-    std::vector<char> held;    ///< kept against (41) by the anti-cycling rule
+    std::vector<char> held;    ///< kept against (41) by the anti-cycling rule or a limit
     std::vector<std::vector<MasterPiece>> pieces;
   };
   /// Per pair: the history of the last evaluation, and of the one before it. An evaluation
@@ -175,7 +187,8 @@ private:
   /// the trials that were made from it).
   std::vector<History> latest_, committed_;
   std::array<std::vector<History>, 2> saved_; ///< latest_ as save_history() found it, per slot
-  /// Per pair: the step being solved started with no active point (the growth limit applies).
+  /// Per pair: the step being solved started with no active point (the growth and release
+  /// limits apply).
   std::vector<char> establishing_;
   /// Per pair and control point: let go by settled() in this solve (not held again).
   std::vector<std::vector<char>> released_;

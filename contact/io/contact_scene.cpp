@@ -88,7 +88,8 @@ ContactScene read_contact(const Scene& scene) {
     const Context at = top[k];
     json::expect_keys(j, at, {"slave", "master"},
                       {"name", "method", "eps_N", "gauss_points", "search_margin", "initial_gap",
-                       "kink_hysteresis", "growth_limit", "hold_after", "open_support", "profile"});
+                       "kink_hysteresis", "growth_limit", "release_limit", "hold_after",
+                       "open_support", "profile"});
     ContactPair pair;
     const Json& s = j["slave"];
     json::expect_keys(s, at["slave"], {"body", "face"}, {});
@@ -144,6 +145,11 @@ ContactScene read_contact(const Scene& scene) {
       pair.growth_limit = json::number_at(j["growth_limit"], at["growth_limit"]);
       if (!(pair.growth_limit >= 0 && pair.growth_limit < 1))
         at["growth_limit"].fail("expected a fraction >= 0 and < 1 (0: off)");
+    }
+    if (j.contains("release_limit")) {
+      pair.release_limit = json::number_at(j["release_limit"], at["release_limit"]);
+      if (!(pair.release_limit >= 0 && pair.release_limit < 1))
+        at["release_limit"].fail("expected a fraction >= 0 and < 1 (0: off)");
     }
     if (j.contains("hold_after")) {
       pair.hold_after = json::integer_at(j["hold_after"], at["hold_after"]);

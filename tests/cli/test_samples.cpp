@@ -114,6 +114,29 @@ TEST_F(Samples, RingWithLagrangeElementsHasNegativePressureAtTheContactEdge) {
   EXPECT_LT(first["min"].get<double>(), -0.05 * first["max"].get<double>());
 }
 
+TEST_F(Samples, RingFirstStepsWithTheAugmentedLagrangianConvergeUpToTableOnesLimit) {
+  // Table 1's study (bench/ring_tables.py): the ring N2 sample reduced to one step of size Uz,
+  // no cutback, 20 iterations, no relaxation. With AL every size up to 0.045 converges
+  // (BENCHMARKS.md, session 24: the limit 0.046); without the release limit (mortar_contact.hpp)
+  // 0.035 and 0.045 do not (the first solve's zone is let go of at once: 18 -> 8 -> 0 active).
+  for (int k = 1; k <= 9; ++k) {
+    const double size = 0.005 * k;
+    Json scene = sample("ring/ring_n2.json");
+    for (Json& c : scene["boundary_conditions"])
+      if (c.contains("displacement"))
+        c["displacement"]["z"] = -size;
+    scene["steps"] = 1;
+    scene["solver"] = {
+        {"max_cutbacks", 0}, {"max_iterations", 20}, {"max_relaxation_iterations", 0}};
+    const std::string name = "ring_first_step_" + std::to_string(k);
+    const fs::path file = dir / (name + ".json");
+    std::ofstream(file) << scene.dump(1);
+    const auto [status, output] =
+        mortise::test::run_mortise("analyze " + file.string() + " -q -o " + (dir / name).string());
+    EXPECT_EQ(status, 0) << "Uz = -" << size << ": " << output;
+  }
+}
+
 TEST_F(Samples, BlockIroningSlidesWithTheIndentationHeld) {
   // Indentation Uz = -1 in 2 steps, then 2 sliding steps of 0.25 (the paper's step size).
   Json scene = sample("ironing/ironing_n2_short.json");

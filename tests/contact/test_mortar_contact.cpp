@@ -650,17 +650,23 @@ struct SwitchingCase {
   DofMap dofs{scene.bodies};
   std::unique_ptr<MortarContact> contact;
   Eigen::VectorXd x;
-  explicit SwitchingCase(int hold_after) {
+  explicit SwitchingCase(int hold_after, double growth_limit = 0.7, double release_limit = 0.7) {
     std::vector<ContactPair> pairs;
     pairs.push_back(scene.pair(ContactMethod::augmented_lagrangian));
     pairs[0].hold_after = hold_after;
+    pairs[0].growth_limit = growth_limit;
+    pairs[0].release_limit = release_limit;
     contact = std::make_unique<MortarContact>(std::move(pairs), dofs);
     x.setZero(dofs.n_dofs + contact->n_unknowns());
     for (const int node : contact->pairs()[0].slave.nodes)
       x[dofs.dof(0, node, 2)] = -0.05;
   }
   int evaluate(bool active, int iteration, bool replaces_last = false) {
-    x.tail(contact->n_unknowns()).setConstant(active ? -1.0 : 2.0);
+    return evaluate(Eigen::VectorXd::Constant(contact->n_unknowns(), active ? -1.0 : 2.0),
+                    iteration, replaces_last);
+  }
+  int evaluate(const Eigen::VectorXd& multipliers, int iteration, bool replaces_last = false) {
+    x.tail(contact->n_unknowns()) = multipliers;
     Eigen::VectorXd R = Eigen::VectorXd::Zero(x.size());
     contact->add(x, dofs.n_dofs, {iteration, 1.0, replaces_last}, R, nullptr);
     return contact->states()[0].n_active;
@@ -692,6 +698,41 @@ TEST(MortarContact, APointThatSwitchedTwiceIsHeldUntilSettled) {
     // a new solve counts from zero
     EXPECT_EQ(c.evaluate(true, 0), n);
     EXPECT_EQ(c.evaluate(false, 1), 0);
+  }
+}
+
+TEST(MortarContact, EstablishingContactLetsGoOfTheMostTensilePointsFirst) {
+  // A step that starts with no active point, whose next iterate closes every point (the growth
+  // limit off), and whose multipliers then turn tensile: lambda_A = 100 at every other control
+  // point, 10 at the rest. (41) lets go of all of them at once; the release limit only of the
+  // most tensile (lambda_hat_A >= 0.7 of the largest), and holds the others until settled().
+  for (const double release_limit : {0.0, 0.7}) {
+    SwitchingCase c(0, 0.0, release_limit);
+    const int n = c.contact->pairs()[0].slave.n_points();
+    Eigen::VectorXd tensile = Eigen::VectorXd::Constant(n, 10.0);
+    for (int a = 0; a < n; a += 2)
+      tensile[a] = 100.0;
+    const int most_tensile = (n + 1) / 2;
+    EXPECT_EQ(c.evaluate(false, 0), 0); // a cold start
+    EXPECT_EQ(c.evaluate(true, 1), n);
+    if (release_limit == 0.0) {
+      EXPECT_EQ(c.evaluate(tensile, 2), 0);
+      EXPECT_TRUE(c.contact->settled());
+      continue;
+    }
+    EXPECT_EQ(c.evaluate(tensile, 2), n - most_tensile);
+    const std::vector<char>& active = c.contact->states()[0].active;
+    for (int a = 0; a < n; ++a)
+      EXPECT_EQ(active[a], a % 2) << a;
+    EXPECT_NE(c.contact->status().find(std::to_string(n - most_tensile) + " held"),
+              std::string::npos)
+        << c.contact->status();
+    EXPECT_FALSE(c.contact->settled());
+    EXPECT_EQ(c.evaluate(tensile, 2, true), 0) << "let go: (41) again";
+    EXPECT_TRUE(c.contact->settled());
+    // a step that starts in contact obeys (41) from its first iteration
+    EXPECT_EQ(c.evaluate(true, 0), n);
+    EXPECT_EQ(c.evaluate(tensile, 1), 0);
   }
 }
 

@@ -68,17 +68,20 @@ TEST(ContactScene, ReadsAGoodScene) {
   EXPECT_TRUE(c.master.rigid());
   EXPECT_EQ(c.master.patches.size(), 1u);
   EXPECT_TRUE(c.master.patches[0].nodes.empty());
-  EXPECT_EQ(b.growth_limit, 0.7); // (the default)
+  EXPECT_EQ(b.growth_limit, 0.7);  // (the default)
+  EXPECT_EQ(b.release_limit, 0.7); // (the default)
   // the optional keys of a pair are read
   const ContactPair tuned = read_contact(parse_scene(with(good, "\"initial_gap\": 0.01",
                                                           "\"initial_gap\": 0.01, "
                                                           "\"growth_limit\": 0.5, "
+                                                          "\"release_limit\": 0.25, "
                                                           "\"hold_after\": 3, "
                                                           "\"open_support\": true, "
                                                           "\"kink_hysteresis\": 0.2"),
                                                      "scene.json", MORTISE_SAMPLES_DIR))
                                 .pairs[1];
   EXPECT_EQ(tuned.growth_limit, 0.5);
+  EXPECT_EQ(tuned.release_limit, 0.25);
   EXPECT_EQ(tuned.hold_after, 3);
   EXPECT_EQ(b.hold_after, 2); // (the default)
   EXPECT_TRUE(tuned.open_support);
@@ -120,6 +123,10 @@ TEST(ContactScene, ErrorsNameTheFileAndTheJsonPath) {
       error_of(with(good, "\"initial_gap\": 0.01", "\"initial_gap\": 0.01, \"growth_limit\": 1"))
           .find("contact[1].growth_limit: expected a fraction >= 0 and < 1"),
       std::string::npos);
+  EXPECT_NE(error_of(with(good, "\"initial_gap\": 0.01",
+                          "\"initial_gap\": 0.01, \"release_limit\": -0.1"))
+                .find("contact[1].release_limit: expected a fraction >= 0 and < 1"),
+            std::string::npos);
   EXPECT_NE(
       error_of(with(good, "\"initial_gap\": 0.01", "\"initial_gap\": 0.01, \"hold_after\": -1"))
           .find("contact[1].hold_after: expected a number of switches >= 0"),
