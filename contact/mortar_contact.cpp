@@ -286,35 +286,24 @@ void MortarContact::add(const Eigen::VectorXd& x, int first, const Evaluation& a
     const bool none_active =
         std::none_of(state.active.begin(), state.active.end(), [](char c) { return c; });
     const std::vector<char>& last = before.active;
-    std::vector<char>& released = released_[k];
-    if (at.iteration == 0 || static_cast<int>(released.size()) != n)
-      released.assign(n, 0);
-    now.held.assign(n, 0);
-    now.switches.assign(n, 0);
     if (at.iteration == 0)
       establishing_[k] = none_active;
     else if (establishing_[k] && static_cast<int>(last.size()) == n) {
       // Establishing contact (`growth_limit`, `release_limit`): of the points that (41) switches
       // on, the deepest first; of those it switches off, the most tensile first. The others keep
-      // their flags (held, until settled() lets go of them).
+      // their flags and are offered again at the next evaluation.
       double deepest = 0.0, most_tensile = 0.0;
       for (int a = 0; a < n; ++a)
-        if (!released[a] && state.active[a] != last[a]) {
+        if (state.active[a] != last[a]) {
           deepest = std::min(deepest, lambda_hat[a]);
           most_tensile = std::max(most_tensile, lambda_hat[a]);
         }
-      for (int a = 0; a < n; ++a) {
-        if (released[a] || state.active[a] == last[a])
-          continue;
-        const bool waits =
-            state.active[a]
-                ? pair.growth_limit > 0 && lambda_hat[a] > pair.growth_limit * deepest
-                : pair.release_limit > 0 && lambda_hat[a] < pair.release_limit * most_tensile;
-        if (waits) {
+      for (int a = 0; a < n; ++a)
+        if (state.active[a] != last[a] &&
+            (state.active[a]
+                 ? pair.growth_limit > 0 && lambda_hat[a] > pair.growth_limit * deepest
+                 : pair.release_limit > 0 && lambda_hat[a] < pair.release_limit * most_tensile))
           state.active[a] = last[a];
-          now.held[a] = 1;
-        }
-      }
     }
     if (at.iteration == 0 && pair.initial_gap >= 0 && none_active)
       for (int a = 0; a < n; ++a)
@@ -323,6 +312,11 @@ void MortarContact::add(const Eigen::VectorXd& x, int first, const Evaluation& a
           state.active[a] = 1;
     // Anti-cycling (`hold_after`): a point whose flag has changed that often in this solve keeps
     // it (held) until settled() lets go of it, near convergence.
+    std::vector<char>& released = released_[k];
+    if (at.iteration == 0 || static_cast<int>(released.size()) != n)
+      released.assign(n, 0);
+    now.held.assign(n, 0);
+    now.switches.assign(n, 0);
     if (at.iteration > 0 && static_cast<int>(last.size()) == n &&
         static_cast<int>(before.switches.size()) == n)
       for (int a = 0; a < n; ++a) {

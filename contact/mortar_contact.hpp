@@ -39,9 +39,9 @@
 // penetrating point exactly and holds the outer ones in tension; letting all of them go at once
 // leaves too small a zone, whose points (41) then lets go of in turn (the ring at 0.035:
 // 18 -> 8 -> 0 active, then inverted slab elements and no convergence; with the limit 18 -> 16
-// -> 12, back to 16, converged in 8 iterations). A point either limit withholds is held like the
-// anti-cycling rule's (below): settled() lets go of it near convergence, and the converged state
-// obeys (41). Neither withholds the extreme point of its kind.
+// -> 14 ... 16 active, converged in 8 iterations). The converged state obeys (41): the limits
+// only withhold points that the next evaluation offers again, and neither withholds the extreme
+// point of its kind, whose switch the residual then shows.
 //
 // Open supports (`ContactPair::open_support`, on for Lagrange slaves, off for NURBS: the scene's
 // default): a control point is active only if its support has been touched in the step:
@@ -178,7 +178,7 @@ private:
   struct History {
     std::vector<char> touched, active;
     std::vector<int> switches; ///< per control point: changes of its active flag in the solve
-    std::vector<char> held;    ///< kept against (41) by the anti-cycling rule or a limit
+    std::vector<char> held;    ///< kept against (41) by the anti-cycling rule
     std::vector<std::vector<MasterPiece>> pieces;
   };
   /// Per pair: the history of the last evaluation, and of the one before it. An evaluation

@@ -705,7 +705,7 @@ TEST(MortarContact, EstablishingContactLetsGoOfTheMostTensilePointsFirst) {
   // A step that starts with no active point, whose next iterate closes every point (the growth
   // limit off), and whose multipliers then turn tensile: lambda_A = 100 at every other control
   // point, 10 at the rest. (41) lets go of all of them at once; the release limit only of the
-  // most tensile (lambda_hat_A >= 0.7 of the largest), and holds the others until settled().
+  // most tensile (lambda_hat_A >= 0.7 of the largest); the others at the next evaluation.
   for (const double release_limit : {0.0, 0.7}) {
     SwitchingCase c(0, 0.0, release_limit);
     const int n = c.contact->pairs()[0].slave.n_points();
@@ -717,19 +717,14 @@ TEST(MortarContact, EstablishingContactLetsGoOfTheMostTensilePointsFirst) {
     EXPECT_EQ(c.evaluate(true, 1), n);
     if (release_limit == 0.0) {
       EXPECT_EQ(c.evaluate(tensile, 2), 0);
-      EXPECT_TRUE(c.contact->settled());
       continue;
     }
     EXPECT_EQ(c.evaluate(tensile, 2), n - most_tensile);
     const std::vector<char>& active = c.contact->states()[0].active;
     for (int a = 0; a < n; ++a)
       EXPECT_EQ(active[a], a % 2) << a;
-    EXPECT_NE(c.contact->status().find(std::to_string(n - most_tensile) + " held"),
-              std::string::npos)
-        << c.contact->status();
-    EXPECT_FALSE(c.contact->settled());
-    EXPECT_EQ(c.evaluate(tensile, 2, true), 0) << "let go: (41) again";
-    EXPECT_TRUE(c.contact->settled());
+    EXPECT_TRUE(c.contact->settled()); // (nothing held: the limit is not the anti-cycling rule)
+    EXPECT_EQ(c.evaluate(tensile, 3), 0) << "the others at the next evaluation";
     // a step that starts in contact obeys (41) from its first iteration
     EXPECT_EQ(c.evaluate(true, 0), n);
     EXPECT_EQ(c.evaluate(tensile, 1), 0);
