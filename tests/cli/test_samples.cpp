@@ -31,15 +31,18 @@ protected:
     return scene;
   }
 
-  /// A ring sample shortened to its first 3 steps of the same size (Uz = -0.01 each).
-  static Json ring_first_steps(const std::string& name) {
+  /// A ring sample shortened to `steps` steps that press its ends down by `uz` in all.
+  static Json ring_pressed(const std::string& name, double uz, int steps) {
     Json scene = sample(name);
     for (Json& c : scene["boundary_conditions"])
       if (c.contains("displacement"))
-        c["displacement"]["z"] = -0.03;
-    scene["steps"] = 3;
+        c["displacement"]["z"] = uz;
+    scene["steps"] = steps;
     return scene;
   }
+
+  /// A ring sample shortened to its first 3 steps of the same size (Uz = -0.01 each).
+  static Json ring_first_steps(const std::string& name) { return ring_pressed(name, -0.03, 3); }
 
   /// A rotating ironing sample shortened to its indentation and `sliding` steps of the paper's
   /// size (0.25 and 0.9 degrees each).
@@ -57,12 +60,17 @@ protected:
     return scene;
   }
 
-  /// Runs a scene; returns its summary.json (and fails the test if the run failed).
-  Json analyze(const Json& scene, const std::string& name) {
+  /// Runs `mortise analyze` on a scene; returns its exit status and output.
+  mortise::test::CommandResult run(const Json& scene, const std::string& name) {
     const fs::path file = dir / (name + ".json");
     std::ofstream(file) << scene.dump(1);
-    const auto [status, output] =
-        mortise::test::run_mortise("analyze " + file.string() + " -q -o " + (dir / name).string());
+    return mortise::test::run_mortise("analyze " + file.string() + " -q -o " +
+                                      (dir / name).string());
+  }
+
+  /// Runs a scene; returns its summary.json (and fails the test if the run failed).
+  Json analyze(const Json& scene, const std::string& name) {
+    const auto [status, output] = run(scene, name);
     EXPECT_EQ(status, 0) << output;
     std::ifstream in(dir / name / "summary.json");
     Json summary = Json::parse(in);
@@ -122,18 +130,10 @@ TEST_F(Samples, RingFirstStepsWithTheAugmentedLagrangianConvergeUpToTableOnesLim
   // of at once: 18 -> 8 -> 0 active).
   for (int k = 1; k <= 9; ++k) {
     const double size = 0.005 * k;
-    Json scene = sample("ring/ring_n2.json");
-    for (Json& c : scene["boundary_conditions"])
-      if (c.contains("displacement"))
-        c["displacement"]["z"] = -size;
-    scene["steps"] = 1;
+    Json scene = ring_pressed("ring/ring_n2.json", -size, 1);
     scene["solver"] = {
         {"max_cutbacks", 0}, {"max_iterations", 20}, {"max_relaxation_iterations", 0}};
-    const std::string name = "ring_first_step_" + std::to_string(k);
-    const fs::path file = dir / (name + ".json");
-    std::ofstream(file) << scene.dump(1);
-    const auto [status, output] =
-        mortise::test::run_mortise("analyze " + file.string() + " -q -o " + (dir / name).string());
+    const auto [status, output] = run(scene, "ring_first_step_" + std::to_string(k));
     EXPECT_EQ(status, 0) << "Uz = -" << size << ": " << output;
   }
 }
