@@ -40,6 +40,7 @@ void StaticSolver::add_contribution(SystemContribution& contribution) {
   MORTISE_CHECK(time_ == 0.0 && n_solves_ == 0, "contributions are added before the first solve");
   offsets_.push_back(static_cast<int>(u_.size()));
   contributions_.push_back(&contribution);
+  converged_history_.push_back(contribution.committed_history());
   u_.conservativeResize(u_.size() + contribution.n_unknowns());
   u_.tail(contribution.n_unknowns()).setZero();
   reactions_.setZero(u_.size());
@@ -138,37 +139,48 @@ void StaticSolver::converge_to(const Eigen::VectorXd& before, double time_before
   time_ = t;
   reactions_ = reactions;
   constrained_ = constrained;
-  for (SystemContribution* c : contributions_)
-    c->save_history(SystemContribution::HistorySlot::converged); // (where a continuation starts)
+  converged_history_.clear();
+  for (SystemContribution* c : contributions_) {
+    c->commit();
+    converged_history_.push_back(c->committed_history());
+  }
+}
+
+void StaticSolver::restore_converged_history() {
+  for (std::size_t k = 0; k < contributions_.size(); ++k)
+    contributions_[k]->restore_history(converged_history_[k]);
 }
 
 bool StaticSolver::contributions_settled() {
   bool all = true;
   for (SystemContribution* c : contributions_)
-    all = c->settled() && all; // (every one lets go of what it held)
+    all = !c->release_held() && all; // (every one lets go of what it held)
   return all;
 }
 
-StaticSolver::Residual
-StaticSolver::complete_residual(const Eigen::VectorXd& u, const Eigen::VectorXd& R_bulk,
-                                const SystemContribution::Evaluation& at,
-                                const std::vector<char>& constrained, const Eigen::VectorXd& f_ext,
-                                Eigen::VectorXd& r, Eigen::VectorXd& out_of_balance,
-                                std::vector<Eigen::Triplet<double>>& entries) {
+void StaticSolver::transact(void (SystemContribution::*transaction)()) {
+  for (SystemContribution* c : contributions_)
+    (c->*transaction)();
+}
+
+StaticSolver::Residual StaticSolver::complete_residual(
+    const Eigen::VectorXd& u, const Eigen::VectorXd& R_bulk, double time,
+    const std::vector<char>& constrained, const Eigen::VectorXd& f_ext, Eigen::VectorXd& r,
+    Eigen::VectorXd& out_of_balance, std::vector<Eigen::Triplet<double>>& entries) {
   const int n = assembler_.dofs().n_dofs;
   Residual result;
   Eigen::VectorXd R = Eigen::VectorXd::Zero(u.size());
   R.head(n) = R_bulk;
   entries.clear();
   for (std::size_t k = 0; k < contributions_.size(); ++k) {
-    contributions_[k]->add(u, offsets_[k], at, R, &entries);
+    contributions_[k]->evaluate(u, offsets_[k], time, R, &entries);
     result.status += (result.status.empty() ? "" : ", ") + contributions_[k]->status();
     result.state.append(contributions_[k]->discrete_state());
   }
   Eigen::VectorXd f = f_ext;
   if (has_follower_loads(loads_)) {
     Eigen::VectorXd f_u = f.head(n);
-    add_follower_loads(bodies_, assembler_.dofs(), loads_, at.time, u.head(n), f_u, &assembler_);
+    add_follower_loads(bodies_, assembler_.dofs(), loads_, time, u.head(n), f_u, &assembler_);
     f.head(n) = f_u;
   }
   r = R - f;
@@ -241,7 +253,9 @@ StepRecord StaticSolver::solve_to(double t, Verbosity verbosity, std::ostream& l
   const bool follower = has_follower_loads(loads_);
   Eigen::VectorXd R_bulk, r(n_total), out_of_balance;
   std::vector<Eigen::Triplet<double>> entries;
+  transact(&SystemContribution::begin_increment);
   auto fail = [&](const std::string& why, bool fatal = false) {
+    transact(&SystemContribution::roll_back);
     record.failure = why;
     record.fatal = fatal;
     record.converged = false;
@@ -252,6 +266,7 @@ StepRecord StaticSolver::solve_to(double t, Verbosity verbosity, std::ostream& l
   auto accept = [&](const Eigen::VectorXd& u, double norm) {
     record.iterations.push_back(
         {norm, 0.0, record.iterations.empty() ? 1.0 : record.iterations.back().step_length});
+    transact(&SystemContribution::accept);
     converge_to(u_, time_, u, t, out_of_balance, constrained);
     record.converged = true;
     record.seconds =
@@ -264,7 +279,6 @@ StepRecord StaticSolver::solve_to(double t, Verbosity verbosity, std::ostream& l
   DiscreteState state_start;
   std::set<DiscreteState> seen_states; // the discrete states of the iterates so far
   int backtracks = 0;
-  bool replaces_last = false; // the last evaluation was rejected (Evaluation::replaces_last)
   // The contributions let go of what they held at u: its evaluation again is where the next
   // update starts, not a trial of the last one (no line search on it).
   bool released = false;
@@ -292,9 +306,8 @@ StepRecord StaticSolver::solve_to(double t, Verbosity verbosity, std::ostream& l
     std::string status;
     DiscreteState discrete_state;
     if (assembled.valid) {
-      const Residual at = complete_residual(u, R_bulk, {iteration, t, replaces_last}, constrained,
-                                            f_ext, r, out_of_balance, entries);
-      replaces_last = false;
+      const Residual at =
+          complete_residual(u, R_bulk, t, constrained, f_ext, r, out_of_balance, entries);
       norm = at.norm;
       scale = at.scale;
       status = at.status;
@@ -305,7 +318,6 @@ StepRecord StaticSolver::solve_to(double t, Verbosity verbosity, std::ostream& l
       u = u_;
       extrapolated = false;
       prescribed_increment();
-      replaces_last = replaces_last || assembled.valid; // (if the contributions saw it)
       continue;
     }
 
@@ -339,7 +351,6 @@ StepRecord StaticSolver::solve_to(double t, Verbosity verbosity, std::ostream& l
             << (usable ? "|r| = " + scientific(norm) : std::string("inverted or not a number"))
             << ", step length " << step_length << "\n";
       u = u_start + du_fixed + step_length * du_free;
-      replaces_last = replaces_last || assembled.valid; // (if the contributions saw it)
       continue;
     }
     released = false;
@@ -397,11 +408,10 @@ StepRecord StaticSolver::solve_to(double t, Verbosity verbosity, std::ostream& l
       if (norm > settings_.divergence_factor * std::max(r0, force_floor))
         return fail("Newton diverges at iteration " + std::to_string(iteration) +
                     ": |r| = " + scientific(norm) + ", |r0| = " + scientific(r0));
-      // Near convergence the contributions let go of what they held (settled()): evaluated again
-      // at the same state, they follow their own rules there.
+      // Near convergence the contributions let go of what they held (release_held()): evaluated
+      // again at the same state, they follow their own rules there.
       if ((norm <= settings_.release_tolerance * r0 || norm <= force_floor) &&
           !contributions_settled()) {
-        replaces_last = true;
         released = true;
         continue;
       }
@@ -465,12 +475,12 @@ StepRecord StaticSolver::solve_to(double t, Verbosity verbosity, std::ostream& l
     } else if (energy <= settings_.energy_tolerance * e0 && norm <= r0) {
       // (a huge tangent makes |du . r| small whatever r: never accept a residual above the first)
       if (!contributions_settled()) {
-        replaces_last = true;
         released = true;
         continue;
       }
       return accept(u, norm);
     }
+    transact(&SystemContribution::accept); // (the iterate that the next update starts from)
     // (the first entry: the predictor's right-hand side, which the convergence tests refer to)
     record.iterations.push_back({first ? r0 : norm, energy, step_length});
     u_start = u;
@@ -499,8 +509,15 @@ StaticSolver::Continuation StaticSolver::continue_along_path(double beyond, doub
   auto length = [n](const Eigen::VectorXd& v) { return v.head(n).stableNorm(); };
   Eigen::VectorXd x_before = u_before_, x = u_;
   double t_before = time_before_, t = time_;
-  for (SystemContribution* c : contributions_) // (the converged state's, not the failed attempts')
-    c->restore_history(SystemContribution::HistorySlot::converged);
+  // The contributions start from the converged state (not the failed attempts'), commit along
+  // the path, and return to the converged state where it does not pass.
+  restore_converged_history();
+  auto give_up = [&](const std::string& why) {
+    restore_converged_history();
+    result.failure = why;
+    return result;
+  };
+  std::vector<std::any> path_history; // (at the path's last state)
   if (t_before > t) { // (a solve back from a continuation's state: the path goes on towards it)
     x_before = 2 * x - x_before;
     t_before = 2 * t - t_before;
@@ -529,26 +546,25 @@ StaticSolver::Continuation StaticSolver::continue_along_path(double beyond, doub
   bool unstable_seen = false; // (the path has passed a fold)
   while (increments < settings_.max_arc_increments) {
     if (stop_requested_ && stop_requested_()) {
-      result.failure = "interrupted";
       result.interrupted = true;
-      return result;
+      return give_up("interrupted");
     }
     // Riks' normal plane: d . (x - x_n) = ds, d the last increment's direction (unit in the
     // displacements), the predictor x_n + ds d.
     const double span = length(x - x_before);
-    if (!(span > 0)) {
-      result.failure = "the last two states are the same: no direction for the path";
-      return result;
-    }
+    if (!(span > 0))
+      return give_up("the last two states are the same: no direction for the path");
     const Eigen::VectorXd d = (x - x_before) / span;
     const double d_t = (t - t_before) / span;
     if (std::abs(d_t) * ds > nominal) // (at most a step's time per increment)
       ds = nominal / std::abs(d_t);
+    path_history.clear();
     for (SystemContribution* c : contributions_)
-      c->save_history(SystemContribution::HistorySlot::path);
+      path_history.push_back(c->committed_history());
+    transact(&SystemContribution::begin_increment);
     Eigen::VectorXd y = x + ds * d;
     double s = t + ds * d_t, r0 = 0.0;
-    bool converged = false, replaces_last = false;
+    bool converged = false;
     int iteration = 0, negative = -1, backtracks = 0;
     // The last correction: (y, s) = (y_start, s_start) + step (correction, correction_t).
     Eigen::VectorXd correction, y_start;
@@ -576,9 +592,8 @@ StaticSolver::Continuation StaticSolver::continue_along_path(double beyond, doub
         shorten(); // (no contribution saw this state)
         continue;
       }
-      const Residual at = complete_residual(y, R_bulk, {iteration, s, replaces_last}, constrained,
-                                            f_ext, r, out_of_balance, entries);
-      replaces_last = false;
+      const Residual at =
+          complete_residual(y, R_bulk, s, constrained, f_ext, r, out_of_balance, entries);
       if (!std::isfinite(at.norm)) {
         why = "the residual is not a number";
         break;
@@ -594,8 +609,7 @@ StaticSolver::Continuation StaticSolver::continue_along_path(double beyond, doub
                                 at.norm <= settings_.branch_growth * std::max(norm_start, r0);
         if (!sufficient && !new_branch) {
           ++backtracks;
-          shorten();
-          replaces_last = true; // (a rejected trial leaves no trace)
+          shorten(); // (a rejected trial leaves no trace)
           continue;
         }
       }
@@ -611,17 +625,18 @@ StaticSolver::Continuation StaticSolver::continue_along_path(double beyond, doub
       if (iteration > 0 && (at.norm <= settings_.residual_tolerance * r0 ||
                             at.norm <= settings_.force_tolerance * at.scale)) {
         if (contributions_settled()) {
+          transact(&SystemContribution::accept);
           converged = true;
           break;
         }
-        replaces_last = true; // (evaluated again at the same state: what it held let go)
-        continue;
+        continue; // (evaluated again at the same state: what it held let go)
       }
       if (iteration == settings_.max_iterations) {
         why = "no convergence in " + std::to_string(iteration) +
               " iterations, |r| = " + scientific(at.norm);
         break;
       }
+      transact(&SystemContribution::accept);
       SparseMatrix* K = &system_tangent(entries);
       // Bordering: K a = -r, K b = -dr/dt (the prescribed motion's rate through K, the loads'),
       // the increment of t from the linearised plane d . (a + dt b + g' dt) = -plane.
@@ -671,18 +686,17 @@ StaticSolver::Continuation StaticSolver::continue_along_path(double beyond, doub
       why = "past the step's end";
     }
     if (!converged) {
-      for (SystemContribution* c : contributions_)
-        c->restore_history(SystemContribution::HistorySlot::path);
+      for (std::size_t k = 0; k < contributions_.size(); ++k) // (to the path's last state)
+        contributions_[k]->restore_history(path_history[k]);
       if (verbose)
         log << "      path increment " << increments + 1 << " failed (" << why
             << "): its length halved\n";
       ds /= 2;
-      if (ds < ds_min) {
-        result.failure = why;
-        return result;
-      }
+      if (ds < ds_min)
+        return give_up(why);
       continue;
     }
+    transact(&SystemContribution::commit);
     ++increments;
     result.iterations.push_back(iteration);
     result.lowest = std::min(result.lowest, s);
@@ -714,9 +728,8 @@ StaticSolver::Continuation StaticSolver::continue_along_path(double beyond, doub
       return result;
     }
   }
-  result.failure = "not past t = " + std::to_string(beyond) + " at a stable state in " +
-                   std::to_string(settings_.max_arc_increments) + " increments";
-  return result;
+  return give_up("not past t = " + std::to_string(beyond) + " at a stable state in " +
+                 std::to_string(settings_.max_arc_increments) + " increments");
 }
 
 StepRecord StaticSolver::relax_to(double t, Verbosity verbosity, std::ostream& log) {
@@ -728,11 +741,10 @@ StepRecord StaticSolver::relax_to(double t, Verbosity verbosity, std::ostream& l
   std::vector<char> constrained;
   Eigen::VectorXd prescribed, f_ext;
   motion_at(t, constrained, prescribed, f_ext);
-  for (SystemContribution* c : contributions_) // (the converged state's, not the failed attempts')
-    c->restore_history(SystemContribution::HistorySlot::converged);
+  restore_converged_history(); // (the converged state's, not the failed attempts')
+  transact(&SystemContribution::begin_increment);
   auto fail = [&](const std::string& why) {
-    for (SystemContribution* c : contributions_)
-      c->restore_history(SystemContribution::HistorySlot::converged);
+    restore_converged_history();
     record.failure = why;
     record.converged = false;
     record.seconds =
@@ -749,7 +761,7 @@ StepRecord StaticSolver::relax_to(double t, Verbosity verbosity, std::ostream& l
   double mu = settings_.relaxation_damping, r0 = 0.0, norm_start = 0.0;
   double mu_accepted = mu, rejected_norm = 0.0; // (the last accepted damping, the last rejection)
   Eigen::VectorXd r_start, du_last; // (the residual where the last update started, the update)
-  bool replaces_last = false, released = false;
+  bool released = false;
   bool retry = false;  // (at an update's start again, after its update was rejected)
   bool saddle = false; // (the last update's K + mu D needed a larger mu to be stable)
   int iteration = 0, rejections = 0;
@@ -763,13 +775,12 @@ StepRecord StaticSolver::relax_to(double t, Verbosity verbosity, std::ostream& l
     double norm = std::numeric_limits<double>::quiet_NaN(), scale = 0.0;
     std::string status;
     if (assembled.valid) {
-      const Residual at = complete_residual(u, R_bulk, {iteration, t, replaces_last}, constrained,
-                                            f_ext, r, out_of_balance, entries);
+      const Residual at =
+          complete_residual(u, R_bulk, t, constrained, f_ext, r, out_of_balance, entries);
       norm = at.norm;
       scale = at.scale;
       status = at.status;
     }
-    replaces_last = false;
     const bool usable = assembled.valid && std::isfinite(norm);
     if ((iteration == 0 || retry) && !usable)
       return fail("the converged state does not evaluate");
@@ -797,9 +808,11 @@ StepRecord StaticSolver::relax_to(double t, Verbosity verbosity, std::ostream& l
             << (usable ? "|r| = " + scientific(norm) : std::string("inverted or not a number"))
             << "), mu = " << scientific(mu) << "\n";
       u = u_start;
-      replaces_last = true;
       retry = true;
-      --iteration;
+      if (--iteration == 0) { // (the relaxation's start again)
+        restore_converged_history();
+        transact(&SystemContribution::begin_increment);
+      }
       continue;
     }
     if (iteration > 0 && !released && !retry) {
@@ -825,7 +838,6 @@ StepRecord StaticSolver::relax_to(double t, Verbosity verbosity, std::ostream& l
         record.iterations.push_back({norm, 0.0, 1.0});
       if ((norm <= settings_.release_tolerance * r0 || norm <= force_floor) &&
           !contributions_settled()) {
-        replaces_last = true;
         released = true;
         continue;
       }
@@ -834,6 +846,7 @@ StepRecord StaticSolver::relax_to(double t, Verbosity verbosity, std::ostream& l
           return fail("the relaxation converged to an unstable state (its tangent has negative "
                       "eigenvalues beyond the multipliers)");
         // (no state before it: the snap is no secant for the next predictor or path)
+        transact(&SystemContribution::accept);
         converge_to(u_, -1.0, u, t, out_of_balance, constrained);
         record.converged = true;
         record.seconds =
@@ -843,6 +856,7 @@ StepRecord StaticSolver::relax_to(double t, Verbosity verbosity, std::ostream& l
       if (iteration == settings_.max_relaxation_iterations)
         break;
     }
+    transact(&SystemContribution::accept); // (the iterate that the next update starts from)
     SparseMatrix* K = &system_tangent(entries);
     Eigen::VectorXd rhs = -r;
     if (iteration == 0) {

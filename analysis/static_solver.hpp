@@ -20,6 +20,7 @@
 #include "analysis/phase_times.hpp"
 #include "analysis/system_contribution.hpp"
 
+#include <any>
 #include <functional>
 #include <iosfwd>
 #include <memory>
@@ -76,10 +77,10 @@ struct NewtonSettings {
   double branch_growth = 1.0; ///< infinity: a new discrete state passes whatever its residual
   bool halve_across_branches = true; ///< off: the quadratic model on every trial (for comparison)
   /// Once |r| <= release_tolerance |r_0| (or at convergence), the contributions are asked to let
-  /// go of the discrete state they held against their own rules (SystemContribution::settled():
-  /// the contact points kept from cycling); where they did, the state is evaluated again and
-  /// Newton goes on. Not only at convergence: Newton would otherwise converge to full precision
-  /// on a state that it then leaves.
+  /// go of the discrete state they held against their own rules
+  /// (SystemContribution::release_held(): the contact points kept from cycling); where they did,
+  /// the state is evaluated again and Newton goes on. Not only at convergence: Newton would
+  /// otherwise converge to full precision on a state that it then leaves.
   double release_tolerance = 1e-2;
   /// A displacement update larger than this many times the model's size is a singular tangent.
   double singular_factor = 1e6;
@@ -263,8 +264,7 @@ private:
     std::string status;             ///< the contributions' status lines
     DiscreteState state;            ///< the contributions' discrete states
   };
-  Residual complete_residual(const Eigen::VectorXd& u, const Eigen::VectorXd& R_bulk,
-                             const SystemContribution::Evaluation& at,
+  Residual complete_residual(const Eigen::VectorXd& u, const Eigen::VectorXd& R_bulk, double time,
                              const std::vector<char>& constrained, const Eigen::VectorXd& f_ext,
                              Eigen::VectorXd& r, Eigen::VectorXd& out_of_balance,
                              std::vector<Eigen::Triplet<double>>& entries);
@@ -275,8 +275,14 @@ private:
   /// The tangent of the last assembly over all unknowns: the bulk's with the contributions'
   /// `entries` (full_tangent_, whose pattern change resets the solver's analysis).
   SparseMatrix& system_tangent(std::vector<Eigen::Triplet<double>>& entries);
-  /// Whether every contribution accepts its last evaluation (SystemContribution::settled()).
+  /// Whether no contribution held anything at its last trial (SystemContribution::
+  /// release_held(), which lets go of it).
   bool contributions_settled();
+  /// One transaction (SystemContribution) on every contribution.
+  void transact(void (SystemContribution::*transaction)());
+  /// The contributions' history at the last converged state (where continuation and relaxation
+  /// start), as converged_history_ keeps it.
+  void restore_converged_history();
   /// u at time t becomes the converged state, `before` (at time_before) the one before it, with
   /// its reactions and prescribed dofs; the contributions keep their history there.
   void converge_to(const Eigen::VectorXd& before, double time_before, const Eigen::VectorXd& u,
@@ -292,6 +298,7 @@ private:
   std::unique_ptr<LinearSolver> solver_;
   std::vector<SystemContribution*> contributions_;
   std::vector<int> offsets_;
+  std::vector<std::any> converged_history_; ///< per contribution, at the last converged state
   Eigen::SparseMatrix<double, Eigen::ColMajor, int> full_tangent_; ///< with the contributions
   Eigen::VectorXd u_;
   Eigen::VectorXd u_before_;  ///< the converged state before u_ (the extrapolating predictor)

@@ -1,11 +1,30 @@
 #pragma once
-// What a later stage (contact) adds to the analysis system, through one small interface: extra
-// unknowns appended after the displacement dofs (contact multipliers), and its share of the
-// residual and of the tangent. The analysis knows nothing else about it.
+// What a later stage (contact) adds to the analysis system: extra unknowns appended after the
+// displacement dofs (contact multipliers), and its share of the residual and of the tangent. The
+// analysis knows nothing else about it.
+//
+// A contribution may keep a history (the master piece that carries each contact point, the
+// points it holds against cycling). The solver drives it through explicit transactions, and a
+// contribution never sees an iteration counter:
+//
+//   begin_increment()   a solve starts from the committed state
+//   evaluate(...)       a trial at x, continuing the accepted iterate's history; it changes no
+//                       history, so a rejected trial (a line search's) leaves no trace
+//   accept()            the last trial becomes the iterate that the next trial continues
+//   commit()            the accepted iterate becomes the committed state (a converged solve)
+//   roll_back()         back to the committed state (a failed solve, retried with a smaller
+//                       increment); a contribution may keep what only guides its next trials
+//   release_held()      near convergence: let go of what the last trial held against the
+//                       contribution's own rules; the solver then evaluates again from the same
+//                       accepted iterate
+//
+// committed_history() and restore_history() copy the committed state out and back, for a caller
+// that commits along a path (continuation) and may have to return to where the path started.
 
 #include <Eigen/Core>
 #include <Eigen/SparseCore>
 
+#include <any>
 #include <compare>
 #include <string>
 #include <vector>
@@ -15,9 +34,9 @@ namespace mortise {
 /// The discrete part of a contribution's state at an evaluation, which selects the piece of its
 /// piecewise smooth residual: `flags`, switches across which the residual stays continuous (the
 /// contact active set, on or off per control point: the augmented Lagrangian is C1), and
-/// `branches`, choices across which it jumps (the master piece that carries each slave point,
-/// handed over beyond the kink hysteresis). Newton's line search lets an update through that
-/// changes it, and halves a trial whose branches changed (static_solver.hpp).
+/// `branches`, choices across which it jumps (the master piece that carries each slave point).
+/// Newton's line search lets an update through that changes it, and halves a trial whose
+/// branches changed (static_solver.hpp).
 struct DiscreteState {
   std::vector<char> flags;
   std::vector<int> branches;
@@ -35,40 +54,36 @@ public:
   /// Number of unknowns of its own (0 for a penalty contact).
   virtual int n_unknowns() const = 0;
 
-  struct Evaluation {
-    int iteration = 0; ///< Newton iteration within the step (0: the step's first)
-    double time = 0.0; ///< pseudo-time of the step's target
-    /// The previous evaluation was rejected (a line search's trial, or a predictor started
-    /// again): this one replaces it, so a contribution that keeps a history (the master pieces
-    /// of its slave points, say) starts again from the evaluation before it. Otherwise the
-    /// previous evaluation is the iterate this one's update started from, and its history holds.
-    bool replaces_last = false;
-  };
+  /// A solve starts from the committed state: its first trial continues that state's history.
+  /// (The transactions are no-ops for a contribution without history.)
+  virtual void begin_increment() {}
   /// Adds the residual (to R, size: all unknowns) and, if K is given, the tangent entries at the
-  /// state x (displacements, then every contribution's unknowns; its own start at `first`).
-  /// Entries may couple any unknowns: the solver rebuilds the pattern when it changes.
-  virtual void add(const Eigen::VectorXd& x, int first, const Evaluation& at, Eigen::VectorXd& R,
-                   std::vector<Eigen::Triplet<double>>* K) = 0;
+  /// state x (displacements, then every contribution's unknowns; its own start at `first`) at
+  /// the pseudo-time `time`. Entries may couple any unknowns: the solver rebuilds the pattern
+  /// when it changes. A trial: the history it continues is that of the accepted iterate.
+  virtual void evaluate(const Eigen::VectorXd& x, int first, double time, Eigen::VectorXd& R,
+                        std::vector<Eigen::Triplet<double>>* K) = 0;
+  /// The last trial is the iterate that the next one continues.
+  virtual void accept() {}
+  /// The accepted iterate is the committed state.
+  virtual void commit() {}
+  /// Back to the committed state after a failed solve, which is retried with a smaller increment.
+  /// What only guides the trials (a projection's starting piece) may be kept from the failed
+  /// solve; restore_history() returns exactly.
+  virtual void roll_back() {}
+  /// Lets go of the discrete state that the last trial held against the contribution's own rules
+  /// (the contact points kept from cycling); true if there was any, and the accepted iterate then
+  /// continues without it (the solver evaluates again).
+  virtual bool release_held() { return false; }
 
-  /// The discrete part of the state of the last evaluation.
+  /// A copy of the committed state, and its exact return (the start of a continuation or a
+  /// relaxation from the last converged state).
+  virtual std::any committed_history() const { return {}; }
+  virtual void restore_history(const std::any&) {}
+
+  /// The discrete part of the state of the last trial.
   virtual DiscreteState discrete_state() const { return {}; }
-
-  /// Whether the last evaluation may be accepted as converged. False if the contribution held
-  /// part of its discrete state against its own rule there (the contact points it kept from
-  /// cycling): it then lets go of them, and the solver evaluates again at the same state.
-  virtual bool settled() { return true; }
-
-  /// Where a history is kept: at the last converged state, or at a continuation's last state
-  /// along the path.
-  enum class HistorySlot { converged, path };
-  /// Keeps the history its next evaluation would start from (the master pieces of its slave
-  /// points, say), and goes back to it: StaticSolver keeps it at each converged state, where its
-  /// continuation past a fold and its relaxation start (not from the attempts that failed), and
-  /// at each state along the path, so that an increment that fails leaves no trace in the next.
-  virtual void save_history(HistorySlot) {}
-  virtual void restore_history(HistorySlot) {}
-
-  /// One line on the state of the last evaluation for the Newton printout (e.g. active points).
+  /// One line on the state of the last trial for the Newton printout (e.g. active points).
   virtual std::string status() const { return {}; }
 };
 

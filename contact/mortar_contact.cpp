@@ -44,9 +44,8 @@ bool flat_pieces(const MasterSurface& master) {
 } // namespace
 
 MortarContact::MortarContact(std::vector<ContactPair> pairs, const DofMap& dofs)
-    : pairs_(std::move(pairs)), dofs_(dofs), states_(pairs_.size()), latest_(pairs_.size()),
-      committed_(pairs_.size()), establishing_(pairs_.size(), 0), released_(pairs_.size()),
-      masters_(pairs_.size()) {
+    : pairs_(std::move(pairs)), dofs_(dofs), states_(pairs_.size()), committed_(pairs_.size()),
+      accepted_(pairs_.size()), trial_(pairs_.size()), masters_(pairs_.size()) {
   for (ContactPair& pair : pairs_) {
     MORTISE_CHECK(pair.eps_N > 0, "contact pair \"" << pair.name << "\": eps_N must be positive");
     if (pair.search_margin <= 0)
@@ -228,8 +227,39 @@ struct LocalTangent {
 
 } // namespace
 
-void MortarContact::add(const Eigen::VectorXd& x, int first, const Evaluation& at,
-                        Eigen::VectorXd& R, std::vector<Eigen::Triplet<double>>* K) {
+void MortarContact::begin_increment() {
+  accepted_ = committed_;
+  first_trial_ = true;
+}
+
+void MortarContact::accept() {
+  accepted_ = trial_;
+  first_trial_ = false;
+}
+
+void MortarContact::commit() {
+  committed_ = accepted_;
+}
+
+void MortarContact::roll_back() {
+  // The master pieces where the failed solve's last trial saw each slave point are kept as the
+  // retry's start (they only guide the projection and its hysteresis): a cut-back retry that
+  // starts from the committed pieces took 1864 linear solves instead of 204 on the ring with L2,
+  // and more cutbacks and relaxations on both L2 ironing samples.
+  for (std::size_t k = 0; k < pairs_.size(); ++k)
+    committed_[k].pieces = trial_[k].pieces;
+  accepted_ = committed_;
+  first_trial_ = true;
+}
+
+void MortarContact::restore_history(const std::any& history) {
+  committed_ = std::any_cast<const std::vector<History>&>(history);
+  accepted_ = committed_;
+  first_trial_ = true;
+}
+
+void MortarContact::evaluate(const Eigen::VectorXd& x, int first, double, Eigen::VectorXd& R,
+                             std::vector<Eigen::Triplet<double>>* K) {
   const PhaseTimer timer(Phase::contact_assembly);
   for (std::size_t k = 0; k < pairs_.size(); ++k) {
     const ContactPair& pair = pairs_[k];
@@ -252,10 +282,9 @@ void MortarContact::add(const Eigen::VectorXd& x, int first, const Evaluation& a
         ++n_master_refits_;
       }
     }
-    if (!at.replaces_last)
-      std::swap(committed_[k], latest_[k]);
-    const History& before = committed_[k];
-    History& now = latest_[k];
+    const bool start = first_trial_; // (the solve's first trial: from the committed state)
+    const History& before = accepted_[k];
+    History& now = trial_[k];
     const std::vector<std::vector<MasterPoint>> projected =
         project_slave_points(pair, *master, x, dofs_, before.pieces, now.pieces);
     const WeightedGaps gaps = weighted_gaps(slave, projected, state);
@@ -265,7 +294,7 @@ void MortarContact::add(const Eigen::VectorXd& x, int first, const Evaluation& a
     // Active set (41): lambda_hat_A = lambda_A + eps_N g_NA <= 0 (with open_support: on
     // touched supports).
     std::vector<char>& touched = now.touched;
-    if (at.iteration == 0 || static_cast<int>(before.touched.size()) != n)
+    if (start || static_cast<int>(before.touched.size()) != n)
       touched.assign(n, 0);
     else
       touched = before.touched;
@@ -286,9 +315,8 @@ void MortarContact::add(const Eigen::VectorXd& x, int first, const Evaluation& a
     const bool none_active =
         std::none_of(state.active.begin(), state.active.end(), [](char c) { return c; });
     const std::vector<char>& last = before.active;
-    if (at.iteration == 0)
-      establishing_[k] = none_active;
-    else if (establishing_[k] && static_cast<int>(last.size()) == n) {
+    now.establishing = start ? none_active : before.establishing;
+    if (!start && now.establishing && static_cast<int>(last.size()) == n) {
       // Establishing contact (`growth_limit`, `release_limit`): of the points that (41) switches
       // on, the deepest first; of those it switches off, the most tensile first. The others keep
       // their flags and are offered again at the next evaluation.
@@ -305,19 +333,21 @@ void MortarContact::add(const Eigen::VectorXd& x, int first, const Evaluation& a
                  : pair.release_limit > 0 && lambda_hat[a] < pair.release_limit * most_tensile))
           state.active[a] = last[a];
     }
-    if (at.iteration == 0 && pair.initial_gap >= 0 && none_active)
+    if (start && pair.initial_gap >= 0 && none_active)
       for (int a = 0; a < n; ++a)
         if (state.projected_area[a] > 0 && state.weighted_gap[a] <= pair.initial_gap &&
             nearest[a] <= pair.initial_gap)
           state.active[a] = 1;
     // Anti-cycling (`hold_after`): a point whose flag has changed that often in this solve keeps
-    // it (held) until settled() lets go of it, near convergence.
-    std::vector<char>& released = released_[k];
-    if (at.iteration == 0 || static_cast<int>(released.size()) != n)
-      released.assign(n, 0);
+    // it (held) until release_held() lets go of it, near convergence.
+    if (start || static_cast<int>(before.released.size()) != n)
+      now.released.assign(n, 0);
+    else
+      now.released = before.released;
+    const std::vector<char>& released = now.released;
     now.held.assign(n, 0);
     now.switches.assign(n, 0);
-    if (at.iteration > 0 && static_cast<int>(last.size()) == n &&
+    if (!start && static_cast<int>(last.size()) == n &&
         static_cast<int>(before.switches.size()) == n)
       for (int a = 0; a < n; ++a) {
         if (pair.hold_after > 0 && state.active[a] != last[a] &&
@@ -422,15 +452,18 @@ void MortarContact::add(const Eigen::VectorXd& x, int first, const Evaluation& a
   }
 }
 
-bool MortarContact::settled() {
-  bool settled = true;
+bool MortarContact::release_held() {
+  bool any = false;
   for (std::size_t k = 0; k < pairs_.size(); ++k)
-    for (std::size_t a = 0; a < latest_[k].held.size(); ++a)
-      if (latest_[k].held[a]) {
-        released_[k][a] = 1;
-        settled = false;
+    for (std::size_t a = 0; a < trial_[k].held.size(); ++a)
+      if (trial_[k].held[a]) {
+        // (the trial's own `released`: the accepted iterate's, or all clear at a solve's start)
+        if (accepted_[k].released.size() != trial_[k].released.size())
+          accepted_[k].released = trial_[k].released;
+        accepted_[k].released[a] = 1;
+        any = true;
       }
-  return settled;
+  return any;
 }
 
 DiscreteState MortarContact::discrete_state() const {
@@ -440,7 +473,7 @@ DiscreteState MortarContact::discrete_state() const {
     state.flags.insert(state.flags.end(), s.active.begin(), s.active.end());
     // Every Gauss point's piece, whether its facet carries force or not: a mask by the active
     // set would turn every switch of a flag into a change of branches.
-    for (const std::vector<MasterPiece>& facet : latest_[k].pieces)
+    for (const std::vector<MasterPiece>& facet : trial_[k].pieces)
       for (const MasterPiece& piece : facet)
         state.branches.push_back(piece.index);
   }
@@ -454,7 +487,7 @@ std::string MortarContact::status() const {
     out << (k ? ", " : "") << pairs_[k].name << ": " << s.n_active << " active";
     if (s.n_failed)
       out << ", " << s.n_failed << " projections failed";
-    const std::vector<char>& held = latest_[k].held;
+    const std::vector<char>& held = trial_[k].held;
     if (const auto n_held = std::count(held.begin(), held.end(), 1))
       out << ", " << n_held << " held";
   }

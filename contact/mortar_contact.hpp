@@ -62,15 +62,14 @@
 // the rows at the block's trailing edge, whose lambda_A and g_NA are both near 0), and each
 // switch moves the rest. A point whose flag has changed twice in a Newton solve keeps its flag
 // (it is `held`, shown in the status line) while the others settle; once |r| is small
-// (NewtonSettings::release_tolerance) settled() lets go of every held point, which then obeys
+// (NewtonSettings::release_tolerance) release_held() lets go of every held point, which then obeys
 // (41) again and is not held again in that solve. The converged state obeys (41) everywhere.
 // Block ironing with L2, short: 12 of 12 steps instead of 7 (BENCHMARKS.md, session 13).
 //
-// Every evaluation continues the history (pieces, touched supports, active flags, switch
-// counts) of the iterate its update started from: a line search's rejected trial, which
-// Evaluation::replaces_last marks, leaves no trace. (A trial far along a long Newton direction
-// used to move the pieces' memory, so that the next, shorter trial saw another residual than
-// the one the direction was computed for.)
+// Every evaluation is a trial that continues the history (pieces, touched supports, active
+// flags, switch counts) of the accepted iterate (SystemContribution's transactions): a line
+// search's rejected trial leaves no trace, and a failed solve is rolled back to the committed
+// state.
 
 #include "analysis/system_contribution.hpp"
 #include "contact/master_surface.hpp"
@@ -146,15 +145,19 @@ public:
   MortarContact(std::vector<ContactPair> pairs, const DofMap& dofs);
 
   int n_unknowns() const override { return n_unknowns_; }
-  void add(const Eigen::VectorXd& x, int first, const Evaluation& at, Eigen::VectorXd& R,
-           std::vector<Eigen::Triplet<double>>* K) override;
+  void begin_increment() override;
+  void evaluate(const Eigen::VectorXd& x, int first, double time, Eigen::VectorXd& R,
+                std::vector<Eigen::Triplet<double>>* K) override;
+  void accept() override;
+  void commit() override;
+  void roll_back() override;
+  bool release_held() override;
+  std::any committed_history() const override { return committed_; }
+  void restore_history(const std::any& history) override;
   std::string status() const override;
   /// Pair after pair: the active flags of the control points, and the master piece of each
   /// slave Gauss point (-1: none, on the edge of a convex kink or not projected).
   DiscreteState discrete_state() const override;
-  bool settled() override;
-  void save_history(HistorySlot slot) override { saved_[static_cast<int>(slot)] = latest_; }
-  void restore_history(HistorySlot slot) override { latest_ = saved_[static_cast<int>(slot)]; }
 
   const std::vector<ContactPair>& pairs() const { return pairs_; }
   const std::vector<ContactState>& states() const { return states_; }
@@ -171,27 +174,23 @@ private:
   std::vector<int> multiplier_offset_;
   int n_unknowns_ = 0;
   std::vector<ContactState> states_;
-  /// What an evaluation of a pair leaves for the next: per slave control point, whether some
-  /// Gauss point of its support has been closed (g_N <= 0) in this step (the open-support rule,
-  /// above) and its active flag (the growth limit's reference); per facet and Gauss point, the
-  /// master piece that carried it (the kink hysteresis).
+  /// What an evaluation of a pair leaves for the next (SystemContribution's transactions): per
+  /// slave control point, whether some Gauss point of its support has been closed (g_N <= 0) in
+  /// the solve (the open-support rule, above), its active flag (the growth limit's reference),
+  /// the changes of that flag and whether it is held (anti-cycling) or was let go; per facet and
+  /// Gauss point, the master piece that carried it (the kink hysteresis).
   struct History {
     std::vector<char> touched, active;
-    std::vector<int> switches; ///< per control point: changes of its active flag in the solve
-    std::vector<char> held;    ///< kept against (41) by the anti-cycling rule
+    std::vector<int> switches;  ///< per control point: changes of its active flag in the solve
+    std::vector<char> held;     ///< kept against (41) by the anti-cycling rule
+    std::vector<char> released; ///< let go by release_held() in the solve (not held again)
+    bool establishing = false;  ///< the solve started with no active point (growth limits)
     std::vector<std::vector<MasterPiece>> pieces;
   };
-  /// Per pair: the history of the last evaluation, and of the one before it. An evaluation
-  /// starts from the last one's, unless it replaces it (Evaluation::replaces_last: a line
-  /// search's rejected trial leaves no trace, so the residual at an iterate does not depend on
-  /// the trials that were made from it).
-  std::vector<History> latest_, committed_;
-  std::array<std::vector<History>, 2> saved_; ///< latest_ as save_history() found it, per slot
-  /// Per pair: the step being solved started with no active point (the growth and release
-  /// limits apply).
-  std::vector<char> establishing_;
-  /// Per pair and control point: let go by settled() in this solve (not held again).
-  std::vector<std::vector<char>> released_;
+  /// Per pair: the committed state, the accepted iterate that a trial continues, and the last
+  /// trial.
+  std::vector<History> committed_, accepted_, trial_;
+  bool first_trial_ = true; ///< no trial accepted since the solve began (begin_increment())
   /// Per pair: the entries of (62)-(64) that any active set can have among the slave's dofs
   /// (the dofs of the facets of each control point's support, pairwise) and with its
   /// multipliers (dof, control point). Emitted as zeros at every assembly, so that the tangent

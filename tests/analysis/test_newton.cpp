@@ -36,20 +36,23 @@ LoadCase symmetry_planes(const BodyDiscretization& mesh) {
 }
 
 /// One unknown x of its own with the residual x - 1 and a tangent that lies: `first` at the
-/// step's first iteration, `later` after it (a model of a wrong or ill-scaled tangent).
+/// solve's first trial, `later` after it (a model of a wrong or ill-scaled tangent).
 class LyingContribution final : public SystemContribution {
 public:
   LyingContribution(double first, double later) : first_(first), later_(later) {}
   int n_unknowns() const override { return 1; }
-  void add(const Eigen::VectorXd& x, int first, const Evaluation& at, Eigen::VectorXd& R,
-           std::vector<Eigen::Triplet<double>>* K) override {
+  void begin_increment() override { starting_ = true; }
+  void accept() override { starting_ = false; }
+  void evaluate(const Eigen::VectorXd& x, int first, double, Eigen::VectorXd& R,
+                std::vector<Eigen::Triplet<double>>* K) override {
     R[first] += x[first] - 1.0;
     if (K)
-      K->emplace_back(first, first, at.iteration == 0 ? first_ : later_);
+      K->emplace_back(first, first, starting_ ? first_ : later_);
   }
 
 private:
   double first_, later_;
+  bool starting_ = true;
 };
 
 /// One unknown x of its own with the residual atan(x - 3) and its true tangent, and a discrete
@@ -61,8 +64,8 @@ public:
   enum class State { none, side, fresh };
   explicit ArcTangent(State state = State::none) : state_(state) {}
   int n_unknowns() const override { return 1; }
-  void add(const Eigen::VectorXd& x, int first, const Evaluation&, Eigen::VectorXd& R,
-           std::vector<Eigen::Triplet<double>>* K) override {
+  void evaluate(const Eigen::VectorXd& x, int first, double, Eigen::VectorXd& R,
+                std::vector<Eigen::Triplet<double>>* K) override {
     const double y = x[first] - 3.0;
     beyond_ = y > 0;
     ++evaluations_;
@@ -94,8 +97,8 @@ private:
 class JumpingArcTangent final : public SystemContribution {
 public:
   int n_unknowns() const override { return 1; }
-  void add(const Eigen::VectorXd& x, int first, const Evaluation&, Eigen::VectorXd& R,
-           std::vector<Eigen::Triplet<double>>* K) override {
+  void evaluate(const Eigen::VectorXd& x, int first, double, Eigen::VectorXd& R,
+                std::vector<Eigen::Triplet<double>>* K) override {
     const double y = x[first] - 3.0;
     beyond_ = x[first] > 3.2;
     R[first] += std::atan(y) + (beyond_ ? 5.0 : 0.0);
@@ -115,18 +118,21 @@ class FragileContribution final : public SystemContribution {
 public:
   explicit FragileContribution(double largest) : largest_(largest) {}
   int n_unknowns() const override { return 1; }
-  void add(const Eigen::VectorXd& x, int first, const Evaluation& at, Eigen::VectorXd& R,
-           std::vector<Eigen::Triplet<double>>* K) override {
-    if (at.iteration == 0)
+  void begin_increment() override { starting_ = true; }
+  void accept() override { starting_ = false; }
+  void evaluate(const Eigen::VectorXd& x, int first, double time, Eigen::VectorXd& R,
+                std::vector<Eigen::Triplet<double>>* K) override {
+    if (starting_)
       start_ = x[first];
     R[first] +=
-        at.time - start_ > largest_ ? std::numeric_limits<double>::quiet_NaN() : x[first] - at.time;
+        time - start_ > largest_ ? std::numeric_limits<double>::quiet_NaN() : x[first] - time;
     if (K)
       K->emplace_back(first, first, 1.0);
   }
 
 private:
   double largest_, start_ = 0.0;
+  bool starting_ = true;
 };
 
 /// A softening spring on one displacement dof, force -c u (an unstable state where c exceeds
@@ -138,11 +144,12 @@ class SofteningContribution final : public SystemContribution {
 public:
   SofteningContribution(int dof, double c) : dof_(dof), c_(c) {}
   int n_unknowns() const override { return 1; }
-  void add(const Eigen::VectorXd& x, int first, const Evaluation& at, Eigen::VectorXd& R,
-           std::vector<Eigen::Triplet<double>>* K) override {
+  void begin_increment() override { starting_ = true; }
+  void accept() override { starting_ = false; }
+  void evaluate(const Eigen::VectorXd& x, int first, double time, Eigen::VectorXd& R,
+                std::vector<Eigen::Triplet<double>>* K) override {
     R[dof_] += -c_ * x[dof_];
-    R[first] +=
-        at.time > 0.5 && at.iteration > 0 ? std::numeric_limits<double>::quiet_NaN() : -x[first];
+    R[first] += time > 0.5 && !starting_ ? std::numeric_limits<double>::quiet_NaN() : -x[first];
     if (K) {
       K->emplace_back(dof_, dof_, -c_);
       K->emplace_back(first, first, -1.0);
@@ -152,6 +159,7 @@ public:
 private:
   int dof_;
   double c_;
+  bool starting_ = true;
 };
 
 /// A snapping spring between a free displacement dof y and a prescribed one x_p: the energy
@@ -164,8 +172,8 @@ public:
   SnappingSpring(int free_dof, int prescribed_dof, double c, double w, double a, double q)
       : y_(free_dof), p_(prescribed_dof), c_(c), w_(w), a_(a), q_(q) {}
   int n_unknowns() const override { return 0; }
-  void add(const Eigen::VectorXd& x, int, const Evaluation&, Eigen::VectorXd& R,
-           std::vector<Eigen::Triplet<double>>* K) override {
+  void evaluate(const Eigen::VectorXd& x, int, double, Eigen::VectorXd& R,
+                std::vector<Eigen::Triplet<double>>* K) override {
     const double s = x[y_] - 2 * w_;
     R[y_] += c_ * (s * s * s - 3 * w_ * w_ * s + 2 * w_ * w_ * w_) - a_ * x[p_] - q_;
     R[p_] += -a_ * x[y_];
@@ -182,29 +190,57 @@ private:
 };
 
 /// One unknown x of its own with the residual x - 1 while it holds a discrete state against its
-/// rule, x - 2 once settled() has let go of it (a model of a contact point kept from cycling).
+/// rule, x - 2 once release_held() has let go of it (a model of a contact point kept from
+/// cycling). Records whether the trial after the release replaced the one that held (no
+/// accept() between them).
 class HoldingContribution final : public SystemContribution {
 public:
   int n_unknowns() const override { return 1; }
-  void add(const Eigen::VectorXd& x, int first, const Evaluation& at, Eigen::VectorXd& R,
-           std::vector<Eigen::Triplet<double>>* K) override {
-    replaced_after_release_ = replaced_after_release_ || (released_ && at.replaces_last);
+  void accept() override { trial_since_release_ = false; }
+  void evaluate(const Eigen::VectorXd& x, int first, double, Eigen::VectorXd& R,
+                std::vector<Eigen::Triplet<double>>* K) override {
+    replaced_after_release_ = replaced_after_release_ || trial_since_release_;
     R[first] += x[first] - (released_ ? 2.0 : 1.0);
     if (K)
       K->emplace_back(first, first, 1.0);
   }
-  bool settled() override {
+  bool release_held() override {
     ++asked_;
-    const bool was = released_;
+    const bool held = !released_;
+    trial_since_release_ = held;
     released_ = true;
-    return was;
+    return held;
   }
   int asked() const { return asked_; }
   bool replaced_after_release() const { return replaced_after_release_; }
 
 private:
-  bool released_ = false, replaced_after_release_ = false;
+  bool released_ = false, replaced_after_release_ = false, trial_since_release_ = false;
   int asked_ = 0;
+};
+
+/// One unknown x of its own with the residual x - t, not a number beyond t = `largest`, that
+/// records the transactions it is asked for, a letter each: b(egin), e(valuate), a(ccept),
+/// c(ommit), r(oll back).
+class RecordingContribution final : public SystemContribution {
+public:
+  explicit RecordingContribution(double largest) : largest_(largest) {}
+  int n_unknowns() const override { return 1; }
+  void begin_increment() override { transactions += 'b'; }
+  void evaluate(const Eigen::VectorXd& x, int first, double time, Eigen::VectorXd& R,
+                std::vector<Eigen::Triplet<double>>* K) override {
+    transactions += 'e';
+    R[first] += time > largest_ ? std::numeric_limits<double>::quiet_NaN() : x[first] - time;
+    if (K)
+      K->emplace_back(first, first, 1.0);
+  }
+  void accept() override { transactions += 'a'; }
+  void commit() override { transactions += 'c'; }
+  void roll_back() override { transactions += 'r'; }
+  std::string transactions;
+
+private:
+  double largest_;
 };
 
 LoadCase clamped(const BodyDiscretization& mesh) {
@@ -646,4 +682,23 @@ TEST(Newton, ARelaxationCrossesTheSnapToTheStableBranch) {
     EXPECT_NEAR(y[2], model.upper_y(0.75), 1e-4) << log.str();
     EXPECT_NEAR(y[3], model.upper_y(1.0), 1e-4);
   }
+}
+
+TEST(Newton, ASolveTalksToItsContributionsInTransactions) {
+  // A converged solve: begun, its first trial accepted as the start of the update, the second
+  // accepted as converged and committed. A failed one (the residual is not a number, from the
+  // extrapolating predictor's start and from the converged state's) is rolled back.
+  const LameParameters lame = LameParameters::from_young_poisson(1.0, 0.3);
+  const std::vector<Body> bodies = cube(1, 1, LinearElastic{lame});
+  StaticSolver solver(bodies, clamped(bodies[0].mesh), NewtonSettings{});
+  RecordingContribution recording(0.7);
+  solver.add_contribution(recording);
+  std::ostringstream log;
+  ASSERT_TRUE(solver.solve_to(0.5, Verbosity::verbose, log).converged) << log.str();
+  EXPECT_EQ(recording.transactions, "beaeac");
+  recording.transactions.clear();
+  EXPECT_FALSE(solver.solve_to(1.0, Verbosity::verbose, log).converged) << log.str();
+  EXPECT_EQ(recording.transactions, "beer"); // (the extrapolated start, then u_n again)
+  const int own = static_cast<int>(solver.displacement().size()) - 1;
+  EXPECT_EQ(solver.displacement()[own], 0.5) << "the converged state stays";
 }

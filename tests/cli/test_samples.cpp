@@ -246,3 +246,22 @@ TEST_F(Samples, CylinderIroningDragsTheDie) {
   const Json summary = analyze(scene, "cylinder");
   EXPECT_LT(last_force(summary, "die_top", 2), 0.0);
 }
+
+TEST_F(Samples, HertzWithThePlaneFacingAwayEndsWithAClearFailure) {
+  // The Hertz sample on a coarse grading with the plane's normal flipped: the first step fails
+  // after its cutback and is relaxed, which rolls the contact back before any state was
+  // committed (once a read of freed memory: a crash). The run ends with exit 1, a message
+  // naming the step, and a summary.json that says why.
+  Json scene = sample("hertz/hertz.json");
+  scene["contact"][0]["master"]["plane"]["normal"] = {0, 0, -1};
+  scene["bodies"][0]["refine"]["grade"] = {"u=max:16:0.75:0.1", "w=max:6:0.75:0.1"};
+  scene["solver"] = {{"max_cutbacks", 1}, {"max_relaxation_iterations", 5}};
+  const auto [status, output] = run(scene, "flipped");
+  EXPECT_EQ(status, 1) << output;
+  EXPECT_NE(output.find("step 1/1 did not converge"), std::string::npos) << output;
+  EXPECT_NE(output.find("relaxed to t = 1"), std::string::npos) << output;
+  std::ifstream in(dir / "flipped" / "summary.json");
+  const Json summary = Json::parse(in);
+  EXPECT_EQ(summary["status"], "failed");
+  EXPECT_EQ(summary["failure"]["step"], 1);
+}

@@ -75,7 +75,7 @@ double tangent_error(MortarContact& contact, const Eigen::VectorXd& x, int first
   const int n = static_cast<int>(x.size());
   Eigen::VectorXd R = Eigen::VectorXd::Zero(n);
   std::vector<Eigen::Triplet<double>> entries;
-  contact.add(x, first, {1, 1.0}, R, &entries);
+  contact.evaluate(x, first, 1.0, R, &entries);
   SparseMatrix K(n, n);
   K.setFromTriplets(entries.begin(), entries.end());
   const Eigen::MatrixXd dense = K;
@@ -86,8 +86,8 @@ double tangent_error(MortarContact& contact, const Eigen::VectorXd& x, int first
     xp[j] += h;
     xm[j] -= h;
     Eigen::VectorXd Rp = Eigen::VectorXd::Zero(n), Rm = Eigen::VectorXd::Zero(n);
-    contact.add(xp, first, {1, 1.0}, Rp, nullptr);
-    contact.add(xm, first, {1, 1.0}, Rm, nullptr);
+    contact.evaluate(xp, first, 1.0, Rp, nullptr);
+    contact.evaluate(xm, first, 1.0, Rm, nullptr);
     const Eigen::VectorXd fd = (Rp - Rm) / (2 * h);
     error += (fd - dense.col(j)).squaredNorm();
     norm += dense.col(j).squaredNorm();
@@ -154,7 +154,7 @@ struct TangentCase {
     for (int d = 0; d < dofs.n_dofs; ++d)
       x[d] = 0.002 * unit(rng);
     Eigen::VectorXd R = Eigen::VectorXd::Zero(n);
-    contact->add(x, dofs.n_dofs, {1, 1.0}, R, nullptr);
+    contact->evaluate(x, dofs.n_dofs, 1.0, R, nullptr);
     const ContactState& s = contact->states()[0];
     const ContactPair& p = contact->pairs()[0];
     if (method == ContactMethod::augmented_lagrangian)
@@ -188,7 +188,7 @@ struct TangentCase {
 TEST(MortarContact, AugmentedLagrangianTangentEqualsFiniteDifferencesOnACylinder) {
   TangentCase c(ContactMethod::augmented_lagrangian, true);
   Eigen::VectorXd R = Eigen::VectorXd::Zero(c.x.size());
-  c.contact->add(c.x, c.dofs.n_dofs, {1, 1.0}, R, nullptr);
+  c.contact->evaluate(c.x, c.dofs.n_dofs, 1.0, R, nullptr);
   const ContactState& s = c.contact->states()[0];
   EXPECT_GT(s.n_active, 5);
   EXPECT_LT(s.n_active, c.contact->pairs()[0].slave.n_points() - 5);
@@ -205,7 +205,7 @@ TEST(MortarContact, PenaltyTangentEqualsFiniteDifferencesOnACylinder) {
   TangentCase c(ContactMethod::penalty, true);
   EXPECT_EQ(c.contact->n_unknowns(), 0);
   Eigen::VectorXd R = Eigen::VectorXd::Zero(c.x.size());
-  c.contact->add(c.x, c.dofs.n_dofs, {1, 1.0}, R, nullptr);
+  c.contact->evaluate(c.x, c.dofs.n_dofs, 1.0, R, nullptr);
   const ContactState& s = c.contact->states()[0];
   EXPECT_GT(s.n_active, 2);
   EXPECT_LT(s.n_active, c.contact->pairs()[0].slave.n_points() - 2);
@@ -268,7 +268,7 @@ TEST(MortarContact, TangentEqualsFiniteDifferencesOnARigidNurbsAndALagrangeMaste
   for (const MasterKind kind : {MasterKind::rigid_nurbs, MasterKind::lagrange}) {
     TangentCase c(ContactMethod::augmented_lagrangian, true, kind);
     Eigen::VectorXd R = Eigen::VectorXd::Zero(c.x.size());
-    c.contact->add(c.x, c.dofs.n_dofs, {1, 1.0}, R, nullptr);
+    c.contact->evaluate(c.x, c.dofs.n_dofs, 1.0, R, nullptr);
     const ContactState& s = c.contact->states()[0];
     EXPECT_GT(s.n_active, 5);
     EXPECT_EQ(s.n_failed, 0);
@@ -349,7 +349,7 @@ TEST(MortarContact, AFarSlaveSurfaceIsNotProjectedAndCarriesNothing) {
   x.tail(contact.n_unknowns()).setConstant(-0.5);
   Eigen::VectorXd R = Eigen::VectorXd::Zero(x.size());
   std::vector<Eigen::Triplet<double>> K;
-  contact.add(x, dofs.n_dofs, {1, 1.0}, R, &K);
+  contact.evaluate(x, dofs.n_dofs, 1.0, R, &K);
   const ContactState& s = contact.states()[0];
   EXPECT_EQ(s.n_far, 9 * 36);
   EXPECT_EQ(s.n_projected + s.n_outside + s.n_failed, 0);
@@ -386,7 +386,7 @@ TEST(MortarContact, FarSlavePointsAreLeftOutLikeOutsideOnes) {
     Eigen::VectorXd x = Eigen::VectorXd::Zero(dofs.n_dofs + contact.n_unknowns());
     x.tail(contact.n_unknowns()).setConstant(-0.01);
     Eigen::VectorXd R = Eigen::VectorXd::Zero(x.size());
-    contact.add(x, dofs.n_dofs, {1, 1.0}, R, nullptr);
+    contact.evaluate(x, dofs.n_dofs, 1.0, R, nullptr);
     states[margin > 0] = contact.states()[0];
   }
   EXPECT_EQ(states[0].n_far, 0);
@@ -409,7 +409,7 @@ TEST(MortarContact, SlavePointsOutsideTheMasterAreLeftOutOfTheWeightedGaps) {
   MortarContact contact(std::move(pairs), dofs);
   const Eigen::VectorXd x = Eigen::VectorXd::Zero(dofs.n_dofs + contact.n_unknowns());
   Eigen::VectorXd R = Eigen::VectorXd::Zero(x.size());
-  contact.add(x, dofs.n_dofs, {1, 1.0}, R, nullptr);
+  contact.evaluate(x, dofs.n_dofs, 1.0, R, nullptr);
   const ContactState& s = contact.states()[0];
   const SlaveSurface& slave = contact.pairs()[0].slave;
   EXPECT_GT(s.n_outside, 0);
@@ -476,7 +476,7 @@ TEST(MortarContact, TangentEqualsFiniteDifferencesAtTheConvexKinksOfATrilinearMa
     x[d] = 0.002 * unit(rng);
   const ContactPair& p = contact.pairs()[0];
   Eigen::VectorXd R = Eigen::VectorXd::Zero(n);
-  contact.add(x, dofs.n_dofs, {1, 1.0}, R, nullptr);
+  contact.evaluate(x, dofs.n_dofs, 1.0, R, nullptr);
   for (int a = 0; a < p.slave.n_points(); ++a) // every control point active
     x[dofs.n_dofs + a] = -p.eps_N * contact.states()[0].weighted_gap[a] - 0.05;
   std::vector<int> columns;
@@ -582,13 +582,15 @@ TEST(MortarContact, ItsDiscreteStateNamesTheMasterPieceOfEverySlavePoint) {
   const std::size_t n_gauss = contact.pairs()[0].slave.facets.size() * 36;
   Eigen::VectorXd x = Eigen::VectorXd::Zero(dofs.n_dofs + contact.n_unknowns());
   Eigen::VectorXd R = Eigen::VectorXd::Zero(x.size());
-  auto evaluate = [&](int iteration, double lambda) {
+  auto evaluate = [&](double lambda) { // (a trial from the last one, accepted)
     x.tail(contact.n_unknowns()).setConstant(lambda);
     R.setZero();
-    contact.add(x, dofs.n_dofs, {iteration, 1.0}, R, nullptr);
+    contact.accept();
+    contact.evaluate(x, dofs.n_dofs, 1.0, R, nullptr);
     return contact.discrete_state();
   };
-  const DiscreteState before = evaluate(0, -1.0);
+  contact.begin_increment();
+  const DiscreteState before = evaluate(-1.0);
   ASSERT_EQ(before.flags, std::vector<char>(n_points, 1));
   ASSERT_EQ(before.branches.size(), n_gauss);
   int on_pieces = 0; // the others project onto the valley line (a convex kink, no piece)
@@ -599,14 +601,14 @@ TEST(MortarContact, ItsDiscreteStateNamesTheMasterPieceOfEverySlavePoint) {
   EXPECT_GT(on_pieces, static_cast<int>(n_gauss) / 2);
   for (int a = 0; a < bodies[0].mesh.n_nodes(); ++a)
     x[dofs.dof(0, a, 0)] = 0.4;
-  const DiscreteState after = evaluate(1, -1.0);
+  const DiscreteState after = evaluate(-1.0);
   EXPECT_EQ(after.flags, before.flags);
   int moved = 0;
   for (std::size_t g = 0; g < n_gauss; ++g)
     moved += after.branches[g] != before.branches[g];
   EXPECT_GT(moved, 0);
   EXPECT_LT(moved, static_cast<int>(n_gauss));
-  const DiscreteState open = evaluate(2, 10.0);
+  const DiscreteState open = evaluate(10.0);
   EXPECT_EQ(open.flags, std::vector<char>(n_points, 0));
   EXPECT_EQ(open.branches, after.branches) << "the pieces do not depend on the active set";
 }
@@ -630,7 +632,8 @@ TEST(MortarContact, TheOpenSupportRuleIsASettingThatKeepsNurbsPointsOf41) {
     x.tail(contact.n_unknowns()).setConstant(-1.0);
     n_points = contact.pairs()[0].slave.n_points();
     Eigen::VectorXd R = Eigen::VectorXd::Zero(x.size());
-    contact.add(x, dofs.n_dofs, {0, 1.0}, R, nullptr);
+    contact.begin_increment();
+    contact.evaluate(x, dofs.n_dofs, 1.0, R, nullptr);
     const ContactState& s = contact.states()[0];
     EXPECT_GT(s.weighted_gap.minCoeff(), 0.0);
     EXPECT_LT(s.weighted_gap.maxCoeff(), 0.1);
@@ -644,7 +647,8 @@ namespace {
 
 /// The block of CylinderScene lowered 0.05 off the cylinder (every gap open, 0 < g_NA < 0.1) and
 /// the active flags set through the multipliers: lambda_A = -1 makes every control point active
-/// by (41), lambda_A = 2 none. Evaluates at the given iteration and returns the active count.
+/// by (41), lambda_A = 2 none. Each evaluation returns the active count: first() is a solve's
+/// first trial, next() a trial from the last one accepted, again() a trial that replaces the last.
 struct SwitchingCase {
   CylinderScene scene;
   DofMap dofs{scene.bodies};
@@ -661,43 +665,53 @@ struct SwitchingCase {
     for (const int node : contact->pairs()[0].slave.nodes)
       x[dofs.dof(0, node, 2)] = -0.05;
   }
-  int evaluate(bool active, int iteration, bool replaces_last = false) {
-    return evaluate(Eigen::VectorXd::Constant(contact->n_unknowns(), active ? -1.0 : 2.0),
-                    iteration, replaces_last);
+  static Eigen::VectorXd multipliers(int n, bool active) {
+    return Eigen::VectorXd::Constant(n, active ? -1.0 : 2.0);
   }
-  int evaluate(const Eigen::VectorXd& multipliers, int iteration, bool replaces_last = false) {
-    x.tail(contact->n_unknowns()) = multipliers;
+  int first(bool active) { return first(multipliers(contact->n_unknowns(), active)); }
+  int next(bool active) { return next(multipliers(contact->n_unknowns(), active)); }
+  int again(bool active) { return again(multipliers(contact->n_unknowns(), active)); }
+  int first(const Eigen::VectorXd& lambda) {
+    contact->begin_increment();
+    return again(lambda);
+  }
+  int next(const Eigen::VectorXd& lambda) {
+    contact->accept();
+    return again(lambda);
+  }
+  int again(const Eigen::VectorXd& lambda) {
+    x.tail(contact->n_unknowns()) = lambda;
     Eigen::VectorXd R = Eigen::VectorXd::Zero(x.size());
-    contact->add(x, dofs.n_dofs, {iteration, 1.0, replaces_last}, R, nullptr);
+    contact->evaluate(x, dofs.n_dofs, 1.0, R, nullptr);
     return contact->states()[0].n_active;
   }
 };
 
 } // namespace
 
-TEST(MortarContact, APointThatSwitchedTwiceIsHeldUntilSettled) {
+TEST(MortarContact, APointThatSwitchedTwiceIsHeldUntilReleased) {
   // The anti-cycling rule: on, off, on, and the third switch (off) is refused while the rule
-  // is on; settled() then reports the held points and lets go of them.
+  // is on; release_held() then reports the held points and lets go of them.
   for (const int hold_after : {0, 2}) {
     SwitchingCase c(hold_after);
     const int n = c.contact->pairs()[0].slave.n_points();
-    EXPECT_EQ(c.evaluate(true, 0), n);
-    EXPECT_EQ(c.evaluate(false, 1), 0);
-    EXPECT_EQ(c.evaluate(true, 2), n);
+    EXPECT_EQ(c.first(true), n);
+    EXPECT_EQ(c.next(false), 0);
+    EXPECT_EQ(c.next(true), n);
     if (hold_after == 0) {
-      EXPECT_EQ(c.evaluate(false, 3), 0);
-      EXPECT_TRUE(c.contact->settled());
+      EXPECT_EQ(c.next(false), 0);
+      EXPECT_FALSE(c.contact->release_held());
       continue;
     }
-    EXPECT_EQ(c.evaluate(false, 3), n) << "held";
+    EXPECT_EQ(c.next(false), n) << "held";
     EXPECT_NE(c.contact->status().find(std::to_string(n) + " held"), std::string::npos)
         << c.contact->status();
-    EXPECT_FALSE(c.contact->settled());
-    EXPECT_EQ(c.evaluate(false, 3, true), 0) << "let go: (41) again";
-    EXPECT_TRUE(c.contact->settled());
+    EXPECT_TRUE(c.contact->release_held());
+    EXPECT_EQ(c.again(false), 0) << "let go: (41) again";
+    EXPECT_FALSE(c.contact->release_held());
     // a new solve counts from zero
-    EXPECT_EQ(c.evaluate(true, 0), n);
-    EXPECT_EQ(c.evaluate(false, 1), 0);
+    EXPECT_EQ(c.first(true), n);
+    EXPECT_EQ(c.next(false), 0);
   }
 }
 
@@ -713,21 +727,22 @@ TEST(MortarContact, EstablishingContactLetsGoOfTheMostTensilePointsFirst) {
     for (int a = 0; a < n; a += 2)
       tensile[a] = 100.0;
     const int most_tensile = (n + 1) / 2;
-    EXPECT_EQ(c.evaluate(false, 0), 0); // a cold start
-    EXPECT_EQ(c.evaluate(true, 1), n);
+    EXPECT_EQ(c.first(false), 0); // a cold start
+    EXPECT_EQ(c.next(true), n);
     if (release_limit == 0.0) {
-      EXPECT_EQ(c.evaluate(tensile, 2), 0);
+      EXPECT_EQ(c.next(tensile), 0);
       continue;
     }
-    EXPECT_EQ(c.evaluate(tensile, 2), n - most_tensile);
+    EXPECT_EQ(c.next(tensile), n - most_tensile);
     const std::vector<char>& active = c.contact->states()[0].active;
     for (int a = 0; a < n; ++a)
       EXPECT_EQ(active[a], a % 2) << a;
-    EXPECT_TRUE(c.contact->settled()); // (nothing held: the limit is not the anti-cycling rule)
-    EXPECT_EQ(c.evaluate(tensile, 3), 0) << "the others at the next evaluation";
+    EXPECT_FALSE(
+        c.contact->release_held()); // (nothing held: the limit is not the anti-cycling rule)
+    EXPECT_EQ(c.next(tensile), 0) << "the others at the next evaluation";
     // a step that starts in contact obeys (41) from its first iteration
-    EXPECT_EQ(c.evaluate(true, 0), n);
-    EXPECT_EQ(c.evaluate(tensile, 1), 0);
+    EXPECT_EQ(c.first(true), n);
+    EXPECT_EQ(c.next(tensile), 0);
   }
 }
 
@@ -737,11 +752,61 @@ TEST(MortarContact, ARejectedEvaluationLeavesNoTrace) {
   // so the point has switched once, not three times, and is not held.
   SwitchingCase c(2);
   const int n = c.contact->pairs()[0].slave.n_points();
-  EXPECT_EQ(c.evaluate(true, 0), n);
-  EXPECT_EQ(c.evaluate(false, 1), 0);
-  EXPECT_EQ(c.evaluate(true, 2), n); // the trial
-  EXPECT_EQ(c.evaluate(false, 2, true), 0);
-  EXPECT_TRUE(c.contact->settled());
-  EXPECT_EQ(c.evaluate(true, 3), n); // the second switch
-  EXPECT_EQ(c.evaluate(false, 4), n) << "the third is held";
+  EXPECT_EQ(c.first(true), n);
+  EXPECT_EQ(c.next(false), 0);
+  EXPECT_EQ(c.next(true), n); // the trial
+  EXPECT_EQ(c.again(false), 0);
+  EXPECT_FALSE(c.contact->release_held());
+  EXPECT_EQ(c.next(true), n); // the second switch
+  EXPECT_EQ(c.next(false), n) << "the third is held";
+}
+
+TEST(MortarContact, ARollBackBeforeAnyCommitStartsFromTheEmptyHistory) {
+  // A relaxation in a run's first step rolls back before any state was committed: the trial
+  // after it is that of a new contribution (the committed history exists from construction;
+  // the sanitizer build checks that nothing freed is read).
+  const BlockOnValley scene;
+  const DofMap dofs(scene.bodies);
+  MortarContact fresh({scene.pair()}, dofs), rolled({scene.pair()}, dofs);
+  Eigen::VectorXd x = Eigen::VectorXd::Zero(dofs.n_dofs + fresh.n_unknowns());
+  x.tail(fresh.n_unknowns()).setConstant(-1.0);
+  Eigen::VectorXd R_fresh = Eigen::VectorXd::Zero(x.size()), R = R_fresh;
+  fresh.begin_increment();
+  fresh.evaluate(x, dofs.n_dofs, 1.0, R_fresh, nullptr);
+  rolled.roll_back();
+  rolled.restore_history(rolled.committed_history());
+  rolled.begin_increment();
+  rolled.evaluate(x, dofs.n_dofs, 1.0, R, nullptr);
+  EXPECT_EQ(R, R_fresh);
+  EXPECT_EQ(rolled.discrete_state(), fresh.discrete_state());
+}
+
+TEST(MortarContact, ARestoredHistoryUndoesALaterCommit) {
+  // The block of the discrete-state test, committed where it stands and its history copied; then
+  // moved 0.4 along x (onto the valley's right pieces) and that state committed. With the copy
+  // restored, a solve's first trial at the first position repeats the first discrete state.
+  const BlockOnValley scene;
+  const DofMap dofs(scene.bodies);
+  MortarContact contact({scene.pair()}, dofs);
+  Eigen::VectorXd x = Eigen::VectorXd::Zero(dofs.n_dofs + contact.n_unknowns());
+  x.tail(contact.n_unknowns()).setConstant(-1.0);
+  Eigen::VectorXd R = Eigen::VectorXd::Zero(x.size());
+  contact.begin_increment();
+  contact.evaluate(x, dofs.n_dofs, 1.0, R, nullptr);
+  contact.accept();
+  contact.commit();
+  const DiscreteState committed = contact.discrete_state();
+  const std::any saved = contact.committed_history();
+  Eigen::VectorXd moved = x;
+  for (int a = 0; a < scene.bodies[0].mesh.n_nodes(); ++a)
+    moved[dofs.dof(0, a, 0)] = 0.4;
+  contact.begin_increment();
+  contact.evaluate(moved, dofs.n_dofs, 1.0, R, nullptr);
+  ASSERT_NE(contact.discrete_state().branches, committed.branches);
+  contact.accept();
+  contact.commit();
+  contact.restore_history(saved);
+  contact.begin_increment();
+  contact.evaluate(x, dofs.n_dofs, 1.0, R, nullptr);
+  EXPECT_EQ(contact.discrete_state(), committed);
 }
