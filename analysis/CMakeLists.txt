@@ -8,6 +8,7 @@ add_library(mortise_analysis
   suitesparse_solver.cpp
   blas_threads.cpp
   boundary_conditions.cpp
+  rigid_modes.cpp
   static_solver.cpp
   postprocess.cpp
   phase_times.cpp

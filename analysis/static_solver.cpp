@@ -1,6 +1,7 @@
 #include "analysis/static_solver.hpp"
 
 #include "analysis/phase_times.hpp"
+#include "analysis/rigid_modes.hpp"
 
 #include "geometry/error.hpp"
 
@@ -943,6 +944,13 @@ double increment_end(double time, double dt, double target, double nominal) {
 StepRecord StaticSolver::run(int n_steps, const std::function<void(const StepRecord&)>& on_step,
                              Verbosity verbosity, std::ostream& log) {
   MORTISE_CHECK(n_steps >= 1, "the number of steps must be at least 1, got " << n_steps);
+  if (std::string free = free_rigid_motions_text(); !free.empty()) {
+    StepRecord refused;
+    refused.step = 1;
+    refused.failure = free;
+    refused.fatal = true;
+    return refused;
+  }
   const double nominal = 1.0 / n_steps;
   double dt = nominal;
   StepRecord last;
@@ -1069,6 +1077,28 @@ StepRecord StaticSolver::run(int n_steps, const std::function<void(const StepRec
     on_step(last); // (which reports the step: one line per step, not one here and one there)
   }
   return last;
+}
+
+std::string StaticSolver::free_rigid_motions_text() const {
+  if (!contributions_.empty()) // (contact may hold a body: its tangent tells)
+    return {};
+  std::vector<char> constrained;
+  Eigen::VectorXd prescribed, f_ext;
+  motion_at(1.0, constrained, prescribed, f_ext);
+  for (int b = 0; b < static_cast<int>(bodies_.size()); ++b) {
+    const std::vector<RigidMotion> free = free_rigid_motions(bodies_, b, dofs(), constrained);
+    if (free.empty())
+      continue;
+    std::string motions;
+    for (const RigidMotion& motion : free)
+      motions += (motions.empty() ? "" : "; ") + motion.describe();
+    return "body \"" + bodies_[b].name + "\" can move as a rigid body (" + motions +
+           "): its boundary conditions do not restrain " +
+           (free.size() == 1 ? "this motion" : "these motions") +
+           ", so its equilibrium has no unique solution; hold a component on a face (or add a "
+           "symmetry plane) for each";
+  }
+  return {};
 }
 
 Eigen::Vector3d StaticSolver::face_reaction(int body, const std::string& face) const {

@@ -187,7 +187,8 @@ public:
 
   /// Runs n_steps equal steps from t = 0 to 1. After every converged step `on_step` is called
   /// (write outputs there). Stops at the first step that fails after all cutbacks and returns
-  /// its record (converged = false); otherwise the last step's.
+  /// its record (converged = false); otherwise the last step's. A scene without contributions
+  /// whose boundary conditions leave a body free to move rigidly fails (fatal) before solving.
   StepRecord run(int n_steps, const std::function<void(const StepRecord&)>& on_step,
                  Verbosity verbosity, std::ostream& log);
 
@@ -278,6 +279,9 @@ private:
   /// Whether no contribution held anything at its last trial (SystemContribution::
   /// release_held(), which lets go of it).
   bool contributions_settled();
+  /// Names the body and the motions where the prescribed dofs leave rigid-body motions of a body
+  /// free (rigid_modes.hpp), empty if none; only without contributions, which may hold bodies.
+  std::string free_rigid_motions_text() const;
   /// One transaction (SystemContribution) on every contribution.
   void transact(void (SystemContribution::*transaction)());
   /// The contributions' history at the last converged state (where continuation and relaxation

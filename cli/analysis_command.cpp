@@ -281,6 +281,9 @@ void add_analysis_command(CLI::App& app, std::function<int()>& run) {
         print_times();
         const double residual = last.iterations.empty() ? 0.0 : last.iterations.back().residual;
         std::ostringstream message;
+        if (last.fatal && last.iterations.empty() && last.time == 0.0) // (refused before solving)
+          throw Error(o->scene + ": " + last.failure + "; nothing solved (" + directory +
+                      "/summary.json says why)");
         message << o->scene << ": step " << last.step << "/" << scene.steps
                 << " did not converge at t = " << last.time << " after " << last.cutbacks
                 << " cutbacks: " << last.failure;

@@ -319,7 +319,7 @@ TEST(Newton, ToleranceIsIndependentOfTheUnits) {
 
 TEST(Newton, AnUnrestrainedBodyIsReportedAtOnce) {
   // A traction on a cube held by nothing: the tangent is singular whatever the step size, so the
-  // run stops at its first attempt instead of bisecting.
+  // run stops before its first attempt instead of bisecting.
   const LameParameters lame = LameParameters::from_young_poisson(1.0, 0.3);
   const std::vector<Body> bodies = cube(2, 1, LinearElastic{lame});
   LoadCase loads;
@@ -335,7 +335,7 @@ TEST(Newton, AnUnrestrainedBodyIsReportedAtOnce) {
   EXPECT_FALSE(last.converged);
   EXPECT_TRUE(last.fatal);
   EXPECT_EQ(last.cutbacks, 0);
-  EXPECT_NE(last.failure.find("rigid body mode"), std::string::npos) << last.failure;
+  EXPECT_NE(last.failure.find("can move as a rigid body"), std::string::npos) << last.failure;
 }
 
 TEST(Newton, ThePredictorCarriesTheFreeDofsAlongWithAPrescribedMotion) {

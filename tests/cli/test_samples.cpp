@@ -265,3 +265,23 @@ TEST_F(Samples, HertzWithThePlaneFacingAwayEndsWithAClearFailure) {
   EXPECT_EQ(summary["status"], "failed");
   EXPECT_EQ(summary["failure"]["step"], 1);
 }
+
+TEST_F(Samples, LameWithoutAnyConditionOnXIsRefusedNamingTheFreeTranslation) {
+  // The Lame sample without its yz symmetry plane and its axis condition, the only ones that
+  // hold x: a linear scene whose stiffness has the x translation in its null space. Refused
+  // before anything is solved, with the body and the motion named.
+  Json scene = sample("lame/lame.json");
+  Json kept = Json::array();
+  for (const Json& c : scene["boundary_conditions"])
+    if (c["face"] != "symmetry_yz" && c["face"] != "axis")
+      kept.push_back(c);
+  scene["boundary_conditions"] = kept;
+  const auto [status, output] = run(scene, "free");
+  EXPECT_EQ(status, 1) << output;
+  EXPECT_NE(output.find("body \"sphere\" can move as a rigid body (translation along x)"),
+            std::string::npos)
+      << output;
+  EXPECT_NE(output.find("nothing solved"), std::string::npos) << output;
+  std::ifstream in(dir / "free" / "summary.json");
+  EXPECT_EQ(Json::parse(in)["status"], "failed");
+}
