@@ -9,6 +9,13 @@ add_library(mortise_analysis
   blas_threads.cpp
   boundary_conditions.cpp
   rigid_modes.cpp
+  assembled_system.cpp
+  solve_records.cpp
+  line_search.cpp
+  newton_solver.cpp
+  arc_length_continuation.cpp
+  relaxation.cpp
+  load_stepper.cpp
   static_solver.cpp
   postprocess.cpp
   phase_times.cpp
