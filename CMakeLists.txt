@@ -59,7 +59,7 @@ endif()
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 
-# Layers (style.md rule 1): geometry <- analysis <- contact <- cli. Each folder is one target.
+# Layers (docs/style.md rule 1): geometry <- analysis <- contact <- cli. Each folder is one target.
 add_subdirectory(geometry)
 add_subdirectory(analysis)
 add_subdirectory(contact)

@@ -1,5 +1,5 @@
 #pragma once
-// The two error tiers of mortise (style.md, rule 7):
+// The two error tiers of mortise (docs/style.md, rule 7):
 // - MORTISE_ASSERT: a debug-only invariant check, for programming errors.
 // - MORTISE_CHECK: always on; throws mortise::Error with a message that names the file, key or
 // value

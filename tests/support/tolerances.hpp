@@ -1,5 +1,5 @@
 #pragma once
-// Named tolerances of the test suite (style.md rule 8). Change one only with a reason.
+// Named tolerances of the test suite (docs/style.md rule 8). Change one only with a reason.
 namespace mortise::test {
 constexpr double round_off = 1e-12;          ///< geometry unchanged by exact operations
 constexpr double tight_round_off = 1e-14;    ///< single evaluations of exact geometry
