@@ -3,6 +3,7 @@ add_library(mortise_contact
   closest_point_projection.cpp
   contact_search.cpp
   slave_surface.cpp
+  active_set_policy.cpp
   master_surface.cpp
   contact_kinematics.cpp
   mortar_contact.cpp

@@ -291,73 +291,22 @@ void MortarContact::evaluate(const Eigen::VectorXd& x, int first, double, Eigen:
     const Eigen::VectorXd& gap_integral = gaps.integral;
     const Eigen::VectorXd& nearest = gaps.nearest;
 
-    // Active set (41): lambda_hat_A = lambda_A + eps_N g_NA <= 0 (with open_support: on
-    // touched supports).
-    std::vector<char>& touched = now.touched;
-    if (start || static_cast<int>(before.touched.size()) != n)
-      touched.assign(n, 0);
-    else
-      touched = before.touched;
-    for (int a = 0; a < n; ++a)
-      touched[a] = touched[a] || nearest[a] <= 0;
+    // Active set (41): lambda_hat_A = lambda_A + eps_N g_NA <= 0, by the pair's rules.
     const int offset = al ? first + multiplier_offset_[k] : -1;
-    Eigen::VectorXd lambda_hat = Eigen::VectorXd::Zero(n);
+    ActiveSetTrial trial{Eigen::VectorXd::Zero(n), state.projected_area, Eigen::VectorXd::Zero(n),
+                         nearest, !al};
     for (int a = 0; a < n; ++a) {
       if (al)
         state.multiplier[a] = x[offset + a];
       if (state.projected_area[a] <= 0)
         continue;
       state.weighted_gap[a] = gap_integral[a] / state.projected_area[a];
-      lambda_hat[a] = state.multiplier[a] + pair.eps_N * state.weighted_gap[a];
-      state.active[a] =
-          (al ? lambda_hat[a] <= 0 : lambda_hat[a] < 0) && (!pair.open_support || touched[a]);
+      trial.lambda_hat[a] = state.multiplier[a] + pair.eps_N * state.weighted_gap[a];
     }
-    const bool none_active =
-        std::none_of(state.active.begin(), state.active.end(), [](char c) { return c; });
-    const std::vector<char>& last = before.active;
-    now.establishing = start ? none_active : before.establishing;
-    if (!start && now.establishing && static_cast<int>(last.size()) == n) {
-      // Establishing contact (`growth_limit`, `release_limit`): of the points that (41) switches
-      // on, the deepest first; of those it switches off, the most tensile first. The others keep
-      // their flags and are offered again at the next evaluation.
-      double deepest = 0.0, most_tensile = 0.0;
-      for (int a = 0; a < n; ++a)
-        if (state.active[a] != last[a]) {
-          deepest = std::min(deepest, lambda_hat[a]);
-          most_tensile = std::max(most_tensile, lambda_hat[a]);
-        }
-      for (int a = 0; a < n; ++a)
-        if (state.active[a] != last[a] &&
-            (state.active[a]
-                 ? pair.growth_limit > 0 && lambda_hat[a] > pair.growth_limit * deepest
-                 : pair.release_limit > 0 && lambda_hat[a] < pair.release_limit * most_tensile))
-          state.active[a] = last[a];
-    }
-    if (start && pair.initial_gap >= 0 && none_active)
-      for (int a = 0; a < n; ++a)
-        if (state.projected_area[a] > 0 && state.weighted_gap[a] <= pair.initial_gap &&
-            nearest[a] <= pair.initial_gap)
-          state.active[a] = 1;
-    // Anti-cycling (`hold_after`): a point whose flag has changed that often in this solve keeps
-    // it (held) until release_held() lets go of it, near convergence.
-    if (start || static_cast<int>(before.released.size()) != n)
-      now.released.assign(n, 0);
-    else
-      now.released = before.released;
-    const std::vector<char>& released = now.released;
-    now.held.assign(n, 0);
-    now.switches.assign(n, 0);
-    if (!start && static_cast<int>(last.size()) == n &&
-        static_cast<int>(before.switches.size()) == n)
-      for (int a = 0; a < n; ++a) {
-        if (pair.hold_after > 0 && state.active[a] != last[a] &&
-            before.switches[a] >= pair.hold_after && !released[a]) {
-          state.active[a] = last[a];
-          now.held[a] = 1;
-        }
-        now.switches[a] = before.switches[a] + (state.active[a] != last[a]);
-      }
-    now.active = state.active;
+    trial.weighted_gap = state.weighted_gap;
+    now.active_set = choose_active_set(pair.active_set, trial, before.active_set, start);
+    state.active = now.active_set.active;
+    const Eigen::VectorXd& lambda_hat = trial.lambda_hat;
     for (int a = 0; a < n; ++a)
       if (state.active[a]) {
         state.lambda_eff[a] = lambda_hat[a];
@@ -455,14 +404,7 @@ void MortarContact::evaluate(const Eigen::VectorXd& x, int first, double, Eigen:
 bool MortarContact::release_held() {
   bool any = false;
   for (std::size_t k = 0; k < pairs_.size(); ++k)
-    for (std::size_t a = 0; a < trial_[k].held.size(); ++a)
-      if (trial_[k].held[a]) {
-        // (the trial's own `released`: the accepted iterate's, or all clear at a solve's start)
-        if (accepted_[k].released.size() != trial_[k].released.size())
-          accepted_[k].released = trial_[k].released;
-        accepted_[k].released[a] = 1;
-        any = true;
-      }
+    any = mortise::release_held(trial_[k].active_set, accepted_[k].active_set) || any;
   return any;
 }
 
@@ -487,7 +429,7 @@ std::string MortarContact::status() const {
     out << (k ? ", " : "") << pairs_[k].name << ": " << s.n_active << " active";
     if (s.n_failed)
       out << ", " << s.n_failed << " projections failed";
-    const std::vector<char>& held = trial_[k].held;
+    const std::vector<char>& held = trial_[k].active_set.held;
     if (const auto n_held = std::count(held.begin(), held.end(), 1))
       out << ", " << n_held << " held";
   }

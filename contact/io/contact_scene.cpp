@@ -105,12 +105,12 @@ ContactScene read_contact(const Scene& scene) {
       return slave_surface(scene.bodies[slave_body].mesh, slave_body, slave_face, n_gauss);
     });
     const BodyDiscretization& slave_mesh = scene.bodies[slave_body].mesh;
-    pair.open_support = !slave_mesh.faces.at(slave_face).empty() &&
+    pair.active_set.open_support = !slave_mesh.faces.at(slave_face).empty() &&
                         !slave_mesh.faces.at(slave_face).front().basis.is_nurbs();
     if (j.contains("open_support")) {
       if (!j["open_support"].is_boolean())
         at["open_support"].fail("expected true or false");
-      pair.open_support = j["open_support"].get<bool>();
+      pair.active_set.open_support = j["open_support"].get<bool>();
     }
     pair.master = master_at(scene, j["master"], at["master"], slave_body);
     pair.name = j.contains("name")
@@ -132,8 +132,8 @@ ContactScene read_contact(const Scene& scene) {
     if (j.contains("search_margin"))
       pair.search_margin = json::positive_number_at(j["search_margin"], at["search_margin"]);
     if (j.contains("initial_gap")) {
-      pair.initial_gap = json::number_at(j["initial_gap"], at["initial_gap"]);
-      if (pair.initial_gap < 0)
+      pair.active_set.initial_gap = json::number_at(j["initial_gap"], at["initial_gap"]);
+      if (pair.active_set.initial_gap < 0)
         at["initial_gap"].fail("expected a gap >= 0 (leave the key out to switch it off)");
     }
     if (j.contains("kink_hysteresis")) {
@@ -142,18 +142,18 @@ ContactScene read_contact(const Scene& scene) {
         at["kink_hysteresis"].fail("expected a distance >= 0 (0: off)");
     }
     if (j.contains("growth_limit")) {
-      pair.growth_limit = json::number_at(j["growth_limit"], at["growth_limit"]);
-      if (!(pair.growth_limit >= 0 && pair.growth_limit < 1))
+      pair.active_set.growth_limit = json::number_at(j["growth_limit"], at["growth_limit"]);
+      if (!(pair.active_set.growth_limit >= 0 && pair.active_set.growth_limit < 1))
         at["growth_limit"].fail("expected a fraction >= 0 and < 1 (0: off)");
     }
     if (j.contains("release_limit")) {
-      pair.release_limit = json::number_at(j["release_limit"], at["release_limit"]);
-      if (!(pair.release_limit >= 0 && pair.release_limit < 1))
+      pair.active_set.release_limit = json::number_at(j["release_limit"], at["release_limit"]);
+      if (!(pair.active_set.release_limit >= 0 && pair.active_set.release_limit < 1))
         at["release_limit"].fail("expected a fraction >= 0 and < 1 (0: off)");
     }
     if (j.contains("hold_after")) {
-      pair.hold_after = json::integer_at(j["hold_after"], at["hold_after"]);
-      if (pair.hold_after < 0)
+      pair.active_set.hold_after = json::integer_at(j["hold_after"], at["hold_after"]);
+      if (pair.active_set.hold_after < 0)
         at["hold_after"].fail("expected a number of switches >= 0 (0: off)");
     }
     std::optional<RadialProfile> profile;

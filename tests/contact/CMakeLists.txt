@@ -1,6 +1,7 @@
 set(MORTISE_TEST_LIBS mortise_contact)
 mortise_test(test_closest_point_projection test_closest_point_projection.cpp)
 mortise_test(test_contact_search test_contact_search.cpp)
+mortise_test(test_active_set_policy test_active_set_policy.cpp)
 mortise_test(test_mortar_contact test_mortar_contact.cpp)
 mortise_test(test_contact_solve test_contact_solve.cpp)
 mortise_test(test_hertz test_hertz.cpp)

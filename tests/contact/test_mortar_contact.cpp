@@ -624,7 +624,7 @@ TEST(MortarContact, TheOpenSupportRuleIsASettingThatKeepsNurbsPointsOf41) {
   for (const bool open_support : {false, true}) {
     std::vector<ContactPair> pairs;
     pairs.push_back(scene.pair(ContactMethod::augmented_lagrangian));
-    pairs[0].open_support = open_support;
+    pairs[0].active_set.open_support = open_support;
     MortarContact contact(std::move(pairs), dofs);
     Eigen::VectorXd x = Eigen::VectorXd::Zero(dofs.n_dofs + contact.n_unknowns());
     for (const int node : contact.pairs()[0].slave.nodes)
@@ -657,9 +657,9 @@ struct SwitchingCase {
   explicit SwitchingCase(int hold_after, double growth_limit = 0.7, double release_limit = 0.7) {
     std::vector<ContactPair> pairs;
     pairs.push_back(scene.pair(ContactMethod::augmented_lagrangian));
-    pairs[0].hold_after = hold_after;
-    pairs[0].growth_limit = growth_limit;
-    pairs[0].release_limit = release_limit;
+    pairs[0].active_set.hold_after = hold_after;
+    pairs[0].active_set.growth_limit = growth_limit;
+    pairs[0].active_set.release_limit = release_limit;
     contact = std::make_unique<MortarContact>(std::move(pairs), dofs);
     x.setZero(dofs.n_dofs + contact->n_unknowns());
     for (const int node : contact->pairs()[0].slave.nodes)

@@ -61,15 +61,15 @@ TEST(ContactScene, ReadsAGoodScene) {
   EXPECT_EQ(b.method, ContactMethod::augmented_lagrangian);
   EXPECT_EQ(b.eps_N, 10.0);
   EXPECT_EQ(b.slave.n_gauss, 6);
-  EXPECT_EQ(b.initial_gap, 0.01);
+  EXPECT_EQ(b.active_set.initial_gap, 0.01);
   ASSERT_TRUE(b.master.plane.has_value());
   EXPECT_NEAR(b.master.plane->normal.z(), 1.0, 1e-15); // normalized
   const ContactPair& c = contact.pairs[2];
   EXPECT_TRUE(c.master.rigid());
   EXPECT_EQ(c.master.patches.size(), 1u);
   EXPECT_TRUE(c.master.patches[0].nodes.empty());
-  EXPECT_EQ(b.growth_limit, 0.7);  // (the default)
-  EXPECT_EQ(b.release_limit, 0.7); // (the default)
+  EXPECT_EQ(b.active_set.growth_limit, 0.7);  // (the default)
+  EXPECT_EQ(b.active_set.release_limit, 0.7); // (the default)
   // the optional keys of a pair are read
   const ContactPair tuned = read_contact(parse_scene(with(good, "\"initial_gap\": 0.01",
                                                           "\"initial_gap\": 0.01, "
@@ -80,11 +80,11 @@ TEST(ContactScene, ReadsAGoodScene) {
                                                           "\"kink_hysteresis\": 0.2"),
                                                      "scene.json", MORTISE_SAMPLES_DIR))
                                 .pairs[1];
-  EXPECT_EQ(tuned.growth_limit, 0.5);
-  EXPECT_EQ(tuned.release_limit, 0.25);
-  EXPECT_EQ(tuned.hold_after, 3);
-  EXPECT_EQ(b.hold_after, 2); // (the default)
-  EXPECT_TRUE(tuned.open_support);
+  EXPECT_EQ(tuned.active_set.growth_limit, 0.5);
+  EXPECT_EQ(tuned.active_set.release_limit, 0.25);
+  EXPECT_EQ(tuned.active_set.hold_after, 3);
+  EXPECT_EQ(b.active_set.hold_after, 2); // (the default)
+  EXPECT_TRUE(tuned.active_set.open_support);
   EXPECT_EQ(tuned.kink_hysteresis, 0.2);
   // a scene without contact has no pairs
   const std::string without = good.substr(0, good.find(",\n \"contact\"")) + "\n}";
