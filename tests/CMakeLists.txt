@@ -1,6 +1,9 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
+# A GoogleTest executable whose tests CTest runs with the label MORTISE_TEST_LABEL (unit unless
+# set: unit, sample, slow) and a timeout of that kind.
+set(MORTISE_TEST_LABEL unit)
 function(mortise_test name)
   add_executable(${name} ${ARGN})
   target_link_libraries(${name} PRIVATE GTest::gtest_main mortise_warnings ${MORTISE_TEST_LIBS})
@@ -12,7 +15,14 @@ function(mortise_test name)
     MORTISE_TEST_DATA_DIR="${PROJECT_SOURCE_DIR}/tests/data"
     MORTISE_SAMPLES_DIR="${PROJECT_SOURCE_DIR}/samples"
     MORTISE_BINARY="$<TARGET_FILE:mortise>")
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
+  set(timeout 300)
+  if(MORTISE_TEST_LABEL STREQUAL "sample")
+    set(timeout 900)
+  elseif(MORTISE_TEST_LABEL STREQUAL "slow")
+    set(timeout 1800)
+  endif()
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60
+                       PROPERTIES LABELS ${MORTISE_TEST_LABEL} TIMEOUT ${timeout})
 endfunction()
 
 add_subdirectory(geometry)

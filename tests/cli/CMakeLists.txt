@@ -5,7 +5,9 @@ add_dependencies(test_cli mortise)
 target_compile_definitions(test_cli PRIVATE MORTISE_VERSION="${PROJECT_VERSION}")
 # The sample regressions run whole contact analyses: once, in the normal build (the sanitizer
 # build runs the unit tests of the same code).
+set(MORTISE_TEST_LIBS mortise_run)
+mortise_test(test_failing_runs test_failing_runs.cpp)
 if(NOT MORTISE_SANITIZE)
+  set(MORTISE_TEST_LABEL sample)
   mortise_test(test_samples test_samples.cpp)
-  add_dependencies(test_samples mortise)
 endif()

@@ -1,6 +1,8 @@
-// The paper's examples 2-5 as samples: shortened copies of their short defaults run through the
-// mortise executable (the same scenes with fewer steps of the same size) and their summary
-// numbers checked: convergence within 10 Newton iterations a step, the reactions, the contact.
+// The paper's examples 2-5 as samples: shortened copies of their short defaults run in-process
+// by run_scene (the same scenes with fewer steps of the same size) and their summary numbers
+// checked: convergence within 10 Newton iterations a step, the reactions, the contact.
+#include "cli/run_scene.hpp"
+#include "geometry/error.hpp"
 #include "support/command.hpp"
 
 #include <gtest/gtest.h>
@@ -9,6 +11,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <sstream>
 
 namespace fs = std::filesystem;
 using Json = nlohmann::json;
@@ -60,12 +63,22 @@ protected:
     return scene;
   }
 
-  /// Runs `mortise analyze` on a scene; returns its exit status and output.
+  /// Runs a scene in-process (run_scene, as `mortise analyze -q`); returns its exit status
+  /// and what it printed, with its error line.
   mortise::test::CommandResult run(const Json& scene, const std::string& name) {
     const fs::path file = dir / (name + ".json");
     std::ofstream(file) << scene.dump(1);
-    return mortise::test::run_mortise("analyze " + file.string() + " -q -o " +
-                                      (dir / name).string());
+    mortise::RunOptions options;
+    options.scene = file.string();
+    options.output = (dir / name).string();
+    options.verbosity = mortise::Verbosity::quiet;
+    std::ostringstream out;
+    try {
+      const mortise::RunSummary summary = mortise::run_scene(options, out);
+      return {summary.exit_status, out.str() + summary.message};
+    } catch (const mortise::Error& e) {
+      return {1, out.str() + e.what()};
+    }
   }
 
   /// Runs a scene; returns its summary.json (and fails the test if the run failed).
@@ -245,43 +258,4 @@ TEST_F(Samples, CylinderIroningDragsTheDie) {
   scene["steps"] = 4;
   const Json summary = analyze(scene, "cylinder");
   EXPECT_LT(last_force(summary, "die_top", 2), 0.0);
-}
-
-TEST_F(Samples, HertzWithThePlaneFacingAwayEndsWithAClearFailure) {
-  // The Hertz sample on a coarse grading with the plane's normal flipped: the first step fails
-  // after its cutback and is relaxed, which rolls the contact back before any state was
-  // committed (once a read of freed memory: a crash). The run ends with exit 1, a message
-  // naming the step, and a summary.json that says why.
-  Json scene = sample("hertz/hertz.json");
-  scene["contact"][0]["master"]["plane"]["normal"] = {0, 0, -1};
-  scene["bodies"][0]["refine"]["grade"] = {"u=max:16:0.75:0.1", "w=max:6:0.75:0.1"};
-  scene["solver"] = {{"max_cutbacks", 1}, {"max_relaxation_iterations", 5}};
-  const auto [status, output] = run(scene, "flipped");
-  EXPECT_EQ(status, 1) << output;
-  EXPECT_NE(output.find("step 1/1 did not converge"), std::string::npos) << output;
-  EXPECT_NE(output.find("relaxed to t = 1"), std::string::npos) << output;
-  std::ifstream in(dir / "flipped" / "summary.json");
-  const Json summary = Json::parse(in);
-  EXPECT_EQ(summary["status"], "failed");
-  EXPECT_EQ(summary["failure"]["step"], 1);
-}
-
-TEST_F(Samples, LameWithoutAnyConditionOnXIsRefusedNamingTheFreeTranslation) {
-  // The Lame sample without its yz symmetry plane and its axis condition, the only ones that
-  // hold x: a linear scene whose stiffness has the x translation in its null space. Refused
-  // before anything is solved, with the body and the motion named.
-  Json scene = sample("lame/lame.json");
-  Json kept = Json::array();
-  for (const Json& c : scene["boundary_conditions"])
-    if (c["face"] != "symmetry_yz" && c["face"] != "axis")
-      kept.push_back(c);
-  scene["boundary_conditions"] = kept;
-  const auto [status, output] = run(scene, "free");
-  EXPECT_EQ(status, 1) << output;
-  EXPECT_NE(output.find("body \"sphere\" can move as a rigid body (translation along x)"),
-            std::string::npos)
-      << output;
-  EXPECT_NE(output.find("nothing solved"), std::string::npos) << output;
-  std::ifstream in(dir / "free" / "summary.json");
-  EXPECT_EQ(Json::parse(in)["status"], "failed");
 }
