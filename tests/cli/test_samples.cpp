@@ -243,7 +243,7 @@ TEST_F(Samples, RotatingBlockIroningWithTrilinearNurbsAndLagrangeElementsTurnsTh
   }
 }
 
-TEST_F(Samples, CylinderIroningDragsTheDie) {
+TEST_F(Samples, CylinderIroningHoldsTheDieTheContactAndTheSlabInBalance) {
   // Uz = -0.04 in 2 steps, then Ux = 0.03 in 2 steps (the paper's step sizes).
   Json scene = sample("cylinder-ironing/cylinder_ironing_n2_short.json");
   for (int k = 1; k <= 2; ++k) {
@@ -257,5 +257,26 @@ TEST_F(Samples, CylinderIroningDragsTheDie) {
   scene["reactions"][0]["oscillation_from"] = 0.5;
   scene["steps"] = 4;
   const Json summary = analyze(scene, "cylinder");
-  EXPECT_LT(last_force(summary, "die_top", 2), 0.0);
+  // Every step: the die's top carries what the contact puts on the die (the die is held only
+  // there), and the slab's bottom balances it (both bodies deformable: no rigid master).
+  double last_rz = 0.0;
+  for (std::size_t k = 0; k < summary["steps"].size(); ++k) {
+    const Json& reactions = summary["steps"][k]["reactions"];
+    const Json& contact = summary["contact"][0]["steps"][k]["force"];
+    const double scale = std::abs(reactions["die_top"]["force"][2].get<double>());
+    for (int i = 0; i < 3; ++i) {
+      const double die = reactions["die_top"]["force"][i].get<double>();
+      const double slab = reactions["slab/zmin"]["force"][i].get<double>();
+      EXPECT_NEAR(die + contact[i].get<double>(), 0.0, 1e-8 * scale) << "step " << k + 1;
+      EXPECT_NEAR(die + slab, 0.0, 1e-8 * scale) << "step " << k + 1;
+    }
+    // The indentation force grows while the die is pressed (steps 1-2) and holds as it slides.
+    const double rz = reactions["die_top"]["force"][2].get<double>();
+    if (k < 2)
+      EXPECT_LT(rz, last_rz) << "step " << k + 1;
+    else
+      EXPECT_NEAR(rz, last_rz, 0.1 * std::abs(last_rz)) << "step " << k + 1;
+    last_rz = rz;
+  }
+  EXPECT_LT(last_rz, 0.0);
 }
