@@ -2,7 +2,11 @@
 // A scene: everything one analysis run needs (docs/scene-format.md). The bodies keep their source
 // model (the NURBS multipatch or the Lagrange mesh) for the output of the deformed geometry.
 
-#include "analysis/static_solver.hpp"
+#include "analysis/boundary_conditions.hpp"
+#include "analysis/linear_solver.hpp"
+#include "analysis/solver_settings.hpp"
+#include "geometry/lagrange_mesh.hpp"
+#include "geometry/multipatch.hpp"
 
 #include <optional>
 #include <string>

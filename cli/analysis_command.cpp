@@ -1,5 +1,7 @@
 #include "cli/analysis_command.hpp"
 
+#include <CLI/CLI.hpp>
+
 #include "cli/run_log.hpp"
 #include "cli/run_scene.hpp"
 

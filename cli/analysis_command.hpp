@@ -1,9 +1,11 @@
 #pragma once
 // mortise analyze SCENE: runs a scene file and writes its results.
 
-#include <CLI/CLI.hpp>
-
 #include <functional>
+
+namespace CLI {
+class App;
+} // namespace CLI
 
 namespace mortise {
 

@@ -1,5 +1,7 @@
 #include "cli/exchange_commands.hpp"
 
+#include <CLI/CLI.hpp>
+
 #include "geometry/constructors.hpp"
 #include "geometry/error.hpp"
 #include "geometry/io/file_utilities.hpp"

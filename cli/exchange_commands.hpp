@@ -2,9 +2,11 @@
 // The exchange commands of the mortise executable: convert (NURBS and Lagrange, all formats) and
 // import (CAD files).
 
-#include <CLI/CLI.hpp>
-
 #include <functional>
+
+namespace CLI {
+class App;
+} // namespace CLI
 
 namespace mortise {
 

@@ -1,9 +1,11 @@
 #pragma once
 // The geometry commands of the mortise executable: info, refine, create.
 
-#include <CLI/CLI.hpp>
-
 #include <functional>
+
+namespace CLI {
+class App;
+} // namespace CLI
 
 namespace mortise {
 

@@ -10,6 +10,7 @@
 //   report.html    the run for a browser (report.hpp).
 
 #include "analysis/scene.hpp"
+#include "analysis/static_solver.hpp"
 
 #include <set>
 #include <string>

@@ -1,6 +1,7 @@
 // What a scene prescribes, as the solver sees it: motions that add up in time, conditions that
 // conflict, reactions with each dof counted once and moments, materials per patch.
 #include "analysis/io/scene_file.hpp"
+#include "analysis/static_solver.hpp"
 #include "geometry/error.hpp"
 
 #include "support/scene_errors.hpp"
