@@ -225,6 +225,103 @@ struct LocalTangent {
   }
 };
 
+/// Multiplier equations (48): g_NA A'_A on the active set, -lambda_A A_A / eps_N elsewhere (the
+/// mean area where A_A <= 0).
+void add_multiplier_equations(const ContactPair& pair, const ContactState& state,
+                              const Eigen::VectorXd& gap_integral, int offset, Eigen::VectorXd& R,
+                              std::vector<Eigen::Triplet<double>>* K) {
+  const SlaveSurface& slave = pair.slave;
+  const double mean_area = slave.areas.cwiseAbs().mean();
+  for (int a = 0; a < slave.n_points(); ++a) {
+    if (state.active[a]) {
+      R[offset + a] += gap_integral[a];
+    } else {
+      const double area = slave.areas[a] > 0 ? slave.areas[a] : mean_area;
+      R[offset + a] += -state.multiplier[a] * area / pair.eps_N;
+      if (K)
+        K->emplace_back(offset + a, offset + a, -area / pair.eps_N);
+    }
+  }
+}
+
+/// The displacement residual (50)-(51) and the geometric tangent (70)-(71), Gauss point by Gauss
+/// point, and the contact force on the slave; returns int R_A N dGamma per active control point
+/// (sparse, repeated indices) for the main tangent (61)-(66).
+std::vector<std::vector<std::pair<int, double>>>
+add_gauss_point_terms(const ContactPair& pair, ContactState& state,
+                      const Eigen::VectorXd& lambda_hat,
+                      const std::vector<std::vector<MasterPoint>>& projected, const DofMap& dofs,
+                      Eigen::VectorXd& R, std::vector<Eigen::Triplet<double>>* K) {
+  const SlaveSurface& slave = pair.slave;
+  std::vector<std::vector<std::pair<int, double>>> RN(slave.n_points());
+  const bool curved = !pair.master.plane.has_value() && pair.geometric_tangent;
+  LocalTangent geometric;
+  for (std::size_t f = 0; f < slave.facets.size(); ++f) {
+    const SlaveFacet& facet = slave.facets[f];
+    const int n_s = static_cast<int>(facet.points.size());
+    for (std::size_t g = 0; g < projected[f].size(); ++g) {
+      const MasterPoint& m = projected[f][g];
+      if (m.status != MasterPoint::Status::projected)
+        continue;
+      bool any_active = false;
+      double lambda_int = 0.0; // (45), (52)
+      for (int a = 0; a < n_s; ++a)
+        if (state.active[facet.points[a]]) {
+          any_active = true;
+          lambda_int += lambda_hat[facet.points[a]] * facet.multipliers(g, a);
+        }
+      if (!any_active)
+        continue;
+      std::vector<int> slave_dofs;
+      for (const int a : facet.points)
+        for (int i = 0; i < 3; ++i)
+          slave_dofs.push_back(dofs.dof(slave.body, slave.nodes[a], i));
+      const ContactKinematics v = contact_kinematics(facet.values.row(g).transpose(), slave_dofs, m,
+                                                     pair.master.body, dofs);
+      const double w = facet.weights[g];
+      for (std::size_t i = 0; i < v.dofs.size(); ++i)
+        R[v.dofs[i]] += lambda_int * w * v.N[i];
+      state.force -= lambda_int * w * m.projection.frame.normal;
+      for (int a = 0; a < n_s; ++a)
+        if (state.active[facet.points[a]])
+          for (std::size_t i = 0; i < v.dofs.size(); ++i)
+            RN[facet.points[a]].emplace_back(v.dofs[i], facet.multipliers(g, a) * w * v.N[i]);
+      if (K && (curved || m.kink) && pair.geometric_tangent && lambda_int != 0.0) {
+        const Eigen::MatrixXd Kg =
+            lambda_int * w *
+            (m.kink ? kink_second_variation(facet.values.row(g).transpose(), m,
+                                            kink_smallest_gap * slave.largest_facet)
+                    : gap_second_variation(v, m.projection.frame, m.projection.gap));
+        geometric.add(v.dofs, Kg);
+      }
+    }
+    if (K)
+      geometric.emit(*K);
+  }
+  return RN;
+}
+
+/// Main tangent: K_uu = sum_A eps_N / A'_A (int R_A N)(int R_A N)^T (62), K_ul = int N R_A on
+/// the active set (63)-(64) and its transpose (offset < 0: penalty, no multipliers).
+void add_main_tangent(const ContactPair& pair, const ContactState& state, int offset,
+                      std::vector<std::vector<std::pair<int, double>>>& RN,
+                      std::vector<Eigen::Triplet<double>>& K) {
+  for (int a = 0; a < pair.slave.n_points(); ++a) {
+    if (!state.active[a])
+      continue;
+    merge(RN[a]);
+    const double factor = pair.eps_N / state.projected_area[a];
+    for (const auto& [j, gj] : RN[a])
+      for (const auto& [i, gi] : RN[a])
+        K.emplace_back(i, j, factor * gi * gj);
+    if (offset >= 0)
+      for (const auto& [i, gi] : RN[a]) {
+        K.emplace_back(i, offset + a, gi);
+        K.emplace_back(offset + a, i, gi);
+      }
+  }
+}
+
 } // namespace
 
 void MortarContact::begin_increment() {
@@ -261,144 +358,74 @@ void MortarContact::restore_history(const std::any& history) {
 void MortarContact::evaluate(const Eigen::VectorXd& x, int first, double, Eigen::VectorXd& R,
                              std::vector<Eigen::Triplet<double>>* K) {
   const PhaseTimer timer(Phase::contact_assembly);
-  for (std::size_t k = 0; k < pairs_.size(); ++k) {
-    const ContactPair& pair = pairs_[k];
-    const SlaveSurface& slave = pair.slave;
-    ContactState& state = states_[k];
-    const bool al = pair.method == ContactMethod::augmented_lagrangian;
-    const int n = slave.n_points();
-    const int n_facets = static_cast<int>(slave.facets.size());
-    const int n_g = slave.n_gauss * slave.n_gauss;
-    // The master's boxes, extraction and search tree, built once; a body's moved to x (its
-    // boxes and tree refitted) at every evaluation.
-    std::unique_ptr<MasterConfiguration>& master = masters_[k];
-    {
-      const PhaseTimer search(Phase::contact_search);
-      if (!master) {
-        master = std::make_unique<MasterConfiguration>(pair.master, x, dofs_, pair.search_margin);
-        ++n_master_builds_;
-      } else if (!pair.master.rigid()) {
-        master->update(x, dofs_);
-        ++n_master_refits_;
-      }
-    }
-    const bool start = first_trial_; // (the solve's first trial: from the committed state)
-    const History& before = accepted_[k];
-    History& now = trial_[k];
-    const std::vector<std::vector<MasterPoint>> projected =
-        project_slave_points(pair, *master, x, dofs_, before.pieces, now.pieces);
-    const WeightedGaps gaps = weighted_gaps(slave, projected, state);
-    const Eigen::VectorXd& gap_integral = gaps.integral;
-    const Eigen::VectorXd& nearest = gaps.nearest;
+  for (std::size_t k = 0; k < pairs_.size(); ++k)
+    evaluate_pair(static_cast<int>(k), x, first, R, K);
+}
 
-    // Active set (41): lambda_hat_A = lambda_A + eps_N g_NA <= 0, by the pair's rules.
-    const int offset = al ? first + multiplier_offset_[k] : -1;
-    ActiveSetTrial trial{Eigen::VectorXd::Zero(n), state.projected_area, Eigen::VectorXd::Zero(n),
-                         nearest, !al};
-    for (int a = 0; a < n; ++a) {
-      if (al)
-        state.multiplier[a] = x[offset + a];
-      if (state.projected_area[a] <= 0)
-        continue;
-      state.weighted_gap[a] = gap_integral[a] / state.projected_area[a];
-      trial.lambda_hat[a] = state.multiplier[a] + pair.eps_N * state.weighted_gap[a];
-    }
-    trial.weighted_gap = state.weighted_gap;
-    now.active_set = choose_active_set(pair.active_set, trial, before.active_set, start);
-    state.active = now.active_set.active;
-    const Eigen::VectorXd& lambda_hat = trial.lambda_hat;
-    for (int a = 0; a < n; ++a)
-      if (state.active[a]) {
-        state.lambda_eff[a] = lambda_hat[a];
-        ++state.n_active;
-      }
-
-    // Multiplier equations (48): g_NA A'_A on the active set, -lambda_A A_A / eps_N elsewhere.
-    const double mean_area = slave.areas.cwiseAbs().mean();
-    if (al)
-      for (int a = 0; a < n; ++a) {
-        if (state.active[a]) {
-          R[offset + a] += gap_integral[a];
-        } else {
-          const double area = slave.areas[a] > 0 ? slave.areas[a] : mean_area;
-          R[offset + a] += -state.multiplier[a] * area / pair.eps_N;
-          if (K)
-            K->emplace_back(offset + a, offset + a, -area / pair.eps_N);
-        }
-      }
-
-    // Displacement residual (50)-(51) and the geometric tangent (70)-(71), Gauss point by Gauss
-    // point; int R_A N dGamma per active control point for the main tangent (61)-(66).
-    std::vector<std::vector<std::pair<int, double>>> RN(n);
-    const bool curved = !pair.master.plane.has_value() && pair.geometric_tangent;
-    LocalTangent geometric;
-    for (int f = 0; f < n_facets; ++f) {
-      const SlaveFacet& facet = slave.facets[f];
-      const int n_s = static_cast<int>(facet.points.size());
-      for (int g = 0; g < n_g; ++g) {
-        const MasterPoint& m = projected[f][g];
-        if (m.status != MasterPoint::Status::projected)
-          continue;
-        bool any_active = false;
-        double lambda_int = 0.0; // (45), (52)
-        for (int a = 0; a < n_s; ++a)
-          if (state.active[facet.points[a]]) {
-            any_active = true;
-            lambda_int += lambda_hat[facet.points[a]] * facet.multipliers(g, a);
-          }
-        if (!any_active)
-          continue;
-        std::vector<int> slave_dofs;
-        for (const int a : facet.points)
-          for (int i = 0; i < 3; ++i)
-            slave_dofs.push_back(dofs_.dof(slave.body, slave.nodes[a], i));
-        const ContactKinematics v = contact_kinematics(facet.values.row(g).transpose(), slave_dofs,
-                                                       m, pair.master.body, dofs_);
-        const double w = facet.weights[g];
-        for (std::size_t i = 0; i < v.dofs.size(); ++i)
-          R[v.dofs[i]] += lambda_int * w * v.N[i];
-        state.force -= lambda_int * w * m.projection.frame.normal;
-        for (int a = 0; a < n_s; ++a)
-          if (state.active[facet.points[a]])
-            for (std::size_t i = 0; i < v.dofs.size(); ++i)
-              RN[facet.points[a]].emplace_back(v.dofs[i], facet.multipliers(g, a) * w * v.N[i]);
-        if (K && (curved || m.kink) && pair.geometric_tangent && lambda_int != 0.0) {
-          const Eigen::MatrixXd Kg =
-              lambda_int * w *
-              (m.kink ? kink_second_variation(facet.values.row(g).transpose(), m,
-                                              kink_smallest_gap * slave.largest_facet)
-                      : gap_second_variation(v, m.projection.frame, m.projection.gap));
-          geometric.add(v.dofs, Kg);
-        }
-      }
-      if (K)
-        geometric.emit(*K);
-    }
-    if (!K)
-      continue;
-    for (const auto& [i, j] : slave_coupling_[k].dof_pairs)
-      K->emplace_back(i, j, 0.0);
-    for (const auto& [i, a] : slave_coupling_[k].multiplier) {
-      K->emplace_back(i, offset + a, 0.0);
-      K->emplace_back(offset + a, i, 0.0);
-    }
-    // Main tangent: K_uu = sum_A eps_N / A'_A (int R_A N)(int R_A N)^T (62), K_ul = int N R_A on
-    // the active set (63)-(64) and its transpose.
-    for (int a = 0; a < n; ++a) {
-      if (!state.active[a])
-        continue;
-      merge(RN[a]);
-      const double factor = pair.eps_N / state.projected_area[a];
-      for (const auto& [j, gj] : RN[a])
-        for (const auto& [i, gi] : RN[a])
-          K->emplace_back(i, j, factor * gi * gj);
-      if (al)
-        for (const auto& [i, gi] : RN[a]) {
-          K->emplace_back(i, offset + a, gi);
-          K->emplace_back(offset + a, i, gi);
-        }
-    }
+const MasterConfiguration& MortarContact::master_at(int k, const Eigen::VectorXd& x) {
+  // The master's boxes, extraction and search tree, built once; a body's moved to x (its boxes
+  // and tree refitted) at every evaluation.
+  const ContactPair& pair = pairs_[k];
+  std::unique_ptr<MasterConfiguration>& master = masters_[k];
+  const PhaseTimer search(Phase::contact_search);
+  if (!master) {
+    master = std::make_unique<MasterConfiguration>(pair.master, x, dofs_, pair.search_margin);
+    ++n_master_builds_;
+  } else if (!pair.master.rigid()) {
+    master->update(x, dofs_);
+    ++n_master_refits_;
   }
+  return *master;
+}
+
+void MortarContact::evaluate_pair(int k, const Eigen::VectorXd& x, int first, Eigen::VectorXd& R,
+                                  std::vector<Eigen::Triplet<double>>* K) {
+  const ContactPair& pair = pairs_[k];
+  const SlaveSurface& slave = pair.slave;
+  ContactState& state = states_[k];
+  const bool al = pair.method == ContactMethod::augmented_lagrangian;
+  const int n = slave.n_points();
+  const MasterConfiguration& master = master_at(k, x);
+  const History& before = accepted_[k];
+  History& now = trial_[k];
+  const std::vector<std::vector<MasterPoint>> projected =
+      project_slave_points(pair, master, x, dofs_, before.pieces, now.pieces);
+  const WeightedGaps gaps = weighted_gaps(slave, projected, state);
+
+  // Active set (41): lambda_hat_A = lambda_A + eps_N g_NA <= 0, by the pair's rules (from the
+  // committed state at the solve's first trial).
+  const int offset = al ? first + multiplier_offset_[k] : -1;
+  ActiveSetTrial trial{Eigen::VectorXd::Zero(n), state.projected_area, Eigen::VectorXd::Zero(n),
+                       gaps.nearest, !al};
+  for (int a = 0; a < n; ++a) {
+    if (al)
+      state.multiplier[a] = x[offset + a];
+    if (state.projected_area[a] <= 0)
+      continue;
+    state.weighted_gap[a] = gaps.integral[a] / state.projected_area[a];
+    trial.lambda_hat[a] = state.multiplier[a] + pair.eps_N * state.weighted_gap[a];
+  }
+  trial.weighted_gap = state.weighted_gap;
+  now.active_set = choose_active_set(pair.active_set, trial, before.active_set, first_trial_);
+  state.active = now.active_set.active;
+  for (int a = 0; a < n; ++a)
+    if (state.active[a]) {
+      state.lambda_eff[a] = trial.lambda_hat[a];
+      ++state.n_active;
+    }
+  if (al)
+    add_multiplier_equations(pair, state, gaps.integral, offset, R, K);
+  std::vector<std::vector<std::pair<int, double>>> RN =
+      add_gauss_point_terms(pair, state, trial.lambda_hat, projected, dofs_, R, K);
+  if (!K)
+    return;
+  for (const auto& [i, j] : slave_coupling_[k].dof_pairs)
+    K->emplace_back(i, j, 0.0);
+  for (const auto& [i, a] : slave_coupling_[k].multiplier) {
+    K->emplace_back(i, offset + a, 0.0);
+    K->emplace_back(offset + a, i, 0.0);
+  }
+  add_main_tangent(pair, state, offset, RN, *K);
 }
 
 bool MortarContact::release_held() {

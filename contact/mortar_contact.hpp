@@ -108,6 +108,12 @@ public:
   int n_master_refits() const { return n_master_refits_; }
 
 private:
+  /// The master's configuration at x (built once, a body's moved to x).
+  const MasterConfiguration& master_at(int k, const Eigen::VectorXd& x);
+  /// evaluate() for pair k.
+  void evaluate_pair(int k, const Eigen::VectorXd& x, int first, Eigen::VectorXd& R,
+                     std::vector<Eigen::Triplet<double>>* K);
+
   std::vector<ContactPair> pairs_;
   const DofMap& dofs_;
   std::vector<int> multiplier_offset_;
