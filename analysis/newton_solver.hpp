@@ -6,7 +6,10 @@
 // converged states extrapolated linearly to t while the prescribed motion goes on as before
 // (NewtonSettings::extrapolate); the first solve applies what is left of the prescribed
 // increment through the tangent (the predictor: K_ff du_f = -r_f - K_fp du_p), so that the free
-// unknowns next to a moved face follow it. Each update is damped by the LineSearch.
+// unknowns next to a moved face follow it. Each update is damped by the LineSearch (never in the
+// prescribed unknowns); after max_line_search backtracks its last trial is taken and Newton goes
+// on (the iteration limit and the cutback still apply). The trial after a release is no line
+// search trial: the update that follows starts there.
 //
 // Converged (at iteration k >= 1) when |r_k| <= residual_tolerance |r_0|, or |r_k| <=
 // force_tolerance F (F the force scale of the state), or |du_k . r_k| <= energy_tolerance
