@@ -16,6 +16,7 @@
 #include <Eigen/Core>
 
 #include <any>
+#include <cmath>
 #include <limits>
 #include <string>
 #include <vector>
@@ -33,7 +34,7 @@ struct ResidualEvaluation {
   double scale = 0.0;
   std::string status;  ///< the contributions' one-line state (e.g. active contact points)
   DiscreteState state; ///< the discrete state that selects the residual's smooth piece
-  bool usable() const { return valid && norm == norm; }
+  bool usable() const { return valid && std::isfinite(norm); }
 };
 
 /// The prescribed unknowns at a time: a flag per unknown, and their values.
