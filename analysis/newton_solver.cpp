@@ -110,12 +110,7 @@ private:
   }
 
   /// The prescribed increment from the start: the predictor's load through the tangent.
-  void set_prescribed_increment() {
-    increment_ = Eigen::VectorXd::Zero(n_total_);
-    for (int d = 0; d < n_; ++d)
-      if (motion_.flags[d])
-        increment_[d] = motion_.values[d] - x_[d];
-  }
+  void set_prescribed_increment() { increment_ = prescribed_increment(motion_, x_); }
 
   void backtrack() {
     const double step = line_search_.backtrack(at_);
@@ -154,13 +149,8 @@ private:
   std::optional<StepRecord> update() {
     const bool first = iteration_ == 0;
     SparseMatrix& K = problem_.tangent();
-    Eigen::VectorXd rhs = -r_;
-    if (first) { // K_ff du_f = -r_f - K_fp du_p, du_p the prescribed increment
-      rhs -= K * increment_;
-      for (int d = 0; d < n_; ++d)
-        if (motion_.flags[d])
-          rhs[d] = 0.0;
-    }
+    const Eigen::VectorXd rhs =
+        first ? predictor_rhs(K, r_, increment_, motion_) : Eigen::VectorXd(-r_);
     eliminate_dofs(K, motion_.flags);
     LinearSolver& solver = problem_.linear_solver();
     try {
@@ -291,8 +281,8 @@ private:
   LineSearch line_search_;
   ResidualEvaluation at_;
   Eigen::VectorXd x_, r_, increment_;
-  Eigen::VectorXd x_start_, du_free_,
-      du_fixed_; // the last update: x = x_start + du_fixed + s du_free
+  // The last update: x = x_start + du_fixed + s du_free.
+  Eigen::VectorXd x_start_, du_free_, du_fixed_;
   double r0_ = 0.0, e0_ = 0.0;
   int iteration_ = 0;
   bool extrapolated_ = false;

@@ -43,6 +43,29 @@ struct PrescribedMotion {
   Eigen::VectorXd values;
 };
 
+/// The prescribed increment from x: g(t) - x at the prescribed unknowns, 0 elsewhere.
+inline Eigen::VectorXd prescribed_increment(const PrescribedMotion& motion,
+                                            const Eigen::VectorXd& x) {
+  Eigen::VectorXd increment = Eigen::VectorXd::Zero(x.size());
+  for (int d = 0; d < x.size(); ++d)
+    if (motion.flags[d])
+      increment[d] = motion.values[d] - x[d];
+  return increment;
+}
+
+/// The predictor's right-hand side -r - K du_p (K_ff du_f = -r_f - K_fp du_p, du_p the
+/// prescribed increment), zero at the prescribed unknowns; K not yet eliminated.
+inline Eigen::VectorXd predictor_rhs(const SparseMatrix& K, const Eigen::VectorXd& r,
+                                     const Eigen::VectorXd& increment,
+                                     const PrescribedMotion& motion) {
+  Eigen::VectorXd rhs = -r;
+  rhs -= K * increment;
+  for (int d = 0; d < rhs.size(); ++d)
+    if (motion.flags[d])
+      rhs[d] = 0.0;
+  return rhs;
+}
+
 class NonlinearProblem {
 public:
   virtual ~NonlinearProblem() = default;

@@ -25,10 +25,7 @@ public:
         mu_(settings.relaxation_damping), mu_accepted_(mu_) {
     record_.time = t;
     // The first update carries the prescribed increment, as Newton's predictor.
-    increment_ = Eigen::VectorXd::Zero(n_total_);
-    for (int d = 0; d < n_; ++d)
-      if (motion_.flags[d])
-        increment_[d] = motion_.values[d] - path.x[d];
+    increment_ = prescribed_increment(motion_, path.x);
     x_ = x_start_ = path.x;
     r_.resize(n_total_);
   }
@@ -169,12 +166,9 @@ private:
   std::optional<StepRecord> update() {
     problem_.accept(); // (the iterate that the next update starts from)
     SparseMatrix& K = problem_.tangent();
-    Eigen::VectorXd rhs = -r_;
+    const Eigen::VectorXd rhs =
+        iteration_ == 0 ? predictor_rhs(K, r_, increment_, motion_) : Eigen::VectorXd(-r_);
     if (iteration_ == 0) {
-      rhs -= K * increment_;
-      for (int d = 0; d < n_; ++d)
-        if (motion_.flags[d])
-          rhs[d] = 0.0;
       damping_ = Eigen::VectorXd::Zero(n_total_); // D: the primary block's diagonal
       for (int d = 0; d < n_; ++d)
         if (!motion_.flags[d])

@@ -33,7 +33,6 @@ StepRecord StaticSolver::solve_to(double t, Verbosity verbosity, std::ostream& l
 
 StepRecord StaticSolver::run(int n_steps, const std::function<void(const StepRecord&)>& on_step,
                              Verbosity verbosity, std::ostream& log) {
-  MORTISE_CHECK(n_steps >= 1, "the number of steps must be at least 1, got " << n_steps);
   if (std::string free = free_rigid_motions_text(); !free.empty()) {
     StepRecord refused;
     refused.step = 1;

@@ -35,7 +35,6 @@ public:
   std::function<bool(const Eigen::VectorXd&, double)> broken;
   /// The discrete state of an evaluation (a model of a contact active set).
   std::function<DiscreteState(const Eigen::VectorXd&)> state_of;
-  int evaluations = 0;
 
   int n_unknowns() const override { return n_; }
   int n_primary() const override { return n_primary_; }
@@ -51,7 +50,6 @@ public:
   Eigen::VectorXd external_loads(double) const override { return Eigen::VectorXd::Zero(n_); }
   ResidualEvaluation evaluate(const Eigen::VectorXd& x, double t, const PrescribedMotion& motion,
                               Eigen::VectorXd& r) override {
-    ++evaluations;
     ResidualEvaluation at;
     r = residual_(x, t);
     if (broken && broken(x, t))
@@ -110,12 +108,16 @@ PathState start_at(const Eigen::VectorXd& x) {
 /// upper branch.
 struct SnapThrough {
   double c = 1.0, w = 0.5, a = 1.0, q = 0.0;
+  /// The spring's force c (s^3 - 3 w^2 s + 2 w^3), s = y - 2w: a p + q at equilibrium.
+  double force(double y) const {
+    const double s = y - 2 * w;
+    return c * (s * s * s - 3 * w * w * s + 2 * w * w * w);
+  }
   AlgebraicProblem problem(LinearSolverKind solver) const {
     AlgebraicProblem p(
         2,
         [this](const Eigen::VectorXd& x, double) {
-          const double s = x[0] - 2 * w;
-          return vector({c * (s * s * s - 3 * w * w * s + 2 * w * w * w) - a * x[1], -a * x[0]});
+          return vector({force(x[0]) - a * x[1] - q, -a * x[0]});
         },
         [this](const Eigen::VectorXd& x, double) {
           const double s = x[0] - 2 * w;
@@ -204,7 +206,7 @@ TEST(LineSearch, ArmijoAQuadraticModelBetweenATenthAndAHalfAndFreePassesForNewSt
   EXPECT_TRUE(search.passes(trial));
   trial.norm = 0.9; // 0.81 > 0.8
   EXPECT_FALSE(search.passes(trial));
-  // The quadratic through |r_0|^2 = 1 (slope -2) and |r_1|^2 = 0.81: minimum at 1 / 1.62, over
+  // The quadratic through |r_0|^2 = 1 (slope -2) and |r_1|^2 = 0.81: minimum at 1 / 1.81, over
   // the bound 0.5: halved.
   EXPECT_DOUBLE_EQ(search.backtrack(trial), 0.5);
   trial.norm = 3.0; // |r_0.5|^2 = 9: the minimum at 0.25 / 9 = 0.028, below 0.1 s: 0.05
@@ -267,10 +269,8 @@ TEST(ArcLengthContinuation, PassesTheFoldOfASnapThroughToTheStableUpperBranch) {
       problem, path, 0.3, 1.0, 0.125, {log, Verbosity::verbose});
   ASSERT_TRUE(result.passed) << result.failure << "\n" << log.str();
   EXPECT_LT(result.lowest, 0.22) << "the path turns back at the fold";
-  const double s = path.x[0] - 2 * snap.w;
-  EXPECT_GT(s, snap.w) << "on the upper branch";
-  EXPECT_NEAR(snap.c * (s * s * s - 3 * snap.w * snap.w * s + 2 * snap.w * snap.w * snap.w),
-              snap.a * 2 * path.t, 1e-9);
+  EXPECT_GT(path.x[0] - 2 * snap.w, snap.w) << "on the upper branch";
+  EXPECT_NEAR(snap.force(path.x[0]), snap.a * 2 * path.t, 1e-9);
 }
 
 TEST(LoadStepper, FollowsTheSnapThroughPastItsFold) {
@@ -301,10 +301,8 @@ TEST(Relaxation, TakesTheSnapThroughAcrossTheFoldToTheStableState) {
   std::ostringstream log;
   const StepRecord relaxed = Relaxation(settings).relax(problem, path, 0.5, {log});
   ASSERT_TRUE(relaxed.converged) << log.str();
-  const double s = path.x[0] - 2 * snap.w;
-  EXPECT_GT(s, snap.w) << "on the upper branch";
-  EXPECT_NEAR(snap.c * (s * s * s - 3 * snap.w * snap.w * s + 2 * snap.w * snap.w * snap.w), 1.0,
-              1e-9);
+  EXPECT_GT(path.x[0] - 2 * snap.w, snap.w) << "on the upper branch";
+  EXPECT_NEAR(snap.force(path.x[0]), 1.0, 1e-9);
   EXPECT_EQ(path.t, 0.5);
   EXPECT_LT(path.t_before, 0.0) << "a snap is no secant for the next predictor";
 }

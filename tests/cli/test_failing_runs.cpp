@@ -1,17 +1,13 @@
 // Runs of scenes that must fail with a clear message, in-process (run_scene), in both builds:
 // under the sanitizers too, which see what a crash would not show (a read of freed memory).
-#include "cli/run_scene.hpp"
-#include "geometry/error.hpp"
-#include "support/command.hpp"
+#include "support/scene_runs.hpp"
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
 #include <filesystem>
 #include <fstream>
-#include <sstream>
 
-namespace fs = std::filesystem;
 using Json = nlohmann::json;
 
 namespace {
@@ -20,29 +16,11 @@ class FailingRuns : public mortise::test::InTemporaryDirectory {
 protected:
   FailingRuns() : InTemporaryDirectory("mortise_failing_runs") {}
 
-  /// A sample scene, its geometry paths made absolute and its outputs off.
   static Json sample(const std::string& name) {
-    const fs::path file = fs::path(MORTISE_SAMPLES_DIR) / name;
-    std::ifstream in(file);
-    Json scene = Json::parse(in);
-    for (Json& body : scene["bodies"])
-      if (body["geometry"].is_string())
-        body["geometry"] = (file.parent_path() / body["geometry"].get<std::string>()).string();
-    scene["output"] = {{"vtu", false}, {"report", false}};
-    return scene;
+    return mortise::test::sample_scene(name, {{"vtu", false}, {"report", false}});
   }
-
-  /// Runs a scene (as `mortise analyze -q`); returns its exit status and its error line.
   mortise::test::CommandResult run(const Json& scene, const std::string& name) {
-    const fs::path file = dir / (name + ".json");
-    std::ofstream(file) << scene.dump(1);
-    mortise::RunOptions options;
-    options.scene = file.string();
-    options.output = (dir / name).string();
-    options.verbosity = mortise::Verbosity::quiet;
-    std::ostringstream out;
-    const mortise::RunSummary summary = mortise::run_scene(options, out);
-    return {summary.exit_status, out.str() + summary.message};
+    return mortise::test::run_scene_in(dir, scene, name);
   }
 };
 

@@ -1,9 +1,7 @@
 // The paper's examples 2-5 as samples: shortened copies of their short defaults run in-process
 // by run_scene (the same scenes with fewer steps of the same size) and their summary numbers
 // checked: convergence within 10 Newton iterations a step, the reactions, the contact.
-#include "cli/run_scene.hpp"
-#include "geometry/error.hpp"
-#include "support/command.hpp"
+#include "support/scene_runs.hpp"
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
@@ -24,14 +22,7 @@ protected:
 
   /// A sample scene, its geometry paths made absolute and its VTK output off.
   static Json sample(const std::string& name) {
-    const fs::path file = fs::path(MORTISE_SAMPLES_DIR) / name;
-    std::ifstream in(file);
-    Json scene = Json::parse(in);
-    for (Json& body : scene["bodies"])
-      if (body["geometry"].is_string())
-        body["geometry"] = (file.parent_path() / body["geometry"].get<std::string>()).string();
-    scene["output"] = {{"vtu", false}};
-    return scene;
+    return mortise::test::sample_scene(name, {{"vtu", false}});
   }
 
   /// A ring sample shortened to `steps` steps that press its ends down by `uz` in all.
@@ -63,22 +54,8 @@ protected:
     return scene;
   }
 
-  /// Runs a scene in-process (run_scene, as `mortise analyze -q`); returns its exit status
-  /// and what it printed, with its error line.
   mortise::test::CommandResult run(const Json& scene, const std::string& name) {
-    const fs::path file = dir / (name + ".json");
-    std::ofstream(file) << scene.dump(1);
-    mortise::RunOptions options;
-    options.scene = file.string();
-    options.output = (dir / name).string();
-    options.verbosity = mortise::Verbosity::quiet;
-    std::ostringstream out;
-    try {
-      const mortise::RunSummary summary = mortise::run_scene(options, out);
-      return {summary.exit_status, out.str() + summary.message};
-    } catch (const mortise::Error& e) {
-      return {1, out.str() + e.what()};
-    }
+    return mortise::test::run_scene_in(dir, scene, name);
   }
 
   /// Runs a scene; returns its summary.json (and fails the test if the run failed).
