@@ -2,7 +2,7 @@ find_package(GTest REQUIRED)
 include(GoogleTest)
 
 # A GoogleTest executable whose tests CTest runs with the label MORTISE_TEST_LABEL (unit unless
-# set: unit, sample, slow) and a timeout of that kind.
+# set: unit, sample, slow) and a timeout of that kind (four times longer under the sanitizers).
 set(MORTISE_TEST_LABEL unit)
 function(mortise_test name)
   add_executable(${name} ${ARGN})
@@ -15,11 +15,16 @@ function(mortise_test name)
     MORTISE_TEST_DATA_DIR="${PROJECT_SOURCE_DIR}/tests/data"
     MORTISE_SAMPLES_DIR="${PROJECT_SOURCE_DIR}/samples"
     MORTISE_BINARY="$<TARGET_FILE:mortise>")
-  set(timeout 300)
+  # Hang guards: the longest unit test takes 16 s in Release and up to 260 s under the
+  # sanitizers on a loaded 2-core machine (Hertz N4 coarse), a sample test up to 110 s.
+  set(timeout 600)
   if(MORTISE_TEST_LABEL STREQUAL "sample")
     set(timeout 900)
   elseif(MORTISE_TEST_LABEL STREQUAL "slow")
     set(timeout 1800)
+  endif()
+  if(MORTISE_SANITIZE)
+    math(EXPR timeout "${timeout} * 4")
   endif()
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60
                        PROPERTIES LABELS ${MORTISE_TEST_LABEL} TIMEOUT ${timeout})
