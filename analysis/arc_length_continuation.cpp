@@ -132,7 +132,7 @@ private:
                              : "")
                      << "  " << at.status << "\n";
       if (iteration_ > 0 && (at.norm <= settings_.residual_tolerance * r0_ ||
-                             at.norm <= settings_.force_tolerance * at.scale)) {
+                             at.norm <= at.floor(settings_.force_tolerance))) {
         if (!problem_.release_held()) {
           problem_.accept();
           return overshoot();
@@ -182,7 +182,7 @@ private:
     }
     negative_ = solver.negative_pivots();
     if (iteration_ == 0) // (as Newton's r_0: with the load of the predicted time increment)
-      r0_ = std::max(r0_, rate.stableNorm() * std::abs(s_ - t_));
+      r0_ = std::max(r0_, problem_.residual_norm(rate) * std::abs(s_ - t_));
     line_search_.set_first_residual(r0_);
     const Eigen::VectorXd a = solver.solve(-r_), b = solver.solve(-rate);
     problem_.linear_solves += 2;

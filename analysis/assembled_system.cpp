@@ -4,6 +4,7 @@
 
 #include "geometry/error.hpp"
 
+#include <cmath>
 #include <limits>
 #include <string>
 #include <variant>
@@ -81,6 +82,26 @@ bool all_linear_elastic(const std::vector<Body>& bodies) {
   return true;
 }
 
+/// AssembledSystem::roundoff_forces_: eps (lambda + 2 mu) sum_q |dR_a/dX| w_q per dof.
+Eigen::VectorXd roundoff_forces(const std::vector<Body>& bodies, const DofMap& dofs) {
+  Eigen::VectorXd forces = Eigen::VectorXd::Zero(dofs.n_dofs);
+  for (std::size_t b = 0; b < bodies.size(); ++b) {
+    for (const ElementGeometry& element : bodies[b].mesh.elements) {
+      const Material& material = bodies[b].material_of(element.region);
+      const LameParameters lame = std::visit([](const auto& m) { return m.lame; }, material);
+      const double stress = std::numeric_limits<double>::epsilon() * (lame.lambda + 2 * lame.mu);
+      for (std::size_t a = 0; a < element.nodes.size(); ++a) {
+        double lever = 0.0;
+        for (int q = 0; q < element.n_quadrature_points(); ++q)
+          lever += element.gradient(q).row(a).norm() * element.weights[q];
+        for (int i = 0; i < 3; ++i)
+          forces[dofs.dof(static_cast<int>(b), element.nodes[a], i)] += stress * lever;
+      }
+    }
+  }
+  return forces;
+}
+
 } // namespace
 
 AssembledSystem::AssembledSystem(const std::vector<Body>& bodies, LoadCase loads,
@@ -101,6 +122,7 @@ AssembledSystem::AssembledSystem(const std::vector<Body>& bodies, LoadCase loads
   size_ = bodies_.empty() ? 1.0 : (high - low).norm();
   linear_ = !has_follower_loads(loads_) && all_linear_elastic(bodies_);
   out_of_balance_.setZero(n_unknowns_);
+  roundoff_forces_ = roundoff_forces(bodies_, assembler_.dofs());
 }
 
 void AssembledSystem::add_contribution(SystemContribution& contribution) {
@@ -170,9 +192,13 @@ ResidualEvaluation AssembledSystem::evaluate(const Eigen::VectorXd& x, double t,
   for (int d = 0; d < n; ++d)
     if (prescribed.flags[d])
       r[d] = 0.0;
-  // (stableNorm's blockwise scaling can miss a NaN: 0 for (0, ..., 0, NaN))
-  result.norm = r.allFinite() ? r.stableNorm() : std::numeric_limits<double>::quiet_NaN();
+  result.norm = residual_norm(r);
   result.scale = std::max(f.head(n).stableNorm(), R_bulk.stableNorm());
+  double roundoff = 0.0;
+  for (int d = 0; d < n; ++d)
+    if (!prescribed.flags[d])
+      roundoff += roundoff_forces_[d] * roundoff_forces_[d];
+  result.roundoff = std::sqrt(roundoff);
   return result;
 }
 

@@ -63,6 +63,10 @@ private:
   std::vector<int> offsets_;
   int n_unknowns_ = 0;
   double size_ = 1.0;
+  /// Per displacement dof, the internal force of a stress error of one unit of round-off in
+  /// every element: eps (lambda + 2 mu) sum_q |dR_a/dX| w_q (the strain's round-off is eps, the
+  /// size of F's entries, however small the strain).
+  Eigen::VectorXd roundoff_forces_;
   /// A linear scene (small-strain materials, dead loads, no contributions) has R_int(u) = K u
   /// with the constant K of a solve's first assembly: its later residuals are one product.
   bool linear_ = false;

@@ -125,7 +125,7 @@ private:
   /// After an iterate's evaluation: divergence, the release of held state, convergence, the
   /// iteration limit. A record ends the solve; released_ asks for the evaluation again.
   std::optional<StepRecord> test_convergence() {
-    const double norm = at_.norm, floor = settings_.force_tolerance * at_.scale;
+    const double norm = at_.norm, floor = at_.floor(settings_.force_tolerance);
     // Divergence first: a huge residual is never "converged" by another criterion.
     if (norm > settings_.divergence_factor * std::max(r0_, floor))
       return fail("Newton diverges at iteration " + std::to_string(iteration_) +
@@ -177,7 +177,7 @@ private:
                   first);
     const double energy = std::abs(du_free_.dot(rhs));
     if (first) {
-      r0_ = rhs.stableNorm();
+      r0_ = problem_.residual_norm(rhs);
       e0_ = energy;
       line_search_.set_first_residual(r0_);
       print(r0_);

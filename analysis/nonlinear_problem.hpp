@@ -15,6 +15,7 @@
 
 #include <Eigen/Core>
 
+#include <algorithm>
 #include <any>
 #include <cmath>
 #include <limits>
@@ -28,13 +29,19 @@ struct ResidualEvaluation {
   /// False where the state has no residual: an inverted element (`why` says which).
   bool valid = true;
   std::string why;
-  /// |r| over the unknowns that are not prescribed; NaN unless every entry is finite.
+  /// |r| (NonlinearProblem::residual_norm) over the unknowns that are not prescribed; NaN unless
+  /// every entry is finite.
   double norm = std::numeric_limits<double>::quiet_NaN();
   /// The force scale of the state (max(|f_ext|, |R_int|)), for the force floor of convergence.
   double scale = 0.0;
+  /// The round-off of the residual's assembly, |r| of a state that is exactly in equilibrium:
+  /// no solver asks for less.
+  double roundoff = 0.0;
   std::string status;  ///< the contributions' one-line state (e.g. active contact points)
   DiscreteState state; ///< the discrete state that selects the residual's smooth piece
   bool usable() const { return valid && std::isfinite(norm); }
+  /// The |r| that is converged whatever the first residual: the force floor, or the round-off.
+  double floor(double force_tolerance) const { return std::max(force_tolerance * scale, roundoff); }
 };
 
 /// The prescribed unknowns at a time: a flag per unknown, and their values.
@@ -76,6 +83,13 @@ public:
   /// The size of the model (the diagonal of its bounding box): an update far larger than it
   /// comes from a singular tangent.
   virtual double size() const = 0;
+
+  /// The norm in which the solvers measure a residual (size n_unknowns()); NaN unless every
+  /// entry is finite.
+  virtual double residual_norm(const Eigen::VectorXd& r) const {
+    // (stableNorm's blockwise scaling can miss a NaN: 0 for (0, ..., 0, NaN))
+    return r.allFinite() ? r.stableNorm() : std::numeric_limits<double>::quiet_NaN();
+  }
 
   /// The prescribed unknowns at time t.
   virtual PrescribedMotion prescribed(double t) const = 0;

@@ -98,7 +98,7 @@ private:
     released_ = false;
     if (iteration_ == 0 || retry_)
       return std::nullopt;
-    const double norm = at_.norm, floor = settings_.force_tolerance * at_.scale;
+    const double norm = at_.norm, floor = at_.floor(settings_.force_tolerance);
     if (monitor_.shows(Verbosity::normal))
       monitor_.log << "    relaxation " << std::setw(3) << iteration_
                    << "  |r| = " << scientific(norm)
@@ -209,7 +209,7 @@ private:
     if (!du.allFinite())
       return fail("the damped tangent is singular");
     if (iteration_ == 0 && !retry_) {
-      r0_ = rhs.stableNorm();
+      r0_ = problem_.residual_norm(rhs);
       record_.iterations.push_back({r0_, 0.0, 1.0});
       if (monitor_.shows(Verbosity::normal))
         monitor_.log << "    relaxation   0  |r| = " << scientific(r0_)

@@ -10,8 +10,8 @@ namespace mortise {
 struct NewtonSettings {
   // Newton (newton_solver.hpp). Converged at iteration k >= 1 when |r_k| <= residual_tolerance
   // |r_0| (r_0 the predictor's right-hand side), or |r_k| <= force_tolerance F (F the state's
-  // force scale, max(|f_ext|, |R_int|)), or |du_k . r_k| <= energy_tolerance |du_0 . r_0| with
-  // |r_k| <= |r_0|.
+  // force scale, max(|f_ext|, |R_int|)) or below the round-off of r's assembly (the floor of
+  // ResidualEvaluation), or |du_k . r_k| <= energy_tolerance |du_0 . r_0| with |r_k| <= |r_0|.
   int max_iterations = 20;
   double residual_tolerance = 1e-10;
   double force_tolerance = 1e-12;

@@ -196,9 +196,11 @@ void print_results(const Scene& scene, const ContactScene& contact_scene,
 /// or the converged run's results.
 void finish_run(const RunOptions& options, const Scene& scene, const ContactScene& contact_scene,
                 const StaticSolver& solver, const MortarContact* contact,
-                const ContactResultWriter* contact_writer, ResultWriter& writer,
-                Clock::time_point start, RunSummary& summary, std::ostream& out) {
+                ContactResultWriter* contact_writer, ResultWriter& writer, Clock::time_point start,
+                RunSummary& summary, std::ostream& out) {
   const StepRecord& last = summary.last;
+  if (contact)
+    contact_writer->finish(*contact);
   const std::string& directory = summary.directory;
   summary.linear_solves = solver.n_solves();
   auto print_times = [&] {
@@ -300,6 +302,8 @@ RunSummary run_scene(const RunOptions& options, std::ostream& out) {
     writing.failure = e.what();
     writing.converged = false;
     try {
+      if (contact)
+        contact_writer->finish(*contact);
       writer.finish(solver, &writing, seconds_since(start));
     } catch (const Error&) {
     }

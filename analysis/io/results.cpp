@@ -95,15 +95,17 @@ ResultWriter::ResultWriter(const Scene& scene, std::string directory)
   }
 }
 
-void ResultWriter::write_step(const StepRecord& record, const StaticSolver& solver, bool vtu) {
-  const PhaseTimer timer(Phase::output);
-  steps_.push_back(record);
-  std::vector<Reaction> reactions;
-  for (const ReactionGroup& group : scene_.reaction_groups)
-    reactions.push_back(solver.reaction(group));
-  reactions_.push_back(reactions);
+bool history_rewrite_due(std::size_t rows) {
+  if (rows <= 64)
+    return true;
+  std::size_t stride = 1;
+  while (2 * stride <= rows / 64)
+    stride *= 2;
+  return rows % stride == 0;
+}
 
-  // reactions.csv, rewritten whole every step: one row per step, per group the components its
+void ResultWriter::write_reaction_history() {
+  // one row per step, per group the components its
   // conditions constrain (a component nothing constrains has no reaction) and its moment
   std::ostringstream csv;
   csv << std::setprecision(12) << "step,time";
@@ -135,6 +137,18 @@ void ResultWriter::write_step(const StepRecord& record, const StaticSolver& solv
     write_text_file_atomically(directory_ + "/reactions.svg", reaction_plots());
     files_.insert("reactions.svg");
   }
+}
+
+void ResultWriter::write_step(const StepRecord& record, const StaticSolver& solver, bool vtu) {
+  const PhaseTimer timer(Phase::output);
+  steps_.push_back(record);
+  std::vector<Reaction> reactions;
+  for (const ReactionGroup& group : scene_.reaction_groups)
+    reactions.push_back(solver.reaction(group));
+  reactions_.push_back(reactions);
+
+  if (history_rewrite_due(steps_.size()))
+    write_reaction_history();
 
   // One frame of every body: its geometry moved by u, its fields, the time in "TimeValue".
   auto write_frame = [&](int step, double time, const Eigen::VectorXd& u) {
@@ -196,7 +210,8 @@ void ResultWriter::write_step(const StepRecord& record, const StaticSolver& solv
       files_.insert(scene_.bodies[b].name + ".pvd");
     }
   }
-  write_summary(solver, nullptr, -1.0);
+  if (history_rewrite_due(steps_.size())) // ("running", with the steps so far)
+    write_summary(solver, nullptr, -1.0);
 }
 
 /// Per reaction group and component: (name, the history over the steps (time, value)).
@@ -314,6 +329,8 @@ void ResultWriter::set_summary_section(const std::string& key, const std::string
 
 void ResultWriter::finish(const StaticSolver& solver, const StepRecord* failed, double seconds) {
   const PhaseTimer timer(Phase::output);
+  if (!steps_.empty())
+    write_reaction_history();
   write_summary(solver, failed, seconds);
 }
 

@@ -23,6 +23,13 @@ std::string step_file(const std::string& name, int index);
 /// A ParaView time series (.pvd) of (time, file) entries, written atomically.
 void write_pvd(const std::string& path, const std::vector<std::pair<double, std::string>>& series);
 
+/// Whether a file of one row per step (reactions.csv, contact.csv, the running summary.json),
+/// rewritten whole (atomically), is rewritten once it has
+/// `rows` rows: at every step up to 64 rows, then at every 2^k-th row with 2^k <= rows / 64, so
+/// that n steps cost O(n log n) rows written instead of O(n^2); the writers' finish() writes
+/// the last rows in any case.
+bool history_rewrite_due(std::size_t rows);
+
 class ResultWriter {
 public:
   /// Creates `directory` if needed. A run owns its folder through `manifest.txt`, the list of
@@ -33,7 +40,8 @@ public:
 
   /// Records step `record` of the converged state of `solver`; writes the VTK files if `vtu`.
   void write_step(const StepRecord& record, const StaticSolver& solver, bool vtu);
-  /// Writes summary.json with the final status (a failed step and its reason, if any).
+  /// Writes the reaction history and summary.json with the final status (a failed step and its
+  /// reason, if any).
   void finish(const StaticSolver& solver, const StepRecord* failed, double seconds);
 
   const std::string& directory() const { return directory_; }
@@ -48,6 +56,8 @@ public:
   void set_summary_section(const std::string& key, const std::string& json);
 
 private:
+  /// reactions.csv and reactions.svg of the steps so far.
+  void write_reaction_history();
   void write_summary(const StaticSolver& solver, const StepRecord* failed, double seconds);
   void write_paraview_script() const;
 

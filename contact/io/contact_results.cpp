@@ -131,12 +131,31 @@ ProfileSummary pressure_profile(const Scene& scene, const ContactPair& pair,
     summary.min_pressure = std::min(summary.min_pressure, summary.samples[k].second);
   }
   summary.peak_pressure = summary.samples[peak].second;
+  // The radius where the mean pressure of the samples at one radius (equal to 1e-9 of the
+  // largest: an axisymmetric mesh has rings of them, whose order within a ring is round-off)
+  // falls below 1% of the peak, beyond the peak's radius.
+  std::vector<std::pair<double, double>> rings;
+  std::vector<int> in_ring;
+  const double same = 1e-9 * summary.samples.back().first;
+  for (const auto& [r, p] : summary.samples) {
+    if (!rings.empty() && r - rings.back().first / in_ring.back() <= same) {
+      rings.back().first += r;
+      rings.back().second += p;
+      ++in_ring.back();
+    } else {
+      rings.emplace_back(r, p);
+      in_ring.push_back(1);
+    }
+  }
+  for (std::size_t k = 0; k < rings.size(); ++k)
+    rings[k] = {rings[k].first / in_ring[k], rings[k].second / in_ring[k]};
   const double threshold = 0.01 * summary.peak_pressure;
-  summary.contact_radius = summary.samples.back().first;
-  for (std::size_t k = peak + 1; k < summary.samples.size(); ++k)
-    if (summary.samples[k].second <= threshold) {
-      const auto [r0, p0] = summary.samples[k - 1];
-      const auto [r1, p1] = summary.samples[k];
+  const double r_peak = summary.samples[peak].first;
+  summary.contact_radius = rings.back().first;
+  for (std::size_t k = 1; k < rings.size(); ++k)
+    if (rings[k].first > r_peak && rings[k].second <= threshold) {
+      const auto [r0, p0] = rings[k - 1];
+      const auto [r1, p1] = rings[k];
       summary.contact_radius = p0 > p1 ? r0 + (p0 - threshold) / (p0 - p1) * (r1 - r0) : r1;
       break;
     }
@@ -182,15 +201,7 @@ PressureRange pressure_range(const SlaveSurface& slave, const ContactState& stat
   return slave.facets.empty() ? PressureRange{} : range;
 }
 
-void ContactResultWriter::write_step(const StepRecord& record, const StaticSolver& solver,
-                                     const MortarContact& contact, bool vtu, ResultWriter& writer) {
-  const PhaseTimer timer(Phase::output);
-  const std::vector<ContactPair>& pairs = contact.pairs();
-  const Eigen::VectorXd& x = solver.displacement();
-  for (std::size_t k = 0; k < pairs.size(); ++k)
-    rows_[k].push_back({record.step, record.time, contact.states()[k],
-                        pressure_range(pairs[k].slave, contact.states()[k])});
-
+void ContactResultWriter::write_history(const std::vector<ContactPair>& pairs) {
   std::ostringstream csv;
   csv << std::setprecision(12)
       << "step,time,pair,Fx,Fy,Fz,active,points,projected,outside,far,failed\n";
@@ -203,6 +214,24 @@ void ContactResultWriter::write_step(const StepRecord& record, const StaticSolve
           << s.n_far << "," << s.n_failed << "\n";
     }
   write_text_file_atomically(directory_ + "/contact.csv", csv.str());
+}
+
+void ContactResultWriter::finish(const MortarContact& contact) {
+  if (!rows_.empty() && !rows_.front().empty())
+    write_history(contact.pairs());
+}
+
+void ContactResultWriter::write_step(const StepRecord& record, const StaticSolver& solver,
+                                     const MortarContact& contact, bool vtu, ResultWriter& writer) {
+  const PhaseTimer timer(Phase::output);
+  const std::vector<ContactPair>& pairs = contact.pairs();
+  const Eigen::VectorXd& x = solver.displacement();
+  for (std::size_t k = 0; k < pairs.size(); ++k)
+    rows_[k].push_back({record.step, record.time, contact.states()[k],
+                        pressure_range(pairs[k].slave, contact.states()[k])});
+
+  if (history_rewrite_due(rows_.front().size()))
+    write_history(pairs);
   writer.add_file("contact.csv");
 
   for (std::size_t k = 0; k < pairs.size(); ++k) {

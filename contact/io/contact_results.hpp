@@ -53,10 +53,15 @@ public:
   void write_step(const StepRecord& record, const StaticSolver& solver,
                   const MortarContact& contact, bool vtu, ResultWriter& writer);
 
+  /// Writes contact.csv of the steps so far (write_step does only when history_rewrite_due).
+  void finish(const MortarContact& contact);
+
   /// The profile of pair k at the last step written (none without a "profile" entry).
   const std::optional<ProfileSummary>& profile(int k) const { return profiles_[k]; }
 
 private:
+  void write_history(const std::vector<ContactPair>& pairs);
+
   const Scene& scene_;
   const ContactScene& contact_;
   std::string directory_;

@@ -114,6 +114,26 @@ TEST(StaticSolver, PatchTestNurbsAndLagrange) {
   expect_patch_test_passes(std::move(lagrange));
 }
 
+namespace {
+
+/// The unit N2 cube (2 x 2 x 2 elements, neo-Hookean) stretched along x to `stretch`, its lateral
+/// faces free (the stretch sample).
+LoadCase stretched_cube(double stretch, std::vector<Body>& bodies) {
+  MultiPatch cube = box({0, 0, 0}, {1, 1, 1});
+  for (int d = 0; d < 3; ++d)
+    cube.patches[0] = refine_uniformly(elevate_degree(cube.patches[0], d, 1), d, 2);
+  bodies.push_back({"cube", discretize(cube, QuadratureChoice::p_plus_1), NeoHookean{lame}});
+  const BodyDiscretization& mesh = bodies[0].mesh;
+  LoadCase loads;
+  loads.displacements.push_back({0, mesh.boundary_nodes("xmin"), 0, 0.0, {}});
+  loads.displacements.push_back({0, mesh.boundary_nodes("xmax"), 0, stretch - 1.0, {}});
+  loads.displacements.push_back({0, mesh.boundary_nodes("ymin"), 1, 0.0, {}});
+  loads.displacements.push_back({0, mesh.boundary_nodes("zmin"), 2, 0.0, {}});
+  return loads;
+}
+
+} // namespace
+
 TEST(StaticSolver, UniaxialStretchOfANeoHookeanCube) {
   // x from 1 to 1.5 with free lateral faces: F = diag(1.5, s, s), P_22 = 0 gives s.
   const double stretch = 1.5;
@@ -128,17 +148,9 @@ TEST(StaticSolver, UniaxialStretchOfANeoHookeanCube) {
   const double J = stretch * s * s;
   const double P11 = stretch * (lame.mu * (1 - 1 / (stretch * stretch)) +
                                 lame.lambda * std::log(J) / (stretch * stretch));
-  MultiPatch cube = box({0, 0, 0}, {1, 1, 1});
-  for (int d = 0; d < 3; ++d)
-    cube.patches[0] = refine_uniformly(elevate_degree(cube.patches[0], d, 1), d, 2);
   std::vector<Body> bodies;
-  bodies.push_back({"cube", discretize(cube, QuadratureChoice::p_plus_1), NeoHookean{lame}});
+  const LoadCase loads = stretched_cube(stretch, bodies);
   const BodyDiscretization& mesh = bodies[0].mesh;
-  LoadCase loads;
-  loads.displacements.push_back({0, mesh.boundary_nodes("xmin"), 0, 0.0, {}});
-  loads.displacements.push_back({0, mesh.boundary_nodes("xmax"), 0, stretch - 1.0, {}});
-  loads.displacements.push_back({0, mesh.boundary_nodes("ymin"), 1, 0.0, {}});
-  loads.displacements.push_back({0, mesh.boundary_nodes("zmin"), 2, 0.0, {}});
   StaticSolver solver(bodies, loads, NewtonSettings{});
   std::ostringstream log;
   std::vector<StepRecord> steps;
@@ -163,6 +175,24 @@ TEST(StaticSolver, UniaxialStretchOfANeoHookeanCube) {
         EXPECT_GT(std::log(r2 / r1) / std::log(r1 / r0), 1.8) << log.str();
       }
     }
+  }
+}
+
+TEST(StaticSolver, StretchInAHundredThousandStepsConvergesAtTheRoundOffOfItsResidual) {
+  // Steps of 5e-6 strain: |r_0| ~ 6e-12, the force floor 1e-12 F ~ 4e-18, but the stresses'
+  // round-off is eps x the modulus (mu (I - C^-1) cancels), ~ 3e-17 in |r|. Each step
+  // converges at once, at that round-off (once Newton ran into its iteration limit there, and
+  // every step was cut back eight times and relaxed).
+  std::vector<Body> bodies;
+  const LoadCase loads = stretched_cube(1.5, bodies);
+  StaticSolver solver(bodies, loads, NewtonSettings{});
+  std::ostringstream log;
+  for (int k = 1; k <= 20; ++k) {
+    const StepRecord step = solver.solve_to(k / 1e5, Verbosity::verbose, log);
+    ASSERT_TRUE(step.converged) << step.failure << "\n" << log.str();
+    EXPECT_EQ(step.cutbacks, 0) << "step " << k;
+    EXPECT_EQ(step.relaxation_iterations, 0) << "step " << k;
+    EXPECT_LE(step.iterations.size(), 4u) << "step " << k << "\n" << log.str();
   }
 }
 
