@@ -105,8 +105,8 @@ bool history_rewrite_due(std::size_t rows) {
 }
 
 void ResultWriter::write_reaction_history() {
-  // one row per step, per group the components its
-  // conditions constrain (a component nothing constrains has no reaction) and its moment
+  // One row per step; per group the components its conditions constrain (a component nothing
+  // constrains has no reaction) and its moment.
   std::ostringstream csv;
   csv << std::setprecision(12) << "step,time";
   for (std::size_t g = 0; g < scene_.reaction_groups.size(); ++g) {
