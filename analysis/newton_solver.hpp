@@ -12,7 +12,8 @@
 // search trial: the update that follows starts there.
 //
 // Converged (at iteration k >= 1) when |r_k| <= residual_tolerance |r_0|, or |r_k| <=
-// force_tolerance F (F the force scale of the state), or |du_k . r_k| <= energy_tolerance
+// max(force_tolerance F, the round-off of r's assembly) (ResidualEvaluation::floor; F the force
+// scale of the state), or |du_k . r_k| <= energy_tolerance
 // |du_0 . r_0| with |r_k| <= |r_0|, r_0 the predictor's right-hand side; near convergence
 // (release_tolerance) the problem lets go of what it held against its own rules
 // (release_held()) and Newton goes on from the same state. It fails on a residual that is not a

@@ -24,10 +24,9 @@ std::string step_file(const std::string& name, int index);
 void write_pvd(const std::string& path, const std::vector<std::pair<double, std::string>>& series);
 
 /// Whether a file of one row per step (reactions.csv, contact.csv, the running summary.json),
-/// rewritten whole (atomically), is rewritten once it has
-/// `rows` rows: at every step up to 64 rows, then at every 2^k-th row with 2^k <= rows / 64, so
-/// that n steps cost O(n log n) rows written instead of O(n^2); the writers' finish() writes
-/// the last rows in any case.
+/// rewritten whole (atomically), is rewritten once it has `rows` rows: at every step up to 64
+/// rows, then at every 2^k-th row with 2^k <= rows / 64, so that n steps cost O(n log n) rows
+/// written instead of O(n^2); the writers' finish() writes the last rows in any case.
 bool history_rewrite_due(std::size_t rows);
 
 class ResultWriter {

@@ -181,8 +181,8 @@ TEST(StaticSolver, UniaxialStretchOfANeoHookeanCube) {
 TEST(StaticSolver, StretchInAHundredThousandStepsConvergesAtTheRoundOffOfItsResidual) {
   // Steps of 5e-6 strain: |r_0| ~ 6e-12, the force floor 1e-12 F ~ 4e-18, but the stresses'
   // round-off is eps x the modulus (mu (I - C^-1) cancels), ~ 3e-17 in |r|. Each step
-  // converges at once, at that round-off (once Newton ran into its iteration limit there, and
-  // every step was cut back eight times and relaxed).
+  // converges at once, at that round-off; with the force floor alone Newton reaches its
+  // iteration limit at step 2 and the step is cut back and relaxed.
   std::vector<Body> bodies;
   const LoadCase loads = stretched_cube(1.5, bodies);
   StaticSolver solver(bodies, loads, NewtonSettings{});
