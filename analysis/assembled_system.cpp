@@ -122,7 +122,12 @@ AssembledSystem::AssembledSystem(const std::vector<Body>& bodies, LoadCase loads
   size_ = bodies_.empty() ? 1.0 : (high - low).norm();
   linear_ = !has_follower_loads(loads_) && all_linear_elastic(bodies_);
   out_of_balance_.setZero(n_unknowns_);
+  weights_ = Eigen::VectorXd::Ones(n_unknowns_);
   roundoff_forces_ = roundoff_forces(bodies_, assembler_.dofs());
+}
+
+double AssembledSystem::residual_norm(const Eigen::VectorXd& r) const {
+  return NonlinearProblem::residual_norm(r.cwiseProduct(weights_));
 }
 
 void AssembledSystem::add_contribution(SystemContribution& contribution) {
@@ -130,6 +135,8 @@ void AssembledSystem::add_contribution(SystemContribution& contribution) {
   contributions_.push_back(&contribution);
   n_unknowns_ += contribution.n_unknowns();
   out_of_balance_.setZero(n_unknowns_);
+  weights_.conservativeResize(n_unknowns_);
+  weights_.tail(contribution.n_unknowns()) = contribution.residual_weights();
   linear_ = false;
   // The saddle point is symmetric (the bulk and the contact tangent (62)-(71) are) unless
   // follower loads or the scene ask for LU.

@@ -30,6 +30,8 @@ public:
   int n_unknowns() const override { return n_unknowns_; }
   int n_primary() const override { return assembler_.dofs().n_dofs; }
   double size() const override { return size_; }
+  /// The forces and, weighted by SystemContribution::residual_weights(), the contributions' rows.
+  double residual_norm(const Eigen::VectorXd& r) const override;
   PrescribedMotion prescribed(double t) const override;
   Eigen::VectorXd external_loads(double t) const override;
   ResidualEvaluation evaluate(const Eigen::VectorXd& x, double t,
@@ -63,6 +65,7 @@ private:
   std::vector<int> offsets_;
   int n_unknowns_ = 0;
   double size_ = 1.0;
+  Eigen::VectorXd weights_; ///< residual_norm()'s, per unknown
   /// Per displacement dof, the internal force of a stress error of one unit of round-off in
   /// every element: eps (lambda + 2 mu) sum_q |dR_a/dX| w_q (the strain's round-off is eps, the
   /// size of F's entries, however small the strain).

@@ -26,6 +26,8 @@ struct LameParameters {
   double lambda = 0.0;
   double mu = 0.0;
   static LameParameters from_young_poisson(double E, double nu);
+  /// E = mu (3 lambda + 2 mu) / (lambda + mu).
+  double young_modulus() const { return mu * (3 * lambda + 2 * mu) / (lambda + mu); }
 };
 
 /// Small-strain linear elasticity: sigma = lambda tr(eps) I + 2 mu eps, eps = sym(F - I); P = sigma
@@ -44,6 +46,11 @@ struct NeoHookean {
 using Material = std::variant<LinearElastic, NeoHookean>;
 
 StressResponse stress_response(const Material& material, const Eigen::Matrix3d& F);
+
+/// The small-strain Young's modulus of either law.
+inline double young_modulus(const Material& material) {
+  return std::visit([](const auto& m) { return m.lame.young_modulus(); }, material);
+}
 
 /// Cauchy stress sigma = P F^T / J.
 Eigen::Matrix3d cauchy_stress(const Eigen::Matrix3d& P, const Eigen::Matrix3d& F);

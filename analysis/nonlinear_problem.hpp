@@ -84,8 +84,8 @@ public:
   /// comes from a singular tangent.
   virtual double size() const = 0;
 
-  /// The norm in which the solvers measure a residual (size n_unknowns()); NaN unless every
-  /// entry is finite.
+  /// The norm in which the solvers measure a residual (size n_unknowns()): its rows weighted so
+  /// that they add in one unit, the primary ones' (NaN unless every entry is finite).
   virtual double residual_norm(const Eigen::VectorXd& r) const {
     // (stableNorm's blockwise scaling can miss a NaN: 0 for (0, ..., 0, NaN))
     return r.allFinite() ? r.stableNorm() : std::numeric_limits<double>::quiet_NaN();

@@ -12,6 +12,7 @@ struct NewtonSettings {
   // |r_0| (r_0 the predictor's right-hand side), or |r_k| <= force_tolerance F (F the state's
   // force scale, max(|f_ext|, |R_int|)) or below the round-off of r's assembly (the floor of
   // ResidualEvaluation), or |du_k . r_k| <= energy_tolerance |du_0 . r_0| with |r_k| <= |r_0|.
+  // |r| is NonlinearProblem::residual_norm: forces, and constraint rows weighted into forces.
   int max_iterations = 20;
   double residual_tolerance = 1e-10;
   double force_tolerance = 1e-12;

@@ -81,6 +81,10 @@ public:
   virtual std::any committed_history() const { return {}; }
   virtual void restore_history(const std::any&) {}
 
+  /// The force per unit of each of its residual rows (size n_unknowns()), so that the solvers'
+  /// norms add forces to forces whatever the units: a constraint's row is a length or a volume.
+  virtual Eigen::VectorXd residual_weights() const { return Eigen::VectorXd::Ones(n_unknowns()); }
+
   /// The discrete part of the state of the last trial.
   virtual DiscreteState discrete_state() const { return {}; }
   /// One line on the state of the last trial for the Newton printout (e.g. active points).

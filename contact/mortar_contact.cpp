@@ -26,6 +26,21 @@ Eigen::MatrixXd slave_points(const SlaveSurface& slave, int facet, const Eigen::
   return f.points_x + f.values * current;
 }
 
+double contact_stiffness(const ContactPair& pair) {
+  MORTISE_CHECK(pair.slave.largest_facet > 0,
+                "contact pair \"" << pair.name << "\": the slave surface has no extent");
+  return pair.modulus / pair.slave.largest_facet;
+}
+
+Eigen::VectorXd MortarContact::residual_weights() const {
+  Eigen::VectorXd weights(n_unknowns_);
+  for (std::size_t k = 0; k < pairs_.size(); ++k)
+    if (multiplier_offset_[k] >= 0)
+      weights.segment(multiplier_offset_[k], pairs_[k].slave.n_points())
+          .setConstant(std::max(pairs_[k].eps_N, contact_stiffness(pairs_[k])));
+  return weights;
+}
+
 namespace {
 
 /// Every piece of the master is bilinear (N1, L1): a piece continued beyond its edge is its own
@@ -47,7 +62,12 @@ MortarContact::MortarContact(std::vector<ContactPair> pairs, const DofMap& dofs)
     : pairs_(std::move(pairs)), dofs_(dofs), states_(pairs_.size()), committed_(pairs_.size()),
       accepted_(pairs_.size()), trial_(pairs_.size()), masters_(pairs_.size()) {
   for (ContactPair& pair : pairs_) {
-    MORTISE_CHECK(pair.eps_N > 0, "contact pair \"" << pair.name << "\": eps_N must be positive");
+    MORTISE_CHECK(pair.modulus > 0 && pair.eps_N >= 0 && pair.eps_N_relative > 0,
+                  "contact pair \"" << pair.name
+                                    << "\": the modulus and eps_N_relative must be positive, "
+                                       "eps_N positive or 0 (relative)");
+    if (pair.eps_N == 0)
+      pair.eps_N = pair.eps_N_relative * contact_stiffness(pair);
     if (pair.search_margin <= 0)
       pair.search_margin = 2 * pair.slave.largest_facet;
     if (pair.kink_hysteresis < 0)

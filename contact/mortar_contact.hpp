@@ -47,7 +47,13 @@ struct ContactPair {
   SlaveSurface slave;
   MasterSurface master;
   ContactMethod method = ContactMethod::augmented_lagrangian;
-  double eps_N = 10.0;
+  /// The contact modulus E* = (1/E_s + 1/E_m)^-1 of the slave's and a deformable master's largest
+  /// Young's moduli (E_s for a rigid master): with the slave's facet size the pair's stiffness
+  /// scale (contact_stiffness()), the unit of the default eps_N.
+  double modulus = 1.0;
+  /// The penalty parameter, > 0; 0: eps_N_relative x contact_stiffness() (set by MortarContact).
+  double eps_N = 0.0;
+  double eps_N_relative = 10.0;
   /// The enlargement of the master facet boxes for the search (default: twice the largest slave
   /// facet).
   double search_margin = 0.0;
@@ -94,6 +100,11 @@ public:
   std::any committed_history() const override { return committed_; }
   void restore_history(const std::any& history) override;
   std::string status() const override;
+  /// At each pair's multipliers the larger of the two stiffnesses that turn a gap into a pressure,
+  /// eps_N (the augmentation (41)) and the bodies' contact_stiffness(): the rows g_NA A'_A and
+  /// -lambda_A A_A / eps_N (48) are volumes, times it forces (with eps_N: the two terms of
+  /// lambda_hat_A A_A, whose sign decides the active set) in the units of the bulk's.
+  Eigen::VectorXd residual_weights() const override;
   /// Pair after pair: the active flags of the control points, and the master piece of each
   /// slave Gauss point (-1: none, on the edge of a convex kink or not projected).
   DiscreteState discrete_state() const override;
@@ -143,6 +154,10 @@ private:
   std::vector<std::unique_ptr<MasterConfiguration>> masters_;
   int n_master_builds_ = 0, n_master_refits_ = 0;
 };
+
+/// The contact stiffness E* / h of a pair (a stress per length): E* its `modulus`, h the diagonal
+/// of the largest slave facet (SlaveSurface::largest_facet).
+double contact_stiffness(const ContactPair& pair);
 
 /// Current position of the slave Gauss points of facet f: (n_g^2 x 3).
 Eigen::MatrixXd slave_points(const SlaveSurface& slave, int facet, const Eigen::VectorXd& x,

@@ -1006,7 +1006,9 @@ TEST_F(Cli, AnalyzeContactWritesPressureGapAndForce) {
 })");
   const Result r = run("analyze " + scene + " -o " + path("contact"));
   ASSERT_EQ(r.status, 0) << r.output;
-  EXPECT_NE(r.output.find("contact floor: augmented Lagrangian, eps_N 10"), std::string::npos)
+  // The default eps_N: 10 E / h, h the diagonal of the largest slave facet's box of control
+  // points, |(4/3, 3/4)| for the quadratic facets of 2/3 x 1/2 (each spans 3 x 3 control points).
+  EXPECT_NE(r.output.find("contact floor: augmented Lagrangian, eps_N 6.53682"), std::string::npos)
       << r.output;
   const nlohmann::json summary = read_json(path("contact/summary.json"));
   ASSERT_EQ(summary["contact"].size(), 1u);

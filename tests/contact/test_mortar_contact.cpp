@@ -577,6 +577,7 @@ TEST(MortarContact, ItsDiscreteStateNamesTheMasterPieceOfEverySlavePoint) {
   const DofMap dofs(bodies);
   std::vector<ContactPair> pairs;
   pairs.push_back(scene.pair());
+  pairs.back().eps_N = 10; // (lambda_hat_A = 10 + 10 g_NA > 0 for these gaps: tensile)
   MortarContact contact(std::move(pairs), dofs);
   const int n_points = contact.pairs()[0].slave.n_points();
   const std::size_t n_gauss = contact.pairs()[0].slave.facets.size() * 36;

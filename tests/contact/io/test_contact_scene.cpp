@@ -6,6 +6,8 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 using namespace mortise;
 
 namespace {
@@ -52,6 +54,7 @@ TEST(ContactScene, ReadsAGoodScene) {
   EXPECT_EQ(a.name, "on-slab");
   EXPECT_EQ(a.method, ContactMethod::penalty);
   EXPECT_EQ(a.eps_N, 100.0);
+  EXPECT_DOUBLE_EQ(a.modulus, 0.5); // E* of two bodies of E = 1
   EXPECT_EQ(a.slave.n_gauss, 4);
   EXPECT_EQ(a.slave.n_points(), 9); // 2 x 2 trilinear elements on the face: 3 x 3 nodes
   EXPECT_EQ(a.master.body, 1);
@@ -59,7 +62,12 @@ TEST(ContactScene, ReadsAGoodScene) {
   const ContactPair& b = contact.pairs[1];
   EXPECT_EQ(b.name, "block/zmin-plane");
   EXPECT_EQ(b.method, ContactMethod::augmented_lagrangian);
-  EXPECT_EQ(b.eps_N, 10.0);
+  // eps_N relative (MortarContact sets it): 10 E*/h, E* = 1 (a rigid master), h the diagonal of
+  // the largest slave facet, sqrt(0.5) for 2 x 2 facets of 0.5.
+  EXPECT_EQ(b.eps_N, 0.0);
+  EXPECT_EQ(b.eps_N_relative, 10.0);
+  EXPECT_DOUBLE_EQ(b.modulus, 1.0);
+  EXPECT_NEAR(contact_stiffness(b), 1 / std::sqrt(0.5), 1e-12);
   EXPECT_EQ(b.slave.n_gauss, 6);
   EXPECT_EQ(b.active_set.initial_gap, 0.01);
   ASSERT_TRUE(b.master.plane.has_value());
@@ -112,6 +120,9 @@ TEST(ContactScene, ErrorsNameTheFileAndTheJsonPath) {
                 .find("contact[0].method: unknown method \"lagrange\"; expected al"),
             std::string::npos);
   EXPECT_NE(error_of(with(good, "\"eps_N\": 100", "\"eps_N\": -1")).find("contact[0].eps_N: "),
+            std::string::npos);
+  EXPECT_NE(error_of(with(good, "\"eps_N\": 100", "\"eps_N\": 100, \"eps_N_relative\": 2"))
+                .find("contact[0].eps_N_relative: expected eps_N (absolute) or eps_N_relative"),
             std::string::npos);
   EXPECT_NE(error_of(with(good, "\"gauss_points\": 4", "\"gauss_points\": 0"))
                 .find("contact[0].gauss_points: expected 1 to 20 Gauss points"),
