@@ -262,195 +262,213 @@ void check_output(const std::string& output) {
                        << "\"; expected .json, .xml (G+Smo) or .vtu (VTK)");
 }
 
+struct CreateOptions {
+  std::string output;
+  std::vector<double> origin{0, 0, 0}, size{1, 1, 1}, center{0, 0, 0}, layers{0.1};
+  double r_inner = 0.8, r_outer = 1.0, inner_radius = 0.5, angle = 180.0, width = 1.0;
+};
+
+void add_output_option(const std::shared_ptr<CreateOptions>& o, CLI::App* command) {
+  command->add_option("-o,--output", o->output, "Output file: .json, .xml or .vtu")->required();
+}
+
+void add_box_command(CLI::App* create, const std::shared_ptr<CreateOptions>& o,
+                     std::function<int()>& run) {
+  CLI::App* box_command = create->add_subcommand(
+      "box", "Axis-parallel box (a slab or a block), one trilinear patch with the faces xmin "
+             "... zmax. Example: mortise create box --origin 0,0,0 --size 20,10,5 -o slab.json");
+  box_command->add_option("--origin", o->origin, "Lowest corner x,y,z (default 0,0,0)")
+      ->delimiter(',')
+      ->expected(3);
+  box_command->add_option("--size", o->size, "Edge lengths x,y,z (default 1,1,1)")
+      ->delimiter(',')
+      ->expected(3);
+  add_output_option(o, box_command);
+  box_command->callback([&run, o] {
+    run = [o] {
+      check_output(o->output);
+      write_geometry(box(parse_vector(o->origin, "--origin"), parse_vector(o->size, "--size")),
+                     o->output);
+      return 0;
+    };
+  });
+}
+
+void add_sphere_shell_command(CLI::App* create, const std::shared_ptr<CreateOptions>& o,
+                              std::function<int()>& run) {
+  CLI::App* shell = create->add_subcommand(
+      "sphere-shell", "One eighth of a spherical shell: the lower hemisphere cut by x = 0 and "
+                      "y = 0 about the centre (the Hertz body). Example: mortise create "
+                      "sphere-shell --inner-radius 0.8 --outer-radius 1 -o shell.json");
+  shell->add_option("--center", o->center, "Centre x,y,z (default 0,0,0)")
+      ->delimiter(',')
+      ->expected(3);
+  // (--inner-radius as for cylinder-shell; --r-inner and --r-outer are the older names)
+  shell->add_option("--inner-radius,--r-inner", o->r_inner, "Inner radius (default 0.8)");
+  shell->add_option("--outer-radius,--r-outer", o->r_outer, "Outer radius (default 1)");
+  add_output_option(o, shell);
+  shell->callback([&run, o] {
+    run = [o] {
+      check_output(o->output);
+      write_geometry(
+          spherical_shell_octant(parse_vector(o->center, "--center"), o->r_inner, o->r_outer),
+          o->output);
+      return 0;
+    };
+  });
+}
+
+void add_cylinder_shell_command(CLI::App* create, const std::shared_ptr<CreateOptions>& o,
+                                std::function<int()>& run) {
+  CLI::App* cylinder = create->add_subcommand(
+      "cylinder-shell", "Sector of a cylindrical shell about an axis along y, convex side down, "
+                        "one patch per layer (the elastic ring, the cylinder die). Example: "
+                        "mortise create cylinder-shell --inner-radius 0.475 --layers "
+                        "0.025,0.025 --angle 160 --width 0.8 -o ring.json");
+  cylinder
+      ->add_option("--center", o->center, "A point of the axis, mid-width: x,y,z (default 0,0,0)")
+      ->delimiter(',')
+      ->expected(3);
+  cylinder->add_option("--inner-radius", o->inner_radius, "Inner radius (default 0.5)");
+  cylinder
+      ->add_option("--layers", o->layers, "Layer thicknesses, inside out: t1,t2,... (default 0.1)")
+      ->delimiter(',');
+  cylinder->add_option("--angle", o->angle, "Enclosed angle in degrees (default 180)");
+  cylinder->add_option("--width", o->width, "Width along the axis (default 1)");
+  add_output_option(o, cylinder);
+  cylinder->callback([&run, o] {
+    run = [o] {
+      check_output(o->output);
+      write_geometry(cylindrical_shell_sector(parse_vector(o->center, "--center"), o->inner_radius,
+                                              o->layers, o->angle * std::numbers::pi / 180.0,
+                                              o->width),
+                     o->output);
+      return 0;
+    };
+  });
+}
+
+// mortise info FILE
+void add_info_command(CLI::App& app, std::function<int()>& run) {
+  auto file = std::make_shared<std::string>();
+  CLI::App* info = app.add_subcommand(
+      "info", "Describe a geometry file: patches, degrees, knot vectors, control point and "
+              "element counts, continuity, boundaries, interfaces, seams and poles, bounding "
+              "box, volume, and the repairs made on reading (notes); of a gmsh .msh mesh its "
+              "nodes, elements, regions, boundaries, bounding box, volume and det J range; of "
+              "a VTK .vtu its points, cells by type, arrays, time value and, for hexahedra "
+              "(Lagrange or Bezier), the same measures. "
+              "Example: mortise info "
+              "samples/geometry/hertz_shell.json");
+  info->add_option("file", *file,
+                   "Geometry file (.json or G+Smo .xml), a gmsh .msh mesh or a VTK .vtu")
+      ->required();
+  info->callback([&run, file] {
+    run = [file] {
+      if (file_extension(*file) == ".msh") {
+        print_mesh_info(read_msh(*file), *file, std::cout);
+        return 0;
+      }
+      if (file_extension(*file) == ".vtu") {
+        print_vtu_info(*file, std::cout);
+        return 0;
+      }
+      std::vector<std::string> notes;
+      const MultiPatch model = read_geometry(*file, &notes);
+      for (const std::string& note : notes)
+        std::cout << "note: " << note << "\n";
+      print_info(model, *file, std::cout);
+      return 0;
+    };
+  });
+}
+
+// mortise refine FILE -o OUT [--elevate ...] [--h ...] [--insert ...] [--grade ...]
+void add_refine_command(CLI::App& app, std::function<int()>& run) {
+  struct Options {
+    std::string file, output, order = "elevate-first";
+    std::vector<std::string> elevate, split, insert, grade;
+  };
+  auto o = std::make_shared<Options>();
+  CLI::App* refine = app.add_subcommand(
+      "refine", "Refine a geometry exactly (the geometry does not change, only its basis) and "
+                "write it. In every direction: order elevation first, then graded knots, then "
+                "explicit knots, then the uniform split of every span: k-refinement. Example: "
+                "mortise refine samples/geometry/hertz_shell.json --grade u=max:20:0.75:0.1 "
+                "--h v=3 --elevate u=1 -o shell.json");
+  refine->add_option("file", o->file, "Geometry file (.json or G+Smo .xml)")->required();
+  refine
+      ->add_option("-o,--output", o->output,
+                   "Output file: .json, .xml (G+Smo) or .vtu (VTK Bezier cells, plus the "
+                   "control net in NAME.net.vtu)")
+      ->required();
+  refine
+      ->add_option("--elevate", o->elevate,
+                   "Raise the degree by T in every direction (T) or one (u=T, v=T, w=T). "
+                   "Example: --elevate 1 --elevate w=1")
+      ->take_all();
+  refine
+      ->add_option("--h", o->split,
+                   "Split every knot span into K equal spans, in every direction (K) or one "
+                   "(u=K). Example: --h u=4 --h v=4")
+      ->take_all();
+  refine
+      ->add_option("--insert", o->insert,
+                   "Insert the given knots in one direction. Example: --insert u=0.25,0.5")
+      ->take_all();
+  refine
+      ->add_option(
+          "--grade", o->grade,
+          "Knot redistribution in one direction: DIR=SIDE:N:F:L puts F of N elements in the "
+          "fraction L of the parameter range next to SIDE (min or max), uniform in each zone; "
+          "DIR=SIDE:N:geometric:R grows element lengths by R away from SIDE. The paper's Hertz "
+          "mesh: --grade u=max:20:0.75:0.1")
+      ->take_all();
+  refine
+      ->add_option("--max-control-points", refinement_limit(),
+                   "The most control points the refinement may make (default 1e8: about 3 GiB "
+                   "of coordinates alone); past it the command is refused before it allocates")
+      ->check(CLI::PositiveNumber);
+  refine->add_option("--order", o->order,
+                     "elevate-first (default: k-refinement, new knots get continuity C^{p-1} of "
+                     "the raised degree) or insert-first (h- then p-refinement)");
+  refine->callback([&run, o] {
+    run = [o] {
+      check_output(o->output);
+      const RefinementOptions options =
+          parse_refinement_options(o->elevate, o->split, o->insert, o->grade, o->order);
+      std::vector<std::string> notes;
+      const MultiPatch refined = apply_refinement(read_geometry(o->file, &notes), options);
+      for (const std::string& note : notes)
+        std::cerr << "mortise: note: " << note << "\n";
+      write_geometry(refined, o->output);
+      std::cout << o->output << ": "
+                << (refined.patches.size() == 1
+                        ? "1 patch"
+                        : std::to_string(refined.patches.size()) + " patches")
+                << ", " << count(refined.n_control_points(), "control point") << ", "
+                << count(refined.n_elements(), "element") << "\n";
+      return 0;
+    };
+  });
+}
+
 } // namespace
 
 void add_geometry_commands(CLI::App& app, std::function<int()>& run) {
-  // mortise info FILE
-  {
-    auto file = std::make_shared<std::string>();
-    CLI::App* info = app.add_subcommand(
-        "info", "Describe a geometry file: patches, degrees, knot vectors, control point and "
-                "element counts, continuity, boundaries, interfaces, seams and poles, bounding "
-                "box, volume, and the repairs made on reading (notes); of a gmsh .msh mesh its "
-                "nodes, elements, regions, boundaries, bounding box, volume and det J range; of "
-                "a VTK .vtu its points, cells by type, arrays, time value and, for hexahedra "
-                "(Lagrange or Bezier), the same measures. "
-                "Example: mortise info "
-                "samples/geometry/hertz_shell.json");
-    info->add_option("file", *file,
-                     "Geometry file (.json or G+Smo .xml), a gmsh .msh mesh or a VTK .vtu")
-        ->required();
-    info->callback([&run, file] {
-      run = [file] {
-        if (file_extension(*file) == ".msh") {
-          print_mesh_info(read_msh(*file), *file, std::cout);
-          return 0;
-        }
-        if (file_extension(*file) == ".vtu") {
-          print_vtu_info(*file, std::cout);
-          return 0;
-        }
-        std::vector<std::string> notes;
-        const MultiPatch model = read_geometry(*file, &notes);
-        for (const std::string& note : notes)
-          std::cout << "note: " << note << "\n";
-        print_info(model, *file, std::cout);
-        return 0;
-      };
-    });
-  }
-  // mortise refine FILE -o OUT [--elevate ...] [--h ...] [--insert ...] [--grade ...]
-  {
-    struct Options {
-      std::string file, output, order = "elevate-first";
-      std::vector<std::string> elevate, split, insert, grade;
-    };
-    auto o = std::make_shared<Options>();
-    CLI::App* refine = app.add_subcommand(
-        "refine", "Refine a geometry exactly (the geometry does not change, only its basis) and "
-                  "write it. In every direction: order elevation first, then graded knots, then "
-                  "explicit knots, then the uniform split of every span: k-refinement. Example: "
-                  "mortise refine samples/geometry/hertz_shell.json --grade u=max:20:0.75:0.1 "
-                  "--h v=3 --elevate u=1 -o shell.json");
-    refine->add_option("file", o->file, "Geometry file (.json or G+Smo .xml)")->required();
-    refine
-        ->add_option("-o,--output", o->output,
-                     "Output file: .json, .xml (G+Smo) or .vtu (VTK Bezier cells, plus the "
-                     "control net in NAME.net.vtu)")
-        ->required();
-    refine
-        ->add_option("--elevate", o->elevate,
-                     "Raise the degree by T in every direction (T) or one (u=T, v=T, w=T). "
-                     "Example: --elevate 1 --elevate w=1")
-        ->take_all();
-    refine
-        ->add_option("--h", o->split,
-                     "Split every knot span into K equal spans, in every direction (K) or one "
-                     "(u=K). Example: --h u=4 --h v=4")
-        ->take_all();
-    refine
-        ->add_option("--insert", o->insert,
-                     "Insert the given knots in one direction. Example: --insert u=0.25,0.5")
-        ->take_all();
-    refine
-        ->add_option(
-            "--grade", o->grade,
-            "Knot redistribution in one direction: DIR=SIDE:N:F:L puts F of N elements in the "
-            "fraction L of the parameter range next to SIDE (min or max), uniform in each zone; "
-            "DIR=SIDE:N:geometric:R grows element lengths by R away from SIDE. The paper's Hertz "
-            "mesh: --grade u=max:20:0.75:0.1")
-        ->take_all();
-    refine
-        ->add_option("--max-control-points", refinement_limit(),
-                     "The most control points the refinement may make (default 1e8: about 3 GiB "
-                     "of coordinates alone); past it the command is refused before it allocates")
-        ->check(CLI::PositiveNumber);
-    refine->add_option("--order", o->order,
-                       "elevate-first (default: k-refinement, new knots get continuity C^{p-1} of "
-                       "the raised degree) or insert-first (h- then p-refinement)");
-    refine->callback([&run, o] {
-      run = [o] {
-        check_output(o->output);
-        const RefinementOptions options =
-            parse_refinement_options(o->elevate, o->split, o->insert, o->grade, o->order);
-        std::vector<std::string> notes;
-        const MultiPatch refined = apply_refinement(read_geometry(o->file, &notes), options);
-        for (const std::string& note : notes)
-          std::cerr << "mortise: note: " << note << "\n";
-        write_geometry(refined, o->output);
-        std::cout << o->output << ": "
-                  << (refined.patches.size() == 1
-                          ? "1 patch"
-                          : std::to_string(refined.patches.size()) + " patches")
-                  << ", " << count(refined.n_control_points(), "control point") << ", "
-                  << count(refined.n_elements(), "element") << "\n";
-        return 0;
-      };
-    });
-  }
+  add_info_command(app, run);
+  add_refine_command(app, run);
   // mortise create KIND ... -o OUT
-  {
-    struct Options {
-      std::string output;
-      std::vector<double> origin{0, 0, 0}, size{1, 1, 1}, center{0, 0, 0}, layers{0.1};
-      double r_inner = 0.8, r_outer = 1.0, inner_radius = 0.5, angle = 180.0, width = 1.0;
-    };
-    auto o = std::make_shared<Options>();
-    CLI::App* create = app.add_subcommand(
-        "create", "Build one of the bodies of the paper's examples as exact NURBS and write it: "
-                  "box, sphere-shell or cylinder-shell (each has its --help). Lengths are "
-                  "--size, --inner-radius, --outer-radius, --width, --layers; points --origin "
-                  "and --center. Example: mortise create sphere-shell -o shell.json");
-    create->require_subcommand(1);
-    auto output_option = [&](CLI::App* command) {
-      command->add_option("-o,--output", o->output, "Output file: .json, .xml or .vtu")->required();
-    };
-    CLI::App* box_command = create->add_subcommand(
-        "box", "Axis-parallel box (a slab or a block), one trilinear patch with the faces xmin "
-               "... zmax. Example: mortise create box --origin 0,0,0 --size 20,10,5 -o slab.json");
-    box_command->add_option("--origin", o->origin, "Lowest corner x,y,z (default 0,0,0)")
-        ->delimiter(',')
-        ->expected(3);
-    box_command->add_option("--size", o->size, "Edge lengths x,y,z (default 1,1,1)")
-        ->delimiter(',')
-        ->expected(3);
-    output_option(box_command);
-    box_command->callback([&run, o] {
-      run = [o] {
-        check_output(o->output);
-        write_geometry(box(parse_vector(o->origin, "--origin"), parse_vector(o->size, "--size")),
-                       o->output);
-        return 0;
-      };
-    });
-    CLI::App* shell = create->add_subcommand(
-        "sphere-shell", "One eighth of a spherical shell: the lower hemisphere cut by x = 0 and "
-                        "y = 0 about the centre (the Hertz body). Example: mortise create "
-                        "sphere-shell --inner-radius 0.8 --outer-radius 1 -o shell.json");
-    shell->add_option("--center", o->center, "Centre x,y,z (default 0,0,0)")
-        ->delimiter(',')
-        ->expected(3);
-    // (--inner-radius as for cylinder-shell; --r-inner and --r-outer are the older names)
-    shell->add_option("--inner-radius,--r-inner", o->r_inner, "Inner radius (default 0.8)");
-    shell->add_option("--outer-radius,--r-outer", o->r_outer, "Outer radius (default 1)");
-    output_option(shell);
-    shell->callback([&run, o] {
-      run = [o] {
-        check_output(o->output);
-        write_geometry(
-            spherical_shell_octant(parse_vector(o->center, "--center"), o->r_inner, o->r_outer),
-            o->output);
-        return 0;
-      };
-    });
-    CLI::App* cylinder = create->add_subcommand(
-        "cylinder-shell", "Sector of a cylindrical shell about an axis along y, convex side down, "
-                          "one patch per layer (the elastic ring, the cylinder die). Example: "
-                          "mortise create cylinder-shell --inner-radius 0.475 --layers "
-                          "0.025,0.025 --angle 160 --width 0.8 -o ring.json");
-    cylinder
-        ->add_option("--center", o->center, "A point of the axis, mid-width: x,y,z (default 0,0,0)")
-        ->delimiter(',')
-        ->expected(3);
-    cylinder->add_option("--inner-radius", o->inner_radius, "Inner radius (default 0.5)");
-    cylinder
-        ->add_option("--layers", o->layers,
-                     "Layer thicknesses, inside out: t1,t2,... (default 0.1)")
-        ->delimiter(',');
-    cylinder->add_option("--angle", o->angle, "Enclosed angle in degrees (default 180)");
-    cylinder->add_option("--width", o->width, "Width along the axis (default 1)");
-    output_option(cylinder);
-    cylinder->callback([&run, o] {
-      run = [o] {
-        check_output(o->output);
-        write_geometry(cylindrical_shell_sector(parse_vector(o->center, "--center"),
-                                                o->inner_radius, o->layers,
-                                                o->angle * std::numbers::pi / 180.0, o->width),
-                       o->output);
-        return 0;
-      };
-    });
-  }
+  CLI::App* create = app.add_subcommand(
+      "create", "Build one of the bodies of the paper's examples as exact NURBS and write it: "
+                "box, sphere-shell or cylinder-shell (each has its --help). Lengths are "
+                "--size, --inner-radius, --outer-radius, --width, --layers; points --origin "
+                "and --center. Example: mortise create sphere-shell -o shell.json");
+  create->require_subcommand(1);
+  const auto o = std::make_shared<CreateOptions>();
+  add_box_command(create, o, run);
+  add_sphere_shell_command(create, o, run);
+  add_cylinder_shell_command(create, o, run);
 }
 
 } // namespace mortise

@@ -346,6 +346,297 @@ ParsedBody body_at(const Json& j, const Context& at, const std::string& director
   return parsed;
 }
 
+/// The bodies of a scene by name: a key's body and the nodes of a key's face (all without one).
+struct BodyLookup {
+  const Scene& scene;
+  std::map<std::string, int> index;
+
+  int body(const Json& j, const Context& at) const {
+    const std::string name = json::string_at(j["body"], at["body"]);
+    const auto found = index.find(name);
+    if (found == index.end())
+      at["body"].fail("no body named \"" + name + "\"");
+    return found->second;
+  }
+
+  std::vector<int> nodes(int body, const Json& j, const Context& at) const {
+    if (!j.contains("face")) {
+      std::vector<int> all(scene.bodies[body].mesh.n_nodes());
+      for (int a = 0; a < static_cast<int>(all.size()); ++a)
+        all[a] = a;
+      return all;
+    }
+    try {
+      return scene.bodies[body].mesh.boundary_nodes(json::string_at(j["face"], at["face"]));
+    } catch (const Error& e) {
+      if (std::string(e.what()).find(at.source) == 0)
+        throw;
+      at["face"].fail(e.what());
+    }
+  }
+};
+
+void read_bodies(const Json& root, const Context& top, const std::string& directory,
+                 Scene& scene, BodyLookup& lookup) {
+  std::set<std::string> patch_sides;
+  patch_side_names(root, patch_sides);
+  const Json& bodies = json::array_at(root["bodies"], top["bodies"]);
+  if (bodies.empty())
+    top["bodies"].fail("expected at least one body");
+  for (std::size_t b = 0; b < bodies.size(); ++b) {
+    ParsedBody parsed = body_at(bodies[b], top["bodies"][b], directory, patch_sides);
+    if (lookup.index.count(parsed.body.name))
+      top["bodies"][b]["name"].fail("a second body named \"" + parsed.body.name + "\"");
+    lookup.index[parsed.body.name] = static_cast<int>(b);
+    scene.bodies.push_back(std::move(parsed.body));
+    scene.models.push_back(std::move(parsed.model));
+    scene.notes.insert(scene.notes.end(), parsed.notes.begin(), parsed.notes.end());
+  }
+}
+
+RigidMotionCondition rigid_motion_at(const Json& c, const Context& at) {
+  const Json& r = c["rigid_motion"];
+  const Context rc = at["rigid_motion"];
+  json::expect_keys(r, rc, {}, {"translation", "center", "axis", "angle_degrees"});
+  RigidMotionCondition motion;
+  if (r.contains("translation"))
+    motion.translation = json::vector3_at(r["translation"], rc["translation"]);
+  if (r.contains("center"))
+    motion.center = json::vector3_at(r["center"], rc["center"]);
+  if (r.contains("axis"))
+    motion.axis = json::vector3_at(r["axis"], rc["axis"]);
+  if (motion.axis.norm() == 0.0)
+    rc["axis"].fail("the rotation axis has zero length");
+  if (r.contains("angle_degrees"))
+    motion.angle =
+        json::number_at(r["angle_degrees"], rc["angle_degrees"]) * std::numbers::pi / 180;
+  motion.f_translation = function_at(c, "translation_function", at);
+  motion.f_rotation = function_at(c, "rotation_function", at);
+  return motion;
+}
+
+/// One entry of "boundary_conditions": exactly one of fix, symmetry, displacement, rigid_motion.
+void read_condition(const Json& c, const Context& at, const BodyLookup& lookup, Scene& scene) {
+  json::expect_keys(c, at, {"body"},
+                    {"face", "fix", "symmetry", "displacement", "rigid_motion", "function",
+                     "translation_function", "rotation_function"});
+  const int body = lookup.body(c, at);
+  const std::vector<int> nodes = lookup.nodes(body, c, at);
+  const std::string face = c.contains("face") ? c["face"].get<std::string>() : "";
+  const std::string label = scene.source + ": " + at.path + " (" + scene.bodies[body].name +
+                            (face.empty() ? "" : "/" + face) + ")";
+  const int kinds = c.contains("fix") + c.contains("symmetry") + c.contains("displacement") +
+                    c.contains("rigid_motion");
+  if (kinds != 1)
+    at.fail("expected exactly one of fix, symmetry, displacement, rigid_motion");
+  std::vector<DisplacementCondition>& displacements = scene.loads.displacements;
+  if (c.contains("symmetry")) {
+    if (!json::boolean_at(c["symmetry"], at["symmetry"]) || !c.contains("face"))
+      at["symmetry"].fail("expected \"symmetry\": true on a face");
+    const int component = symmetry_component(scene.bodies[body].mesh.faces.at(face), at["face"]);
+    displacements.push_back(
+        {body, nodes, component, 0.0, TimeFunction::constant(0.0), true, face, label});
+  } else if (c.contains("fix")) {
+    for (const std::string& comp : json::strings_at(c["fix"], at["fix"]))
+      displacements.push_back({body, nodes, component_at(comp, at["fix"]), 0.0,
+                               TimeFunction::constant(0.0), true, face, label});
+  } else if (c.contains("displacement")) {
+    const Json& d = c["displacement"];
+    json::expect_keys(d, at["displacement"], {}, {"x", "y", "z"});
+    if (d.empty())
+      at["displacement"].fail("expected at least one of x, y, z");
+    const TimeFunction f = function_at(c, "function", at);
+    for (const auto& [comp, value] : d.items())
+      displacements.push_back({body, nodes, component_at(comp, at["displacement"]),
+                               json::number_at(value, at["displacement"][comp]), f, false, face,
+                               label});
+  } else {
+    RigidMotionCondition motion = rigid_motion_at(c, at);
+    motion.body = body;
+    motion.nodes = nodes;
+    motion.face = face;
+    motion.label = label;
+    scene.loads.rigid_motions.push_back(motion);
+  }
+}
+
+/// One entry of "reactions": the constrained dofs of its faces (each once), its moment and
+/// oscillation settings.
+ReactionGroup reaction_group_at(const Json& r, const Context& at, const BodyLookup& lookup,
+                                const DofMap& dofs, const std::vector<char>& constrained) {
+  json::expect_keys(r, at, {"name", "body", "faces"},
+                    {"moment_about", "moment_follows", "oscillation_from"});
+  ReactionGroup group;
+  group.name = json::name_at(r["name"], at["name"]);
+  for (const ReactionGroup& g : lookup.scene.reaction_groups)
+    if (g.name == group.name)
+      at["name"].fail("a second reaction named \"" + group.name + "\"");
+  group.body = lookup.body(r, at);
+  const std::vector<std::string> faces = json::strings_at(r["faces"], at["faces"]);
+  if (faces.empty())
+    at["faces"].fail("expected at least one face");
+  std::vector<char> taken(dofs.n_dofs, 0);
+  for (std::size_t f = 0; f < faces.size(); ++f) {
+    Json one = {{"face", faces[f]}};
+    for (const int node : lookup.nodes(group.body, one, at["faces"][f]))
+      for (int i = 0; i < 3; ++i) {
+        const int d = dofs.dof(group.body, node, i);
+        if (constrained[d] && !taken[d]) {
+          taken[d] = 1;
+          group.dofs.push_back(d);
+        }
+      }
+  }
+  if (group.dofs.empty())
+    at["faces"].fail("no condition constrains these faces: they have no reaction");
+  std::sort(group.dofs.begin(), group.dofs.end());
+  if (r.contains("moment_about"))
+    group.moment_center = json::vector3_at(r["moment_about"], at["moment_about"]);
+  if (r.contains("moment_follows")) {
+    if (!r["moment_follows"].is_boolean())
+      at["moment_follows"].fail("expected true or false");
+    if (!r.contains("moment_about"))
+      at["moment_follows"].fail("needs \"moment_about\", the centre's starting point");
+    group.moment_center_follows = r["moment_follows"].get<bool>();
+  }
+  if (r.contains("oscillation_from")) {
+    group.oscillation_from = json::number_at(r["oscillation_from"], at["oscillation_from"]);
+    if (!(*group.oscillation_from >= 0.0 && *group.oscillation_from < 1.0))
+      at["oscillation_from"].fail("expected a time in [0, 1)");
+  }
+  return group;
+}
+
+/// The face reactions of the conditions, then the scene's "reactions" (sums over several faces,
+/// and moments).
+void read_reactions(const Json& root, const Context& top, const BodyLookup& lookup,
+                    Scene& scene) {
+  scene.reaction_groups = face_reaction_groups(scene.bodies, scene.loads);
+  if (!root.contains("reactions"))
+    return;
+  const DofMap dofs(scene.bodies);
+  std::vector<char> constrained;
+  Eigen::VectorXd values;
+  prescribed_dofs(scene.bodies, dofs, scene.loads, 0.0, constrained, values);
+  const Json& list = json::array_at(root["reactions"], top["reactions"]);
+  for (std::size_t k = 0; k < list.size(); ++k)
+    scene.reaction_groups.push_back(
+        reaction_group_at(list[k], top["reactions"][k], lookup, dofs, constrained));
+}
+
+/// One entry of "loads": exactly one of pressure, traction, projected, body_force.
+void read_load(const Json& l, const Context& at, const BodyLookup& lookup, Scene& scene) {
+  json::expect_keys(
+      l, at, {"body"},
+      {"face", "pressure", "traction", "projected", "body_force", "function", "follower"});
+  const int body = lookup.body(l, at);
+  const int kinds = l.contains("pressure") + l.contains("traction") + l.contains("projected") +
+                    l.contains("body_force");
+  if (kinds != 1)
+    at.fail("expected exactly one of pressure, traction, projected, body_force");
+  const TimeFunction f = function_at(l, "function", at);
+  if (l.contains("body_force")) {
+    scene.loads.body_forces.push_back(
+        {body, json::vector3_at(l["body_force"], at["body_force"]), f});
+    return;
+  }
+  if (!l.contains("face"))
+    at.fail("a face load needs \"face\"");
+  lookup.nodes(body, l, at); // checks that the face exists
+  FaceLoad load;
+  load.body = body;
+  load.face = l["face"].get<std::string>();
+  load.f = f;
+  if (l.contains("follower")) {
+    load.follower = json::boolean_at(l["follower"], at["follower"]);
+    if (load.follower && !l.contains("pressure"))
+      at["follower"].fail("only a pressure can follow the deformed surface");
+  }
+  if (l.contains("pressure")) {
+    load.kind = FaceLoad::Kind::pressure;
+    load.magnitude = json::number_at(l["pressure"], at["pressure"]);
+  } else if (l.contains("traction")) {
+    load.kind = FaceLoad::Kind::traction;
+    load.vector = json::vector3_at(l["traction"], at["traction"]);
+  } else {
+    const Json& p = l["projected"];
+    json::expect_keys(p, at["projected"], {"magnitude", "direction"}, {});
+    load.kind = FaceLoad::Kind::projected;
+    load.magnitude = json::number_at(p["magnitude"], at["projected"]["magnitude"]);
+    load.vector = json::vector3_at(p["direction"], at["projected"]["direction"]);
+    if (load.vector.norm() == 0.0)
+      at["projected"]["direction"].fail("the direction has zero length");
+    load.vector.normalize();
+  }
+  scene.loads.face_loads.push_back(load);
+}
+
+/// "solver": Newton's settings and the linear solver.
+void read_solver(const Json& s, const Context& sc, Scene& scene) {
+  if (s.is_object() && s.contains("absolute_tolerance"))
+    sc["absolute_tolerance"].fail("replaced by force_tolerance, which is relative to the force "
+                                  "scale of the problem (docs/scene-format.md)");
+  json::expect_keys(s, sc, {},
+                    {"max_iterations", "residual_tolerance", "force_tolerance", "energy_tolerance",
+                     "max_cutbacks", "max_arc_increments", "max_relaxation_iterations",
+                     "line_search", "linear_solver"});
+  NewtonSettings& n = scene.newton;
+  if (s.contains("max_iterations"))
+    n.max_iterations = json::integer_at(s["max_iterations"], sc["max_iterations"]);
+  if (s.contains("residual_tolerance"))
+    n.residual_tolerance =
+        json::positive_number_at(s["residual_tolerance"], sc["residual_tolerance"]);
+  if (s.contains("force_tolerance"))
+    n.force_tolerance = json::positive_number_at(s["force_tolerance"], sc["force_tolerance"]);
+  if (s.contains("line_search")) {
+    n.max_line_search = json::integer_at(s["line_search"], sc["line_search"]);
+    if (n.max_line_search < 0 || n.max_line_search > 30)
+      sc["line_search"].fail("expected the number of halvings, 0 (off) to 30");
+  }
+  if (s.contains("energy_tolerance"))
+    n.energy_tolerance = json::positive_number_at(s["energy_tolerance"], sc["energy_tolerance"]);
+  if (s.contains("max_cutbacks"))
+    n.max_cutbacks = json::integer_at(s["max_cutbacks"], sc["max_cutbacks"]);
+  if (n.max_iterations < 1)
+    sc["max_iterations"].fail("expected at least 1");
+  if (n.max_cutbacks < 0)
+    sc["max_cutbacks"].fail("expected 0 or more");
+  if (s.contains("max_arc_increments")) {
+    n.max_arc_increments = json::integer_at(s["max_arc_increments"], sc["max_arc_increments"]);
+    if (n.max_arc_increments < 0)
+      sc["max_arc_increments"].fail("expected 0 (no continuation past a fold) or more");
+  }
+  if (s.contains("max_relaxation_iterations")) {
+    n.max_relaxation_iterations =
+        json::integer_at(s["max_relaxation_iterations"], sc["max_relaxation_iterations"]);
+    if (n.max_relaxation_iterations < 0)
+      sc["max_relaxation_iterations"].fail("expected 0 (no relaxation) or more");
+  }
+  if (s.contains("linear_solver")) {
+    const std::string solver = json::string_at(s["linear_solver"], sc["linear_solver"]);
+    if (solver == "lu")
+      scene.linear_solver = LinearSolverKind::lu;
+    else if (solver == "ldlt")
+      scene.linear_solver = LinearSolverKind::symmetric_indefinite;
+    else if (solver != "cholesky")
+      sc["linear_solver"].fail("unknown solver \"" + solver + "\"; expected cholesky, ldlt or lu");
+  }
+}
+
+/// "output": the VTU files, their interval and the report.
+void read_output(const Json& o, const Context& at, OutputSettings& output) {
+  json::expect_keys(o, at, {}, {"vtu", "every", "report"});
+  if (o.contains("vtu"))
+    output.vtu = json::boolean_at(o["vtu"], at["vtu"]);
+  if (o.contains("report"))
+    output.report = json::boolean_at(o["report"], at["report"]);
+  if (o.contains("every")) {
+    output.every = json::integer_at(o["every"], at["every"]);
+    if (output.every < 1)
+      at["every"].fail("expected at least 1");
+  }
+}
+
 } // namespace
 
 Scene parse_scene(const std::string& text, const std::string& source,
@@ -360,285 +651,31 @@ Scene parse_scene(const std::string& text, const std::string& source,
   Scene scene;
   scene.source = source;
   scene.directory = directory;
-  std::set<std::string> patch_sides;
-  patch_side_names(root, patch_sides);
   if (root.contains("contact"))
     scene.contact_section = root["contact"].dump();
-  std::map<std::string, int> body_index;
-  const Json& bodies = json::array_at(root["bodies"], top["bodies"]);
-  if (bodies.empty())
-    top["bodies"].fail("expected at least one body");
-  for (std::size_t b = 0; b < bodies.size(); ++b) {
-    ParsedBody parsed = body_at(bodies[b], top["bodies"][b], directory, patch_sides);
-    if (body_index.count(parsed.body.name))
-      top["bodies"][b]["name"].fail("a second body named \"" + parsed.body.name + "\"");
-    body_index[parsed.body.name] = static_cast<int>(b);
-    scene.bodies.push_back(std::move(parsed.body));
-    scene.models.push_back(std::move(parsed.model));
-    scene.notes.insert(scene.notes.end(), parsed.notes.begin(), parsed.notes.end());
-  }
-  auto body_of = [&](const Json& j, const Context& at) {
-    const std::string name = json::string_at(j["body"], at["body"]);
-    const auto found = body_index.find(name);
-    if (found == body_index.end())
-      at["body"].fail("no body named \"" + name + "\"");
-    return found->second;
-  };
-  auto nodes_of = [&](int body, const Json& j, const Context& at) {
-    if (!j.contains("face")) {
-      std::vector<int> all(scene.bodies[body].mesh.n_nodes());
-      for (int a = 0; a < static_cast<int>(all.size()); ++a)
-        all[a] = a;
-      return all;
-    }
-    try {
-      return scene.bodies[body].mesh.boundary_nodes(json::string_at(j["face"], at["face"]));
-    } catch (const Error& e) {
-      if (std::string(e.what()).find(at.source) == 0)
-        throw;
-      at["face"].fail(e.what());
-    }
-  };
+  BodyLookup lookup{scene, {}};
+  read_bodies(root, top, directory, scene, lookup);
   if (root.contains("boundary_conditions")) {
     const Json& list = json::array_at(root["boundary_conditions"], top["boundary_conditions"]);
-    for (std::size_t k = 0; k < list.size(); ++k) {
-      const Json& c = list[k];
-      const Context at = top["boundary_conditions"][k];
-      json::expect_keys(c, at, {"body"},
-                        {"face", "fix", "symmetry", "displacement", "rigid_motion", "function",
-                         "translation_function", "rotation_function"});
-      const int body = body_of(c, at);
-      const std::vector<int> nodes = nodes_of(body, c, at);
-      const std::string face = c.contains("face") ? c["face"].get<std::string>() : "";
-      const std::string label = source + ": " + at.path + " (" + scene.bodies[body].name +
-                                (face.empty() ? "" : "/" + face) + ")";
-      const int kinds = c.contains("fix") + c.contains("symmetry") + c.contains("displacement") +
-                        c.contains("rigid_motion");
-      if (kinds != 1)
-        at.fail("expected exactly one of fix, symmetry, displacement, rigid_motion");
-      if (c.contains("symmetry")) {
-        if (!json::boolean_at(c["symmetry"], at["symmetry"]) || !c.contains("face"))
-          at["symmetry"].fail("expected \"symmetry\": true on a face");
-        const int component = symmetry_component(
-            scene.bodies[body].mesh.faces.at(c["face"].get<std::string>()), at["face"]);
-        scene.loads.displacements.push_back(
-            {body, nodes, component, 0.0, TimeFunction::constant(0.0), true, face, label});
-      } else if (c.contains("fix")) {
-        for (const std::string& comp : json::strings_at(c["fix"], at["fix"]))
-          scene.loads.displacements.push_back({body, nodes, component_at(comp, at["fix"]), 0.0,
-                                               TimeFunction::constant(0.0), true, face, label});
-      } else if (c.contains("displacement")) {
-        const Json& d = c["displacement"];
-        json::expect_keys(d, at["displacement"], {}, {"x", "y", "z"});
-        if (d.empty())
-          at["displacement"].fail("expected at least one of x, y, z");
-        const TimeFunction f = function_at(c, "function", at);
-        for (const auto& [comp, value] : d.items())
-          scene.loads.displacements.push_back({body, nodes, component_at(comp, at["displacement"]),
-                                               json::number_at(value, at["displacement"][comp]), f,
-                                               false, face, label});
-      } else {
-        const Json& r = c["rigid_motion"];
-        const Context rc = at["rigid_motion"];
-        json::expect_keys(r, rc, {}, {"translation", "center", "axis", "angle_degrees"});
-        RigidMotionCondition motion;
-        motion.body = body;
-        motion.nodes = nodes;
-        if (r.contains("translation"))
-          motion.translation = json::vector3_at(r["translation"], rc["translation"]);
-        if (r.contains("center"))
-          motion.center = json::vector3_at(r["center"], rc["center"]);
-        if (r.contains("axis"))
-          motion.axis = json::vector3_at(r["axis"], rc["axis"]);
-        if (motion.axis.norm() == 0.0)
-          rc["axis"].fail("the rotation axis has zero length");
-        if (r.contains("angle_degrees"))
-          motion.angle =
-              json::number_at(r["angle_degrees"], rc["angle_degrees"]) * std::numbers::pi / 180;
-        motion.f_translation = function_at(c, "translation_function", at);
-        motion.f_rotation = function_at(c, "rotation_function", at);
-        motion.face = face;
-        motion.label = label;
-        scene.loads.rigid_motions.push_back(motion);
-      }
-    }
+    for (std::size_t k = 0; k < list.size(); ++k)
+      read_condition(list[k], top["boundary_conditions"][k], lookup, scene);
     check_conditions(scene.bodies, scene.loads);
   }
-  scene.reaction_groups = face_reaction_groups(scene.bodies, scene.loads);
-  if (root.contains("reactions")) {
-    // Sums over several faces, and moments: each constrained dof of the faces once.
-    const DofMap dofs(scene.bodies);
-    std::vector<char> constrained;
-    Eigen::VectorXd values;
-    prescribed_dofs(scene.bodies, dofs, scene.loads, 0.0, constrained, values);
-    const Json& list = json::array_at(root["reactions"], top["reactions"]);
-    for (std::size_t k = 0; k < list.size(); ++k) {
-      const Json& r = list[k];
-      const Context at = top["reactions"][k];
-      json::expect_keys(r, at, {"name", "body", "faces"},
-                        {"moment_about", "moment_follows", "oscillation_from"});
-      ReactionGroup group;
-      group.name = json::name_at(r["name"], at["name"]);
-      for (const ReactionGroup& g : scene.reaction_groups)
-        if (g.name == group.name)
-          at["name"].fail("a second reaction named \"" + group.name + "\"");
-      group.body = body_of(r, at);
-      const std::vector<std::string> faces = json::strings_at(r["faces"], at["faces"]);
-      if (faces.empty())
-        at["faces"].fail("expected at least one face");
-      std::vector<char> taken(dofs.n_dofs, 0);
-      for (std::size_t f = 0; f < faces.size(); ++f) {
-        Json one = {{"face", faces[f]}};
-        for (const int node : nodes_of(group.body, one, at["faces"][f]))
-          for (int i = 0; i < 3; ++i) {
-            const int d = dofs.dof(group.body, node, i);
-            if (constrained[d] && !taken[d]) {
-              taken[d] = 1;
-              group.dofs.push_back(d);
-            }
-          }
-      }
-      if (group.dofs.empty())
-        at["faces"].fail("no condition constrains these faces: they have no reaction");
-      std::sort(group.dofs.begin(), group.dofs.end());
-      if (r.contains("moment_about"))
-        group.moment_center = json::vector3_at(r["moment_about"], at["moment_about"]);
-      if (r.contains("moment_follows")) {
-        if (!r["moment_follows"].is_boolean())
-          at["moment_follows"].fail("expected true or false");
-        if (!r.contains("moment_about"))
-          at["moment_follows"].fail("needs \"moment_about\", the centre's starting point");
-        group.moment_center_follows = r["moment_follows"].get<bool>();
-      }
-      if (r.contains("oscillation_from")) {
-        group.oscillation_from = json::number_at(r["oscillation_from"], at["oscillation_from"]);
-        if (!(*group.oscillation_from >= 0.0 && *group.oscillation_from < 1.0))
-          at["oscillation_from"].fail("expected a time in [0, 1)");
-      }
-      scene.reaction_groups.push_back(std::move(group));
-    }
-  }
+  read_reactions(root, top, lookup, scene);
   if (root.contains("loads")) {
     const Json& list = json::array_at(root["loads"], top["loads"]);
-    for (std::size_t k = 0; k < list.size(); ++k) {
-      const Json& l = list[k];
-      const Context at = top["loads"][k];
-      json::expect_keys(
-          l, at, {"body"},
-          {"face", "pressure", "traction", "projected", "body_force", "function", "follower"});
-      const int body = body_of(l, at);
-      const int kinds = l.contains("pressure") + l.contains("traction") + l.contains("projected") +
-                        l.contains("body_force");
-      if (kinds != 1)
-        at.fail("expected exactly one of pressure, traction, projected, body_force");
-      const TimeFunction f = function_at(l, "function", at);
-      if (l.contains("body_force")) {
-        scene.loads.body_forces.push_back(
-            {body, json::vector3_at(l["body_force"], at["body_force"]), f});
-        continue;
-      }
-      if (!l.contains("face"))
-        at.fail("a face load needs \"face\"");
-      nodes_of(body, l, at); // checks that the face exists
-      FaceLoad load;
-      load.body = body;
-      load.face = l["face"].get<std::string>();
-      load.f = f;
-      if (l.contains("follower")) {
-        load.follower = json::boolean_at(l["follower"], at["follower"]);
-        if (load.follower && !l.contains("pressure"))
-          at["follower"].fail("only a pressure can follow the deformed surface");
-      }
-      if (l.contains("pressure")) {
-        load.kind = FaceLoad::Kind::pressure;
-        load.magnitude = json::number_at(l["pressure"], at["pressure"]);
-      } else if (l.contains("traction")) {
-        load.kind = FaceLoad::Kind::traction;
-        load.vector = json::vector3_at(l["traction"], at["traction"]);
-      } else {
-        const Json& p = l["projected"];
-        json::expect_keys(p, at["projected"], {"magnitude", "direction"}, {});
-        load.kind = FaceLoad::Kind::projected;
-        load.magnitude = json::number_at(p["magnitude"], at["projected"]["magnitude"]);
-        load.vector = json::vector3_at(p["direction"], at["projected"]["direction"]);
-        if (load.vector.norm() == 0.0)
-          at["projected"]["direction"].fail("the direction has zero length");
-        load.vector.normalize();
-      }
-      scene.loads.face_loads.push_back(load);
-    }
+    for (std::size_t k = 0; k < list.size(); ++k)
+      read_load(list[k], top["loads"][k], lookup, scene);
   }
   if (root.contains("steps")) {
     scene.steps = json::integer_at(root["steps"], top["steps"]);
     if (scene.steps < 1)
       top["steps"].fail("expected at least 1 step, got " + root["steps"].dump());
   }
-  if (root.contains("solver")) {
-    const Json& s = root["solver"];
-    const Context sc = top["solver"];
-    if (s.is_object() && s.contains("absolute_tolerance"))
-      sc["absolute_tolerance"].fail("replaced by force_tolerance, which is relative to the force "
-                                    "scale of the problem (docs/scene-format.md)");
-    json::expect_keys(s, sc, {},
-                      {"max_iterations", "residual_tolerance", "force_tolerance",
-                       "energy_tolerance", "max_cutbacks", "max_arc_increments",
-                       "max_relaxation_iterations", "line_search", "linear_solver"});
-    NewtonSettings& n = scene.newton;
-    if (s.contains("max_iterations"))
-      n.max_iterations = json::integer_at(s["max_iterations"], sc["max_iterations"]);
-    if (s.contains("residual_tolerance"))
-      n.residual_tolerance =
-          json::positive_number_at(s["residual_tolerance"], sc["residual_tolerance"]);
-    if (s.contains("force_tolerance"))
-      n.force_tolerance = json::positive_number_at(s["force_tolerance"], sc["force_tolerance"]);
-    if (s.contains("line_search")) {
-      n.max_line_search = json::integer_at(s["line_search"], sc["line_search"]);
-      if (n.max_line_search < 0 || n.max_line_search > 30)
-        sc["line_search"].fail("expected the number of halvings, 0 (off) to 30");
-    }
-    if (s.contains("energy_tolerance"))
-      n.energy_tolerance = json::positive_number_at(s["energy_tolerance"], sc["energy_tolerance"]);
-    if (s.contains("max_cutbacks"))
-      n.max_cutbacks = json::integer_at(s["max_cutbacks"], sc["max_cutbacks"]);
-    if (n.max_iterations < 1)
-      sc["max_iterations"].fail("expected at least 1");
-    if (n.max_cutbacks < 0)
-      sc["max_cutbacks"].fail("expected 0 or more");
-    if (s.contains("max_arc_increments")) {
-      n.max_arc_increments = json::integer_at(s["max_arc_increments"], sc["max_arc_increments"]);
-      if (n.max_arc_increments < 0)
-        sc["max_arc_increments"].fail("expected 0 (no continuation past a fold) or more");
-    }
-    if (s.contains("max_relaxation_iterations")) {
-      n.max_relaxation_iterations =
-          json::integer_at(s["max_relaxation_iterations"], sc["max_relaxation_iterations"]);
-      if (n.max_relaxation_iterations < 0)
-        sc["max_relaxation_iterations"].fail("expected 0 (no relaxation) or more");
-    }
-    if (s.contains("linear_solver")) {
-      const std::string solver = json::string_at(s["linear_solver"], sc["linear_solver"]);
-      if (solver == "lu")
-        scene.linear_solver = LinearSolverKind::lu;
-      else if (solver == "ldlt")
-        scene.linear_solver = LinearSolverKind::symmetric_indefinite;
-      else if (solver != "cholesky")
-        sc["linear_solver"].fail("unknown solver \"" + solver +
-                                 "\"; expected cholesky, ldlt or lu");
-    }
-  }
-  if (root.contains("output")) {
-    const Json& o = root["output"];
-    json::expect_keys(o, top["output"], {}, {"vtu", "every", "report"});
-    if (o.contains("vtu"))
-      scene.output.vtu = json::boolean_at(o["vtu"], top["output"]["vtu"]);
-    if (o.contains("report"))
-      scene.output.report = json::boolean_at(o["report"], top["output"]["report"]);
-    if (o.contains("every")) {
-      scene.output.every = json::integer_at(o["every"], top["output"]["every"]);
-      if (scene.output.every < 1)
-        top["output"]["every"].fail("expected at least 1");
-    }
-  }
+  if (root.contains("solver"))
+    read_solver(root["solver"], top["solver"], scene);
+  if (root.contains("output"))
+    read_output(root["output"], top["output"], scene.output);
   return scene;
 }
 
