@@ -61,128 +61,134 @@ void write_lagrange(const LagrangeMesh& mesh, const std::string& output, const s
             << ", " << mesh.n_nodes() << " nodes\n";
 }
 
+/// mortise convert IN -o OUT [--to lagrange] [--order P] [--nodes] [--matched] [--msh-version]
+void add_convert_command(CLI::App& app, std::function<int()>& run) {
+  struct Options {
+    std::string input, output, to = "nurbs", nodes = "equispaced", msh_version = "4.1", name;
+    int order = 2;
+    std::optional<std::string> matched;
+  };
+  auto o = std::make_shared<Options>();
+  CLI::App* convert = app.add_subcommand(
+      "convert", "Convert a model between formats, and NURBS to Lagrange elements. Formats by "
+                 "extension: .json (mortise), .xml (G+Smo), .vtu (VTK: Bezier cells for NURBS, "
+                 "Lagrange cells for Lagrange), .msh (gmsh, Lagrange), .step/.brep (NURBS "
+                 "surfaces: the boundary of a volume model). Example: mortise convert shell.json "
+                 "--to lagrange --order 2 -o shell.msh");
+  convert->add_option("input", o->input, "Model: .json, .xml (NURBS) or .msh (Lagrange)")
+      ->required();
+  convert->add_option("-o,--output", o->output, "Output file")->required();
+  convert->add_option("--to", o->to,
+                      "nurbs (keep the model as it is, default) or lagrange: every element "
+                      "becomes a C0 Lagrange hexahedron with nodes on the exact NURBS map");
+  convert->add_option("--order", o->order, "Lagrange order 1..4 (default 2)");
+  convert->add_option("--nodes", o->nodes,
+                      "equispaced (default; what VTK and gmsh assume) or gll (Gauss-Lobatto)");
+  convert
+      ->add_option("--matched", o->matched,
+                   "Matched resolution for comparisons: about as many nodes per direction as "
+                   "the NURBS model has control points (m = floor((n - 1) / order) elements; "
+                   "N2 -> L2 halves the elements). Give a boundary name to apply it only "
+                   "along that surface, e.g. --matched outer")
+      ->expected(0, 1)
+      ->default_str("");
+  convert->add_option("--msh-version", o->msh_version, "4.1 (default) or 2.2 for older readers");
+  convert->add_option("--name", o->name,
+                      "Body name for the .msh physical volume (default: the input file's stem)");
+  convert->callback([&run, o] {
+    run = [o] {
+      MORTISE_CHECK(o->to == "nurbs" || o->to == "lagrange",
+                    "--to " << o->to << ": expected nurbs or lagrange");
+      MORTISE_CHECK(o->nodes == "equispaced" || o->nodes == "gll",
+                    "--nodes " << o->nodes << ": expected equispaced or gll");
+      MORTISE_CHECK(o->msh_version == "4.1" || o->msh_version == "2.2",
+                    "--msh-version " << o->msh_version << ": expected 4.1 or 2.2");
+      MORTISE_CHECK(o->order >= 1 && o->order <= 4,
+                    "--order " << o->order << ": Lagrange orders 1 to 4 are supported");
+      const MshVersion version = o->msh_version == "4.1" ? MshVersion::v41 : MshVersion::v22;
+      const std::string name =
+          o->name.empty() ? std::filesystem::path(o->input).stem().string() : o->name;
+      const std::string in = file_extension(o->input);
+      if (in == ".msh") {
+        MORTISE_CHECK(o->to != "nurbs" || file_extension(o->output) == ".msh" ||
+                          file_extension(o->output) == ".vtu",
+                      o->input << ": a Lagrange mesh converts to .msh or .vtu only");
+        write_lagrange(read_msh(o->input), o->output, name, version);
+        return 0;
+      }
+      std::vector<std::string> notes;
+      const MultiPatch model = read_geometry(o->input, &notes);
+      for (const std::string& note : notes)
+        std::cerr << "mortise: note: " << note << "\n";
+      if (o->to == "nurbs") {
+        MORTISE_CHECK(!o->matched, "--matched applies with --to lagrange");
+        write_nurbs(model, o->output);
+        return 0;
+      }
+      LagrangeConversion conversion;
+      conversion.order = o->order;
+      conversion.placement =
+          o->nodes == "gll" ? NodePlacement::gauss_lobatto : NodePlacement::equispaced;
+      conversion.matched = o->matched.has_value();
+      conversion.matched_surface = o->matched.value_or("");
+      write_lagrange(to_lagrange(model, conversion), o->output, name, version);
+      return 0;
+    };
+  });
+}
+
+/// mortise import CAD -o OUT [--thicken T | --ruled]
+void add_import_command(CLI::App& app, std::function<int()>& run) {
+  struct Options {
+    std::string input, output;
+    std::optional<double> thicken;
+    bool ruled = false;
+  };
+  auto o = std::make_shared<Options>();
+  CLI::App* command = app.add_subcommand(
+      "import", "Read the B-spline and NURBS surfaces of a CAD file (.step, .iges, .brep) "
+                "exactly: control nets, knots and weights. They become a surface model, or "
+                "volumes with --thicken or --ruled. Example: mortise import part.step "
+                "--thicken 0.1 -o part.json");
+  command->add_option("file", o->input, "CAD file: .step, .stp, .iges, .igs or .brep")->required();
+  command->add_option("-o,--output", o->output, "Output: .json, .xml, .vtu, .step or .brep")
+      ->required();
+  command->add_option("--thicken", o->thicken,
+                      "Make each surface a volume of this thickness along its normal (exact for "
+                      "planes, second-order accurate for curved surfaces)");
+  command->add_flag("--ruled", o->ruled, "Make one volume, ruled between the file's two surfaces");
+  command->callback([&run, o] {
+    run = [o] {
+      MORTISE_CHECK(!(o->thicken && o->ruled), "--thicken and --ruled exclude each other");
+      const ImportedSurfaces imported = import_cad(o->input);
+      for (const std::string& s : imported.skipped)
+        std::cout << o->input << ": note: " << s
+                  << " is not a B-spline or Bezier surface and is not imported\n";
+      MORTISE_CHECK(!imported.surfaces.empty(),
+                    o->input << ": no B-spline or Bezier surfaces in the file");
+      MultiPatch model;
+      if (o->ruled) {
+        MORTISE_CHECK(imported.surfaces.size() == 2,
+                      o->input << ": --ruled needs exactly 2 surfaces, the file has "
+                               << imported.surfaces.size());
+        model.patches = {ruled(imported.surfaces[0], imported.surfaces[1])};
+      } else if (o->thicken) {
+        for (const NurbsPatch& s : imported.surfaces)
+          model.patches.push_back(thicken(s, *o->thicken));
+      } else {
+        model.patches = imported.surfaces;
+      }
+      write_nurbs(model, o->output);
+      return 0;
+    };
+  });
+}
+
 } // namespace
 
 void add_exchange_commands(CLI::App& app, std::function<int()>& run) {
-  {
-    struct Options {
-      std::string input, output, to = "nurbs", nodes = "equispaced", msh_version = "4.1", name;
-      int order = 2;
-      std::optional<std::string> matched;
-    };
-    auto o = std::make_shared<Options>();
-    CLI::App* convert = app.add_subcommand(
-        "convert", "Convert a model between formats, and NURBS to Lagrange elements. Formats by "
-                   "extension: .json (mortise), .xml (G+Smo), .vtu (VTK: Bezier cells for NURBS, "
-                   "Lagrange cells for Lagrange), .msh (gmsh, Lagrange), .step/.brep (NURBS "
-                   "surfaces: the boundary of a volume model). Example: mortise convert shell.json "
-                   "--to lagrange --order 2 -o shell.msh");
-    convert->add_option("input", o->input, "Model: .json, .xml (NURBS) or .msh (Lagrange)")
-        ->required();
-    convert->add_option("-o,--output", o->output, "Output file")->required();
-    convert->add_option("--to", o->to,
-                        "nurbs (keep the model as it is, default) or lagrange: every element "
-                        "becomes a C0 Lagrange hexahedron with nodes on the exact NURBS map");
-    convert->add_option("--order", o->order, "Lagrange order 1..4 (default 2)");
-    convert->add_option("--nodes", o->nodes,
-                        "equispaced (default; what VTK and gmsh assume) or gll (Gauss-Lobatto)");
-    convert
-        ->add_option("--matched", o->matched,
-                     "Matched resolution for comparisons: about as many nodes per direction as "
-                     "the NURBS model has control points (m = floor((n - 1) / order) elements; "
-                     "N2 -> L2 halves the elements). Give a boundary name to apply it only "
-                     "along that surface, e.g. --matched outer")
-        ->expected(0, 1)
-        ->default_str("");
-    convert->add_option("--msh-version", o->msh_version, "4.1 (default) or 2.2 for older readers");
-    convert->add_option("--name", o->name,
-                        "Body name for the .msh physical volume (default: the input file's stem)");
-    convert->callback([&run, o] {
-      run = [o] {
-        MORTISE_CHECK(o->to == "nurbs" || o->to == "lagrange",
-                      "--to " << o->to << ": expected nurbs or lagrange");
-        MORTISE_CHECK(o->nodes == "equispaced" || o->nodes == "gll",
-                      "--nodes " << o->nodes << ": expected equispaced or gll");
-        MORTISE_CHECK(o->msh_version == "4.1" || o->msh_version == "2.2",
-                      "--msh-version " << o->msh_version << ": expected 4.1 or 2.2");
-        MORTISE_CHECK(o->order >= 1 && o->order <= 4,
-                      "--order " << o->order << ": Lagrange orders 1 to 4 are supported");
-        const MshVersion version = o->msh_version == "4.1" ? MshVersion::v41 : MshVersion::v22;
-        const std::string name =
-            o->name.empty() ? std::filesystem::path(o->input).stem().string() : o->name;
-        const std::string in = file_extension(o->input);
-        if (in == ".msh") {
-          MORTISE_CHECK(o->to != "nurbs" || file_extension(o->output) == ".msh" ||
-                            file_extension(o->output) == ".vtu",
-                        o->input << ": a Lagrange mesh converts to .msh or .vtu only");
-          write_lagrange(read_msh(o->input), o->output, name, version);
-          return 0;
-        }
-        std::vector<std::string> notes;
-        const MultiPatch model = read_geometry(o->input, &notes);
-        for (const std::string& note : notes)
-          std::cerr << "mortise: note: " << note << "\n";
-        if (o->to == "nurbs") {
-          MORTISE_CHECK(!o->matched, "--matched applies with --to lagrange");
-          write_nurbs(model, o->output);
-          return 0;
-        }
-        LagrangeConversion conversion;
-        conversion.order = o->order;
-        conversion.placement =
-            o->nodes == "gll" ? NodePlacement::gauss_lobatto : NodePlacement::equispaced;
-        conversion.matched = o->matched.has_value();
-        conversion.matched_surface = o->matched.value_or("");
-        write_lagrange(to_lagrange(model, conversion), o->output, name, version);
-        return 0;
-      };
-    });
-  }
-  {
-    struct Options {
-      std::string input, output;
-      std::optional<double> thicken;
-      bool ruled = false;
-    };
-    auto o = std::make_shared<Options>();
-    CLI::App* import = app.add_subcommand(
-        "import", "Read the B-spline and NURBS surfaces of a CAD file (.step, .iges, .brep) "
-                  "exactly: control nets, knots and weights. They become a surface model, or "
-                  "volumes with --thicken or --ruled. Example: mortise import part.step "
-                  "--thicken 0.1 -o part.json");
-    import->add_option("file", o->input, "CAD file: .step, .stp, .iges, .igs or .brep")->required();
-    import->add_option("-o,--output", o->output, "Output: .json, .xml, .vtu, .step or .brep")
-        ->required();
-    import->add_option("--thicken", o->thicken,
-                       "Make each surface a volume of this thickness along its normal (exact for "
-                       "planes, second-order accurate for curved surfaces)");
-    import->add_flag("--ruled", o->ruled, "Make one volume, ruled between the file's two surfaces");
-    import->callback([&run, o] {
-      run = [o] {
-        MORTISE_CHECK(!(o->thicken && o->ruled), "--thicken and --ruled exclude each other");
-    const ImportedSurfaces imported = import_cad(o->input);
-    for (const std::string& s : imported.skipped)
-      std::cout << o->input << ": note: " << s
-                << " is not a B-spline or Bezier surface and is not imported\n";
-    MORTISE_CHECK(!imported.surfaces.empty(),
-                  o->input << ": no B-spline or Bezier surfaces in the file");
-    MultiPatch model;
-    if (o->ruled) {
-      MORTISE_CHECK(imported.surfaces.size() == 2,
-                    o->input << ": --ruled needs exactly 2 surfaces, the file has "
-                             << imported.surfaces.size());
-      model.patches = {ruled(imported.surfaces[0], imported.surfaces[1])};
-    } else if (o->thicken) {
-      for (const NurbsPatch& s : imported.surfaces)
-        model.patches.push_back(thicken(s, *o->thicken));
-    } else {
-      model.patches = imported.surfaces;
-    }
-    write_nurbs(model, o->output);
-    return 0;
-  };
-});
-} // namespace mortise
+  add_convert_command(app, run);
+  add_import_command(app, run);
 }
 
 } // namespace mortise
