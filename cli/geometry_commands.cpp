@@ -133,52 +133,50 @@ void print_vtu_info(const std::string& file, std::ostream& out) {
     out << "warning: " << count(inverted, "cell") << " with det J <= 0 (inverted or degenerate)\n";
 }
 
-void print_info(const MultiPatch& model, const std::string& file, std::ostream& out) {
-  const int dim = model.parametric_dimension();
-  out << file << ": " << model.patches.size() << (model.patches.size() == 1 ? " patch" : " patches")
-      << " with " << count(dim, "parametric direction") << ", "
-      << count(model.n_control_points(), "control point") << ", "
-      << count(model.n_elements(), "element") << "\n";
-  Eigen::Vector3d lo = Eigen::Vector3d::Constant(1e300), hi = -lo;
-  for (std::size_t p = 0; p < model.patches.size(); ++p) {
-    const NurbsPatch& patch = model.patches[p];
-    out << "patch " << p;
-    if (!model.patch_names.empty() && !model.patch_names[p].empty())
-      out << " \"" << model.patch_names[p] << "\"";
-    out << ": " << (patch.is_rational() ? "NURBS" : "B-spline") << ", "
-        << count(patch.n_control_points(), "control point") << ", "
-        << count(patch.n_elements(), "element") << "\n";
-    if (orientation(patch) == 0)
-      out << "  warning: det dX/dxi changes sign or vanishes inside this patch (folded or "
-             "degenerate): it cannot be analysed\n";
-    for (int d = 0; d < dim; ++d) {
-      const KnotVector& kv = patch.knot_vector(d);
-      out << "  "
-          << "uvw"[d] << ": degree " << kv.degree() << ", " << kv.n_basis() << " control points, "
-          << kv.n_elements() << " elements, " << continuity(kv) << "\n     knots ["
-          << join(kv.knots()) << "]\n";
+/// Widens [lo, hi] to the geometry of a patch sampled at 5 points per direction of every
+/// element (the control points' box contains the geometry, but can be larger).
+void widen_by_samples(const NurbsPatch& patch, int dim, Eigen::Vector3d& lo, Eigen::Vector3d& hi) {
+  std::array<std::vector<double>, 3> samples;
+  for (int d = 0; d < 3; ++d) {
+    if (d >= dim) {
+      samples[d] = {0.0};
+      continue;
     }
-    // The geometry's bounding box, sampled at 5 points per direction of every element (the
-    // control points' box contains the geometry, but can be larger).
-    std::array<std::vector<double>, 3> samples;
-    for (int d = 0; d < 3; ++d) {
-      if (d >= dim) {
-        samples[d] = {0.0};
-        continue;
-      }
-      const std::vector<double> breaks = patch.knot_vector(d).unique_knots();
-      for (std::size_t e = 0; e + 1 < breaks.size(); ++e)
-        for (int q = 0; q < 5; ++q)
-          samples[d].push_back(breaks[e] + (breaks[e + 1] - breaks[e]) * q / 4.0);
-    }
-    for (const double w : samples[2])
-      for (const double v : samples[1])
-        for (const double u : samples[0]) {
-          const Eigen::Vector3d x = evaluate(patch, {u, v, w});
-          lo = lo.cwiseMin(x);
-          hi = hi.cwiseMax(x);
-        }
+    const std::vector<double> breaks = patch.knot_vector(d).unique_knots();
+    for (std::size_t e = 0; e + 1 < breaks.size(); ++e)
+      for (int q = 0; q < 5; ++q)
+        samples[d].push_back(breaks[e] + (breaks[e + 1] - breaks[e]) * q / 4.0);
   }
+  for (const double w : samples[2])
+    for (const double v : samples[1])
+      for (const double u : samples[0]) {
+        const Eigen::Vector3d x = evaluate(patch, {u, v, w});
+        lo = lo.cwiseMin(x);
+        hi = hi.cwiseMax(x);
+      }
+}
+
+void print_patch(const NurbsPatch& patch, std::size_t p, const MultiPatch& model, int dim,
+                 std::ostream& out) {
+  out << "patch " << p;
+  if (!model.patch_names.empty() && !model.patch_names[p].empty())
+    out << " \"" << model.patch_names[p] << "\"";
+  out << ": " << (patch.is_rational() ? "NURBS" : "B-spline") << ", "
+      << count(patch.n_control_points(), "control point") << ", "
+      << count(patch.n_elements(), "element") << "\n";
+  if (orientation(patch) == 0)
+    out << "  warning: det dX/dxi changes sign or vanishes inside this patch (folded or "
+           "degenerate): it cannot be analysed\n";
+  for (int d = 0; d < dim; ++d) {
+    const KnotVector& kv = patch.knot_vector(d);
+    out << "  "
+        << "uvw"[d] << ": degree " << kv.degree() << ", " << kv.n_basis() << " control points, "
+        << kv.n_elements() << " elements, " << continuity(kv) << "\n     knots ["
+        << join(kv.knots()) << "]\n";
+  }
+}
+
+void print_boundaries_and_interfaces(const MultiPatch& model, std::ostream& out) {
   for (const auto& [name, sides] : model.boundaries) {
     out << "boundary \"" << name << "\":";
     for (const PatchSide& s : sides)
@@ -194,50 +192,58 @@ void print_info(const MultiPatch& model, const std::string& file, std::ostream& 
           << "uvw"[side_direction(f.first.side)] << ")";
     out << "\n";
   }
-  // Degenerate sides: along a tangential direction of a side every line of its control points
-  // is one point (a pole, or an edge collapsed to a line).
+}
+
+/// Whether along the tangential direction t of a side every line of its control points is one
+/// point (within tolerance).
+bool collapses_along(const NurbsPatch& patch, int dim, Side side, int t, double tolerance) {
+  const ControlNet& P = patch.control_points();
+  const int normal = side_direction(side);
+  std::array<int, 3> n{1, 1, 1};
+  for (int d = 0; d < dim; ++d)
+    n[d] = patch.n_basis(d);
+  n[normal] = 1;
+  for (int k = 0; k < n[2]; ++k)
+    for (int j = 0; j < n[1]; ++j)
+      for (int i = 0; i < n[0]; ++i) {
+        std::array<int, 3> at{i, j, k};
+        if (at[t] == 0)
+          continue;
+        if (side_is_max(side))
+          at[normal] = patch.n_basis(normal) - 1;
+        std::array<int, 3> before = at;
+        --before[t];
+        if ((P.row(patch.index(at[0], at[1], at[2])) -
+             P.row(patch.index(before[0], before[1], before[2])))
+                .norm() > tolerance)
+          return false;
+      }
+  return true;
+}
+
+/// Degenerate sides: a pole, or an edge collapsed to a line.
+void print_degenerate_sides(const MultiPatch& model, int dim, std::ostream& out) {
   const double tolerance = 1e-10 * model_size(model);
   for (std::size_t p = 0; p < model.patches.size(); ++p) {
     const NurbsPatch& patch = model.patches[p];
-    const ControlNet& P = patch.control_points();
     for (int s = 1; s <= 2 * dim; ++s) {
       const Side side = static_cast<Side>(s);
-      const int normal = side_direction(side);
-      for (int t = 0; t < dim; ++t) {
-        if (t == normal || patch.n_basis(t) < 2)
-          continue;
-        bool collapsed = true;
-        std::array<int, 3> n{1, 1, 1};
-        for (int d = 0; d < dim; ++d)
-          n[d] = patch.n_basis(d);
-        n[normal] = 1;
-        for (int k = 0; k < n[2] && collapsed; ++k)
-          for (int j = 0; j < n[1] && collapsed; ++j)
-            for (int i = 0; i < n[0] && collapsed; ++i) {
-              std::array<int, 3> at{i, j, k};
-              if (at[t] == 0)
-                continue;
-              if (side_is_max(side))
-                at[normal] = patch.n_basis(normal) - 1;
-              std::array<int, 3> before = at;
-              --before[t];
-              collapsed = (P.row(patch.index(at[0], at[1], at[2])) -
-                           P.row(patch.index(before[0], before[1], before[2])))
-                              .norm() <= tolerance;
-            }
-        if (collapsed)
+      for (int t = 0; t < dim; ++t)
+        if (t != side_direction(side) && patch.n_basis(t) >= 2 &&
+            collapses_along(patch, dim, side, t, tolerance))
           out << "degenerate side: patch " << p << " " << side_name(side) << " collapses along "
               << "uvw"[t] << " (a pole or a collapsed edge: its control points are welded)\n";
-      }
     }
   }
-  out << std::setprecision(10) << "bounding box (sampled): [" << lo.transpose() << "] to ["
-      << hi.transpose() << "]\n";
+}
+
+/// The volume (area, length), with two Gauss rules' difference as its error estimate: Gauss
+/// rules integrate rational integrands only approximately.
+void print_measure(const MultiPatch& model, int dim, std::ostream& out) {
   int p_max = 0;
   for (const NurbsPatch& patch : model.patches)
     for (int d = 0; d < dim; ++d)
       p_max = std::max(p_max, patch.degree(d));
-  // Gauss rules integrate rational integrands only approximately: two rules estimate the error.
   const int n_points = std::min(2 * p_max + 2, 60);
   double coarse = 0.0, fine = 0.0;
   for (const NurbsPatch& patch : model.patches) {
@@ -248,6 +254,24 @@ void print_info(const MultiPatch& model, const std::string& file, std::ostream& 
   out << std::setprecision(12) << what << ": " << fine << " (Gauss quadrature, " << n_points + 4
       << " points per direction per element; " << n_points << " points differ by "
       << std::setprecision(2) << std::abs(fine - coarse) << ")\n";
+}
+
+void print_info(const MultiPatch& model, const std::string& file, std::ostream& out) {
+  const int dim = model.parametric_dimension();
+  out << file << ": " << model.patches.size() << (model.patches.size() == 1 ? " patch" : " patches")
+      << " with " << count(dim, "parametric direction") << ", "
+      << count(model.n_control_points(), "control point") << ", "
+      << count(model.n_elements(), "element") << "\n";
+  Eigen::Vector3d lo = Eigen::Vector3d::Constant(1e300), hi = -lo;
+  for (std::size_t p = 0; p < model.patches.size(); ++p) {
+    print_patch(model.patches[p], p, model, dim, out);
+    widen_by_samples(model.patches[p], dim, lo, hi);
+  }
+  print_boundaries_and_interfaces(model, out);
+  print_degenerate_sides(model, dim, out);
+  out << std::setprecision(10) << "bounding box (sampled): [" << lo.transpose() << "] to ["
+      << hi.transpose() << "]\n";
+  print_measure(model, dim, out);
 }
 
 Eigen::Vector3d parse_vector(const std::vector<double>& values, const std::string& option) {
