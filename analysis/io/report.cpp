@@ -98,14 +98,9 @@ std::string without_declaration(const std::string& svg) {
   return start == std::string::npos ? std::string() : svg.substr(start);
 }
 
-} // namespace
-
-std::string html_report(const Json& summary, const std::vector<ReportFigure>& figures,
-                        const std::vector<std::string>& files) {
-  std::ostringstream h;
+void report_head(std::ostringstream& h, const Json& summary, const Json& steps) {
   const std::string scene = summary.value("scene", std::string("(scene)"));
   const std::string status = summary.value("status", std::string("unknown"));
-  const Json& steps = summary.contains("steps") ? summary["steps"] : Json::array();
   h << "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n"
     << "<title>mortise: " << xml_escaped(scene) << "</title>\n"
     << "<style>body{font-family:sans-serif;max-width:60em;margin:1em auto;padding:0 1em}"
@@ -128,7 +123,9 @@ std::string html_report(const Json& summary, const std::vector<ReportFigure>& fi
       << " stopped at t = " << number(f["time"]) << " after " << f.value("cutbacks", 0)
       << " cutbacks: " << xml_escaped(f.value("reason", std::string())) << "</p>\n";
   }
+}
 
+void report_bodies(std::ostringstream& h, const Json& summary) {
   h << "<h2>Bodies</h2>\n<table><tr><th>body</th><th>discretization</th><th>material</th>"
        "<th>nodes</th><th>elements</th></tr>\n";
   for (const Json& b : summary.value("bodies", Json::array()))
@@ -137,125 +134,141 @@ std::string html_report(const Json& summary, const std::vector<ReportFigure>& fi
       << xml_escaped(b.value("material", std::string())) << "</td><td>" << b.value("nodes", 0)
       << "</td><td>" << b.value("elements", 0) << "</td></tr>\n";
   h << "</table>\n";
+}
 
-  if (!steps.empty()) {
-    h << "<h2>Newton</h2>\n<figure id=\"newton\">\n" << newton_charts(steps) << "\n</figure>\n";
-    int most = 0, cutbacks = 0, arc = 0, relaxation = 0;
-    for (const Json& s : steps) {
-      if (s.value("relaxation_iterations", 0) == 0) // (else its damped updates, counted below)
-        most = std::max(most, s["iterations"].get<int>());
-      for (const Json& n : s.value("substep_iterations", Json::array())) // (a cut-back step)
-        most = std::max(most, n.get<int>());
-      cutbacks += s["cutbacks"].get<int>();
-      arc += s.value("arc_increments", 0);
-      relaxation += s.value("relaxation_iterations", 0);
-    }
-    h << "<p>At most " << most << " Newton iterations in a step; " << cutbacks << " cutbacks";
-    if (arc)
-      h << "; " << arc << " increments along the path past a fold (arc length)";
-    if (relaxation)
-      h << "; " << relaxation << " damped updates of relaxations across a snap";
-    h << ".</p>\n";
+/// The Newton charts and the counts of iterations, cutbacks and fallbacks.
+void report_newton(std::ostringstream& h, const Json& steps) {
+  if (steps.empty())
+    return;
+  h << "<h2>Newton</h2>\n<figure id=\"newton\">\n" << newton_charts(steps) << "\n</figure>\n";
+  int most = 0, cutbacks = 0, arc = 0, relaxation = 0;
+  for (const Json& s : steps) {
+    if (s.value("relaxation_iterations", 0) == 0) // (else its damped updates, counted below)
+      most = std::max(most, s["iterations"].get<int>());
+    for (const Json& n : s.value("substep_iterations", Json::array())) // (a cut-back step)
+      most = std::max(most, n.get<int>());
+    cutbacks += s["cutbacks"].get<int>();
+    arc += s.value("arc_increments", 0);
+    relaxation += s.value("relaxation_iterations", 0);
   }
+  h << "<p>At most " << most << " Newton iterations in a step; " << cutbacks << " cutbacks";
+  if (arc)
+    h << "; " << arc << " increments along the path past a fold (arc length)";
+  if (relaxation)
+    h << "; " << relaxation << " damped updates of relaxations across a snap";
+  h << ".</p>\n";
+}
 
-  if (!steps.empty() && !steps.back()["reactions"].empty()) {
-    const Json& last = steps.back();
-    h << "<h2>Reactions</h2>\n<table><tr><th>reaction at t = " << number(last["time"])
-      << "</th><th>Rx</th><th>Ry</th><th>Rz</th><th>moment</th></tr>\n";
-    for (const auto& [group, r] : last["reactions"].items()) {
-      h << "<tr><td>" << xml_escaped(group) << "</td>";
-      for (int i = 0; i < 3; ++i)
-        h << "<td>" << number(r["force"][i], 6) << "</td>";
-      h << "<td>";
-      if (r.contains("moment"))
-        h << "[" << number(r["moment"][0], 6) << ", " << number(r["moment"][1], 6) << ", "
-          << number(r["moment"][2], 6) << "]";
-      else
-        h << "-";
-      h << "</td></tr>\n";
-    }
-    h << "</table>\n<p>(- : a component that no condition of the group constrains.)</p>\n";
-    if (steps.size() > 1)
-      for (const ReportFigure& figure : figures)
-        if (figure.file == "reactions.svg")
-          h << "<figure id=\"reactions\">\n"
-            << without_declaration(figure.svg) << "\n<figcaption>" << xml_escaped(figure.file)
-            << "</figcaption>\n</figure>\n";
+/// The last step's reactions and their history.
+void report_reactions(std::ostringstream& h, const Json& steps,
+                      const std::vector<ReportFigure>& figures) {
+  if (steps.empty() || steps.back()["reactions"].empty())
+    return;
+  const Json& last = steps.back();
+  h << "<h2>Reactions</h2>\n<table><tr><th>reaction at t = " << number(last["time"])
+    << "</th><th>Rx</th><th>Ry</th><th>Rz</th><th>moment</th></tr>\n";
+  for (const auto& [group, r] : last["reactions"].items()) {
+    h << "<tr><td>" << xml_escaped(group) << "</td>";
+    for (int i = 0; i < 3; ++i)
+      h << "<td>" << number(r["force"][i], 6) << "</td>";
+    h << "<td>";
+    if (r.contains("moment"))
+      h << "[" << number(r["moment"][0], 6) << ", " << number(r["moment"][1], 6) << ", "
+        << number(r["moment"][2], 6) << "]";
+    else
+      h << "-";
+    h << "</td></tr>\n";
   }
-  if (summary.contains("oscillation")) {
-    h << "<p>Oscillation of the sliding part of the reaction histories (RMS about the moving "
-         "average over 5 steps, over the mean):</p>\n<table><tr><th>group</th><th>component</th>"
-         "<th>oscillation</th></tr>\n";
-    for (const auto& [group, components] : summary["oscillation"].items())
-      for (const auto& [name, value] : components.items())
-        h << "<tr><td>" << xml_escaped(group) << "</td><td>" << xml_escaped(name) << "</td><td>"
-          << percent(value, false) << "</td></tr>\n";
-    h << "</table>\n";
-  }
-
-  for (const Json& pair : summary.value("contact", Json::array())) {
-    const std::string name = pair.value("name", std::string());
-    h << "<h2>Contact " << xml_escaped(name) << "</h2>\n<p>"
-      << xml_escaped(pair.value("method", "")) << ", eps_N " << number(pair["eps_N"]) << ", "
-      << pair.value("slave_points", 0) << " slave control points.</p>\n";
-    if (pair.contains("steps") && !pair["steps"].empty()) {
-      const Json& last = pair["steps"].back();
-      h << "<table><tr><th>at t = " << number(last["time"]) << "</th><th>value</th></tr>\n"
-        << "<tr><td>force</td><td>[" << number(last["force"][0], 6) << ", "
-        << number(last["force"][1], 6) << ", " << number(last["force"][2], 6)
-        << "]</td></tr>\n<tr><td>active control points</td><td>" << last.value("active", 0)
-        << "</td></tr>\n";
-      if (last.contains("pressure"))
-        h << "<tr><td>pressure min, max</td><td>" << number(last["pressure"]["min"], 6) << ", "
-          << number(last["pressure"]["max"], 6) << "</td></tr>\n";
-      h << "</table>\n";
-      if (pair["steps"].size() > 1)
-        h << "<figure>\n" << contact_charts(pair) << "\n</figure>\n";
-    }
+  h << "</table>\n<p>(- : a component that no condition of the group constrains.)</p>\n";
+  if (steps.size() > 1)
     for (const ReportFigure& figure : figures)
-      if (figure.file.find(name + "_profile") == 0)
-        h << "<figure id=\"profile\">\n"
+      if (figure.file == "reactions.svg")
+        h << "<figure id=\"reactions\">\n"
           << without_declaration(figure.svg) << "\n<figcaption>" << xml_escaped(figure.file)
           << "</figcaption>\n</figure>\n";
-    if (pair.contains("profile")) {
-      const Json& p = pair["profile"];
-      h << "<table><tr><th>profile</th><th>value</th></tr>\n<tr><td>peak pressure</td><td>"
-        << number(p["peak_pressure"], 6) << "</td></tr>\n<tr><td>contact radius</td><td>"
-        << number(p["contact_radius"], 6) << "</td></tr>\n<tr><td>min pressure</td><td>"
-        << number(p["min_pressure"], 6) << "</td></tr>\n";
-      if (p.contains("hertz")) {
-        const Json& e = p["hertz"];
-        h << "<tr><td>Hertz a, p0</td><td>" << number(e["a"], 6) << ", " << number(e["p0"], 6)
-          << "</td></tr>\n<tr><td>peak error</td><td>" << percent(e["peak_error"])
-          << "</td></tr>\n<tr><td>contact radius error</td><td>" << percent(e["radius_error"])
-          << "</td></tr>\n<tr><td>L2 error of p</td><td>" << percent(e["l2_error"], false)
-          << "</td></tr>\n<tr><td>min p / p0</td><td>" << number(e["min_pressure_over_p0"])
-          << "</td></tr>\n";
-      }
-      h << "</table>\n";
-    }
-  }
+}
 
-  if (summary.contains("timing")) {
-    const Json& t = summary["timing"];
-    const double total = t.contains("total") ? t["total"].value("wall", 0.0) : 0.0;
-    h << "<h2>Time per phase</h2>\n<table><tr><th>phase</th><th>calls</th><th>wall s</th>"
-         "<th>CPU s</th><th>% of the wall time</th></tr>\n";
-    for (const auto& [phase, entry] : t.items()) {
-      if (!entry.is_object() || phase == "total")
-        continue;
-      const double wall = entry.value("wall", 0.0);
-      h << "<tr><td>" << xml_escaped(phase) << "</td><td>" << entry.value("calls", 0) << "</td><td>"
-        << number(entry["wall"], 3) << "</td><td>" << number(entry["cpu"], 3) << "</td><td>"
-        << (total > 0 ? number(Json(100 * wall / total), 3) : "-") << "</td></tr>\n";
-    }
-    if (t.contains("total"))
-      h << "<tr><th>total</th><th></th><th>" << number(t["total"]["wall"], 3) << "</th><th>"
-        << number(t["total"]["cpu"], 3) << "</th><th></th></tr>\n";
-    h << "</table>\n<p>Peak resident memory: " << number(t["peak_resident_mib"], 4)
-      << " MiB.</p>\n";
-  }
+void report_oscillation(std::ostringstream& h, const Json& summary) {
+  if (!summary.contains("oscillation"))
+    return;
+  h << "<p>Oscillation of the sliding part of the reaction histories (RMS about the moving "
+       "average over 5 steps, over the mean):</p>\n<table><tr><th>group</th><th>component</th>"
+       "<th>oscillation</th></tr>\n";
+  for (const auto& [group, components] : summary["oscillation"].items())
+    for (const auto& [name, value] : components.items())
+      h << "<tr><td>" << xml_escaped(group) << "</td><td>" << xml_escaped(name) << "</td><td>"
+        << percent(value, false) << "</td></tr>\n";
+  h << "</table>\n";
+}
 
+/// A contact pair: its last step, its history, its pressure profile.
+void report_contact(std::ostringstream& h, const Json& pair,
+                    const std::vector<ReportFigure>& figures) {
+  const std::string name = pair.value("name", std::string());
+  h << "<h2>Contact " << xml_escaped(name) << "</h2>\n<p>" << xml_escaped(pair.value("method", ""))
+    << ", eps_N " << number(pair["eps_N"]) << ", " << pair.value("slave_points", 0)
+    << " slave control points.</p>\n";
+  if (pair.contains("steps") && !pair["steps"].empty()) {
+    const Json& last = pair["steps"].back();
+    h << "<table><tr><th>at t = " << number(last["time"]) << "</th><th>value</th></tr>\n"
+      << "<tr><td>force</td><td>[" << number(last["force"][0], 6) << ", "
+      << number(last["force"][1], 6) << ", " << number(last["force"][2], 6)
+      << "]</td></tr>\n<tr><td>active control points</td><td>" << last.value("active", 0)
+      << "</td></tr>\n";
+    if (last.contains("pressure"))
+      h << "<tr><td>pressure min, max</td><td>" << number(last["pressure"]["min"], 6) << ", "
+        << number(last["pressure"]["max"], 6) << "</td></tr>\n";
+    h << "</table>\n";
+    if (pair["steps"].size() > 1)
+      h << "<figure>\n" << contact_charts(pair) << "\n</figure>\n";
+  }
+  for (const ReportFigure& figure : figures)
+    if (figure.file.find(name + "_profile") == 0)
+      h << "<figure id=\"profile\">\n"
+        << without_declaration(figure.svg) << "\n<figcaption>" << xml_escaped(figure.file)
+        << "</figcaption>\n</figure>\n";
+  if (pair.contains("profile")) {
+    const Json& p = pair["profile"];
+    h << "<table><tr><th>profile</th><th>value</th></tr>\n<tr><td>peak pressure</td><td>"
+      << number(p["peak_pressure"], 6) << "</td></tr>\n<tr><td>contact radius</td><td>"
+      << number(p["contact_radius"], 6) << "</td></tr>\n<tr><td>min pressure</td><td>"
+      << number(p["min_pressure"], 6) << "</td></tr>\n";
+    if (p.contains("hertz")) {
+      const Json& e = p["hertz"];
+      h << "<tr><td>Hertz a, p0</td><td>" << number(e["a"], 6) << ", " << number(e["p0"], 6)
+        << "</td></tr>\n<tr><td>peak error</td><td>" << percent(e["peak_error"])
+        << "</td></tr>\n<tr><td>contact radius error</td><td>" << percent(e["radius_error"])
+        << "</td></tr>\n<tr><td>L2 error of p</td><td>" << percent(e["l2_error"], false)
+        << "</td></tr>\n<tr><td>min p / p0</td><td>" << number(e["min_pressure_over_p0"])
+        << "</td></tr>\n";
+    }
+    h << "</table>\n";
+  }
+}
+
+void report_timing(std::ostringstream& h, const Json& summary) {
+  if (!summary.contains("timing"))
+    return;
+  const Json& t = summary["timing"];
+  const double total = t.contains("total") ? t["total"].value("wall", 0.0) : 0.0;
+  h << "<h2>Time per phase</h2>\n<table><tr><th>phase</th><th>calls</th><th>wall s</th>"
+       "<th>CPU s</th><th>% of the wall time</th></tr>\n";
+  for (const auto& [phase, entry] : t.items()) {
+    if (!entry.is_object() || phase == "total")
+      continue;
+    const double wall = entry.value("wall", 0.0);
+    h << "<tr><td>" << xml_escaped(phase) << "</td><td>" << entry.value("calls", 0) << "</td><td>"
+      << number(entry["wall"], 3) << "</td><td>" << number(entry["cpu"], 3) << "</td><td>"
+      << (total > 0 ? number(Json(100 * wall / total), 3) : "-") << "</td></tr>\n";
+  }
+  if (t.contains("total"))
+    h << "<tr><th>total</th><th></th><th>" << number(t["total"]["wall"], 3) << "</th><th>"
+      << number(t["total"]["cpu"], 3) << "</th><th></th></tr>\n";
+  h << "</table>\n<p>Peak resident memory: " << number(t["peak_resident_mib"], 4) << " MiB.</p>\n";
+}
+
+/// The output files, the series' step files counted.
+void report_files(std::ostringstream& h, const std::vector<std::string>& files) {
   h << "<h2>Files</h2>\n<ul>\n";
   int frames = 0;
   for (const std::string& file : files) {
@@ -269,8 +282,25 @@ std::string html_report(const Json& summary, const std::vector<ReportFigure>& fi
               : "")
       << "</li>\n";
   }
-  h << "</ul>\n<p>and " << frames << " step files (BODY_NNNN.vtu) of the series.</p>\n"
-    << "</body>\n</html>\n";
+  h << "</ul>\n<p>and " << frames << " step files (BODY_NNNN.vtu) of the series.</p>\n";
+}
+
+} // namespace
+
+std::string html_report(const Json& summary, const std::vector<ReportFigure>& figures,
+                        const std::vector<std::string>& files) {
+  std::ostringstream h;
+  const Json& steps = summary.contains("steps") ? summary["steps"] : Json::array();
+  report_head(h, summary, steps);
+  report_bodies(h, summary);
+  report_newton(h, steps);
+  report_reactions(h, steps, figures);
+  report_oscillation(h, summary);
+  for (const Json& pair : summary.value("contact", Json::array()))
+    report_contact(h, pair, figures);
+  report_timing(h, summary);
+  report_files(h, files);
+  h << "</body>\n</html>\n";
   return h.str();
 }
 
