@@ -221,92 +221,80 @@ void ContactResultWriter::finish(const MortarContact& contact) {
     write_history(contact.pairs());
 }
 
-void ContactResultWriter::write_step(const StepRecord& record, const StaticSolver& solver,
-                                     const MortarContact& contact, bool vtu, ResultWriter& writer) {
-  const PhaseTimer timer(Phase::output);
-  const std::vector<ContactPair>& pairs = contact.pairs();
-  const Eigen::VectorXd& x = solver.displacement();
-  for (std::size_t k = 0; k < pairs.size(); ++k)
-    rows_[k].push_back({record.step, record.time, contact.states()[k],
-                        pressure_range(pairs[k].slave, contact.states()[k])});
-
-  if (history_rewrite_due(rows_.front().size()))
-    write_history(pairs);
-  writer.add_file("contact.csv");
-
-  for (std::size_t k = 0; k < pairs.size(); ++k) {
-    if (!contact_.profiles[k])
-      continue;
-    const RadialProfile& profile = *contact_.profiles[k];
-    profiles_[k] = pressure_profile(scene_, pairs[k], contact.states()[k], profile);
-    std::sort(profiles_[k]->samples.begin(), profiles_[k]->samples.end());
-    std::ostringstream out;
-    out << std::setprecision(10) << "r,p";
-    if (profile.hertz_a)
-      out << ",r/a,p/p0,p_hertz/p0";
-    out << "\n";
-    for (const auto& [r, p] : profiles_[k]->samples) {
-      out << r << "," << p;
-      if (profile.hertz_a) {
-        const double ra = r / *profile.hertz_a;
-        out << "," << ra << "," << p / *profile.hertz_p0 << ","
-            << (ra < 1 ? std::sqrt(1 - ra * ra) : 0.0);
-      }
-      out << "\n";
-    }
-    writer.add_file(file_name(pairs[k].name) + "_profile.csv");
-    writer.add_file(file_name(pairs[k].name) + "_profile.svg");
-    write_text_file_atomically(directory_ + "/" + file_name(pairs[k].name) + "_profile.csv",
-                               out.str());
-    // The same as a picture: p/p0 against r/a beside the Hertz curve (or p against r).
-    const double a = profile.hertz_a ? *profile.hertz_a : 1.0;
-    const double p0 = profile.hertz_a ? *profile.hertz_p0 : 1.0;
-    Plot plot{"contact pressure of " + pairs[k].name,
-              profile.hertz_a ? "r / a" : "r",
-              profile.hertz_a ? "p / p0" : "p",
-              {}};
-    PlotSeries computed{"mortise", {}, false};
-    const double shown = 2 * std::max(profile.hertz_a ? a : 0.0, profiles_[k]->contact_radius);
-    double r_max = 0.0;
-    for (const auto& [r, p] : profiles_[k]->samples)
-      if (r <= shown || shown == 0.0) {
-        computed.points.emplace_back(r / a, p / p0);
-        r_max = std::max(r_max, r / a);
-      }
-    plot.series.push_back(std::move(computed));
+void ContactResultWriter::write_profile(std::size_t k, const ContactPair& pair,
+                                        const ContactState& state, ResultWriter& writer) {
+  const RadialProfile& profile = *contact_.profiles[k];
+  profiles_[k] = pressure_profile(scene_, pair, state, profile);
+  std::sort(profiles_[k]->samples.begin(), profiles_[k]->samples.end());
+  std::ostringstream out;
+  out << std::setprecision(10) << "r,p";
+  if (profile.hertz_a)
+    out << ",r/a,p/p0,p_hertz/p0";
+  out << "\n";
+  for (const auto& [r, p] : profiles_[k]->samples) {
+    out << r << "," << p;
     if (profile.hertz_a) {
-      PlotSeries hertz{"Hertz", {}, true};
-      for (int i = 0; i <= 200; ++i) {
-        const double ra = r_max * i / 200.0;
-        hertz.points.emplace_back(ra, ra < 1 ? std::sqrt(1 - ra * ra) : 0.0);
-      }
-      plot.series.push_back(std::move(hertz));
+      const double ra = r / *profile.hertz_a;
+      out << "," << ra << "," << p / *profile.hertz_p0 << ","
+          << (ra < 1 ? std::sqrt(1 - ra * ra) : 0.0);
     }
-    write_text_file_atomically(directory_ + "/" + file_name(pairs[k].name) + "_profile.svg",
-                               svg_chart(plot));
+    out << "\n";
   }
-
-  if (vtu) {
-    std::vector<std::string> files;
-    for (std::size_t k = 0; k < pairs.size(); ++k) {
-      const std::string file =
-          step_file(file_name(pairs[k].name), static_cast<int>(written_.size()) + 1);
-      write_slave_vtu(scene_, pairs[k], contact.states()[k], x, solver.dofs(),
-                      directory_ + "/" + file, record.time);
-      files.push_back(file);
-      writer.add_file(file);
+  writer.add_file(file_name(pair.name) + "_profile.csv");
+  writer.add_file(file_name(pair.name) + "_profile.svg");
+  write_text_file_atomically(directory_ + "/" + file_name(pair.name) + "_profile.csv", out.str());
+  // The same as a picture: p/p0 against r/a beside the Hertz curve (or p against r).
+  const double a = profile.hertz_a ? *profile.hertz_a : 1.0;
+  const double p0 = profile.hertz_a ? *profile.hertz_p0 : 1.0;
+  Plot plot{"contact pressure of " + pair.name,
+            profile.hertz_a ? "r / a" : "r",
+            profile.hertz_a ? "p / p0" : "p",
+            {}};
+  PlotSeries computed{"mortise", {}, false};
+  const double shown = 2 * std::max(profile.hertz_a ? a : 0.0, profiles_[k]->contact_radius);
+  double r_max = 0.0;
+  for (const auto& [r, p] : profiles_[k]->samples)
+    if (r <= shown || shown == 0.0) {
+      computed.points.emplace_back(r / a, p / p0);
+      r_max = std::max(r_max, r / a);
     }
-    written_.emplace_back(record.time, files);
-    for (std::size_t k = 0; k < pairs.size(); ++k) {
-      std::vector<std::pair<double, std::string>> series;
-      for (const auto& [time, names] : written_)
-        series.emplace_back(time, names[k]);
-      write_pvd(directory_ + "/" + file_name(pairs[k].name) + ".pvd", series);
-      writer.add_file(file_name(pairs[k].name) + ".pvd");
-      writer.add_series(file_name(pairs[k].name) + ".pvd", "contact_pressure", pairs[k].slave.body);
+  plot.series.push_back(std::move(computed));
+  if (profile.hertz_a) {
+    PlotSeries hertz{"Hertz", {}, true};
+    for (int i = 0; i <= 200; ++i) {
+      const double ra = r_max * i / 200.0;
+      hertz.points.emplace_back(ra, ra < 1 ? std::sqrt(1 - ra * ra) : 0.0);
     }
+    plot.series.push_back(std::move(hertz));
   }
+  write_text_file_atomically(directory_ + "/" + file_name(pair.name) + "_profile.svg",
+                             svg_chart(plot));
+}
 
+void ContactResultWriter::write_vtu(const StepRecord& record, const StaticSolver& solver,
+                                    const MortarContact& contact, ResultWriter& writer) {
+  const std::vector<ContactPair>& pairs = contact.pairs();
+  std::vector<std::string> files;
+  for (std::size_t k = 0; k < pairs.size(); ++k) {
+    const std::string file =
+        step_file(file_name(pairs[k].name), static_cast<int>(written_.size()) + 1);
+    write_slave_vtu(scene_, pairs[k], contact.states()[k], solver.displacement(), solver.dofs(),
+                    directory_ + "/" + file, record.time);
+    files.push_back(file);
+    writer.add_file(file);
+  }
+  written_.emplace_back(record.time, files);
+  for (std::size_t k = 0; k < pairs.size(); ++k) {
+    std::vector<std::pair<double, std::string>> series;
+    for (const auto& [time, names] : written_)
+      series.emplace_back(time, names[k]);
+    write_pvd(directory_ + "/" + file_name(pairs[k].name) + ".pvd", series);
+    writer.add_file(file_name(pairs[k].name) + ".pvd");
+    writer.add_series(file_name(pairs[k].name) + ".pvd", "contact_pressure", pairs[k].slave.body);
+  }
+}
+
+std::string ContactResultWriter::summary_section(const std::vector<ContactPair>& pairs) const {
   using Json = nlohmann::ordered_json;
   Json section = Json::array();
   for (std::size_t k = 0; k < pairs.size(); ++k) {
@@ -343,7 +331,25 @@ void ContactResultWriter::write_step(const StepRecord& record, const StaticSolve
     }
     section.push_back(entry);
   }
-  writer.set_summary_section("contact", section.dump());
+  return section.dump();
+}
+
+void ContactResultWriter::write_step(const StepRecord& record, const StaticSolver& solver,
+                                     const MortarContact& contact, bool vtu, ResultWriter& writer) {
+  const PhaseTimer timer(Phase::output);
+  const std::vector<ContactPair>& pairs = contact.pairs();
+  for (std::size_t k = 0; k < pairs.size(); ++k)
+    rows_[k].push_back({record.step, record.time, contact.states()[k],
+                        pressure_range(pairs[k].slave, contact.states()[k])});
+  if (history_rewrite_due(rows_.front().size()))
+    write_history(pairs);
+  writer.add_file("contact.csv");
+  for (std::size_t k = 0; k < pairs.size(); ++k)
+    if (contact_.profiles[k])
+      write_profile(k, pairs[k], contact.states()[k], writer);
+  if (vtu)
+    write_vtu(record, solver, contact, writer);
+  writer.set_summary_section("contact", summary_section(pairs));
 }
 
 } // namespace mortise

@@ -61,6 +61,14 @@ public:
 
 private:
   void write_history(const std::vector<ContactPair>& pairs);
+  /// PAIR_profile.csv and PAIR_profile.svg of pair k (which has a profile) at its state.
+  void write_profile(std::size_t k, const ContactPair& pair, const ContactState& state,
+                     ResultWriter& writer);
+  /// The pairs' slave surfaces at this step (PAIR_NNNN.vtu) and their series (PAIR.pvd).
+  void write_vtu(const StepRecord& record, const StaticSolver& solver, const MortarContact& contact,
+                 ResultWriter& writer);
+  /// The summary's "contact" section: per pair its settings, its rows and its profile.
+  std::string summary_section(const std::vector<ContactPair>& pairs) const;
 
   const Scene& scene_;
   const ContactScene& contact_;
