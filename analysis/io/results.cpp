@@ -334,19 +334,16 @@ void ResultWriter::finish(const StaticSolver& solver, const StepRecord* failed, 
   write_summary(solver, failed, seconds);
 }
 
-void ResultWriter::write_summary(const StaticSolver& solver, const StepRecord* failed,
-                                 double seconds) {
-  using Json = nlohmann::ordered_json;
-  Json summary;
-  summary["scene"] = scene_.source;
-  summary["status"] = failed ? (failed->interrupted ? "interrupted" : "failed")
-                             : (seconds < 0 ? "running" : "converged");
-  summary["dofs"] = solver.dofs().n_dofs;
-  summary["linear_solver"] = solver.linear_solver_name();
-  summary["linear_solves"] = solver.n_solves();
+namespace {
+
+using OrderedJson = nlohmann::ordered_json;
+
+/// Per body: its name, discretization, material (per region if several) and sizes.
+OrderedJson bodies_json(const Scene& scene) {
+  using Json = OrderedJson;
   Json bodies = Json::array();
-  for (std::size_t b = 0; b < scene_.bodies.size(); ++b) {
-    const Body& body = scene_.bodies[b];
+  for (std::size_t b = 0; b < scene.bodies.size(); ++b) {
+    const Body& body = scene.bodies[b];
     Json entry = {{"name", body.name},
                   {"discretization", body.mesh.nurbs ? "nurbs" : "lagrange"},
                   {"material", material_name(body.material)},
@@ -360,36 +357,67 @@ void ResultWriter::write_summary(const StaticSolver& solver, const StepRecord* f
     }
     bodies.push_back(entry);
   }
-  summary["bodies"] = bodies;
-  Json steps = Json::array();
-  for (std::size_t s = 0; s < steps_.size(); ++s) {
-    const StepRecord& r = steps_[s];
-    Json residuals = Json::array();
-    for (const IterationRecord& it : r.iterations)
-      residuals.push_back(it.residual);
-    Json reactions = Json::object();
-    for (std::size_t g = 0; g < scene_.reaction_groups.size(); ++g) {
-      const Reaction& r = reactions_[s][g];
-      Json force = Json::array();
-      for (int i = 0; i < 3; ++i)
-        force.push_back(r.constrained[i] ? Json(r.force[i]) : Json(nullptr));
-      Json entry = {{"force", force}};
-      if (r.moment)
-        entry["moment"] = {r.moment->x(), r.moment->y(), r.moment->z()};
-      reactions[scene_.reaction_groups[g].name] = entry;
-    }
-    steps.push_back({{"step", r.step},
-                     {"time", r.time},
-                     {"iterations", static_cast<int>(r.iterations.size()) - 1},
-                     {"substep_iterations", r.substep_iterations},
-                     {"cutbacks", r.cutbacks},
-                     {"arc_increments", r.arc_increments},
-                     {"relaxation_iterations", r.relaxation_iterations},
-                     {"residuals", residuals},
-                     {"reactions", reactions},
-                     {"seconds", r.seconds},
-                     {"timing", timing_json(r.times)}});
+  return bodies;
+}
+
+/// A converged step: its Newton history, fallbacks, reactions (null: a component no condition
+/// constrains) and times.
+OrderedJson step_json(const StepRecord& r, const std::vector<Reaction>& step_reactions,
+                      const Scene& scene) {
+  using Json = OrderedJson;
+  Json residuals = Json::array();
+  for (const IterationRecord& it : r.iterations)
+    residuals.push_back(it.residual);
+  Json reactions = Json::object();
+  for (std::size_t g = 0; g < scene.reaction_groups.size(); ++g) {
+    const Reaction& reaction = step_reactions[g];
+    Json force = Json::array();
+    for (int i = 0; i < 3; ++i)
+      force.push_back(reaction.constrained[i] ? Json(reaction.force[i]) : Json(nullptr));
+    Json entry = {{"force", force}};
+    if (reaction.moment)
+      entry["moment"] = {reaction.moment->x(), reaction.moment->y(), reaction.moment->z()};
+    reactions[scene.reaction_groups[g].name] = entry;
   }
+  return {{"step", r.step},
+          {"time", r.time},
+          {"iterations", static_cast<int>(r.iterations.size()) - 1},
+          {"substep_iterations", r.substep_iterations},
+          {"cutbacks", r.cutbacks},
+          {"arc_increments", r.arc_increments},
+          {"relaxation_iterations", r.relaxation_iterations},
+          {"residuals", residuals},
+          {"reactions", reactions},
+          {"seconds", r.seconds},
+          {"timing", timing_json(r.times)}};
+}
+
+OrderedJson failure_json(const StepRecord& failed) {
+  OrderedJson failure = {{"step", failed.step},
+                         {"time", failed.time},
+                         {"reason", failed.failure},
+                         {"cutbacks", failed.cutbacks}};
+  if (failed.unstable_directions >= 0) // (where the linear solver counts them)
+    failure["unstable_directions"] = failed.unstable_directions;
+  return failure;
+}
+
+} // namespace
+
+void ResultWriter::write_summary(const StaticSolver& solver, const StepRecord* failed,
+                                 double seconds) {
+  using Json = nlohmann::ordered_json;
+  Json summary;
+  summary["scene"] = scene_.source;
+  summary["status"] = failed ? (failed->interrupted ? "interrupted" : "failed")
+                             : (seconds < 0 ? "running" : "converged");
+  summary["dofs"] = solver.dofs().n_dofs;
+  summary["linear_solver"] = solver.linear_solver_name();
+  summary["linear_solves"] = solver.n_solves();
+  summary["bodies"] = bodies_json(scene_);
+  Json steps = Json::array();
+  for (std::size_t s = 0; s < steps_.size(); ++s)
+    steps.push_back(step_json(steps_[s], reactions_[s], scene_));
   summary["steps"] = steps;
   Json oscillation = Json::object();
   for (std::size_t g = 0; g < scene_.reaction_groups.size() && !steps_.empty(); ++g) {
@@ -409,14 +437,8 @@ void ResultWriter::write_summary(const StaticSolver& solver, const StepRecord* f
   }
   if (!oscillation.empty())
     summary["oscillation"] = oscillation;
-  if (failed) {
-    summary["failure"] = {{"step", failed->step},
-                          {"time", failed->time},
-                          {"reason", failed->failure},
-                          {"cutbacks", failed->cutbacks}};
-    if (failed->unstable_directions >= 0) // (where the linear solver counts them)
-      summary["failure"]["unstable_directions"] = failed->unstable_directions;
-  }
+  if (failed)
+    summary["failure"] = failure_json(*failed);
   for (const auto& [key, text] : sections_)
     summary[key] = Json::parse(text);
   if (seconds >= 0)
