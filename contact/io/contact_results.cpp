@@ -91,6 +91,38 @@ std::string file_name(const std::string& name) {
   return result;
 }
 
+/// The radius where the mean pressure of the samples (r, p), sorted, at one radius (equal to
+/// 1e-9 of the largest: an axisymmetric mesh has rings of them, whose order within a ring is
+/// round-off) falls below 1% of the peak, beyond the peak's radius r_peak.
+double contact_radius(const std::vector<std::pair<double, double>>& samples, double r_peak) {
+  double peak_pressure = samples.front().second;
+  for (const auto& sample : samples)
+    peak_pressure = std::max(peak_pressure, sample.second);
+  std::vector<std::pair<double, double>> rings;
+  std::vector<int> in_ring;
+  const double same = 1e-9 * samples.back().first;
+  for (const auto& [r, p] : samples) {
+    if (!rings.empty() && r - rings.back().first / in_ring.back() <= same) {
+      rings.back().first += r;
+      rings.back().second += p;
+      ++in_ring.back();
+    } else {
+      rings.emplace_back(r, p);
+      in_ring.push_back(1);
+    }
+  }
+  for (std::size_t k = 0; k < rings.size(); ++k)
+    rings[k] = {rings[k].first / in_ring[k], rings[k].second / in_ring[k]};
+  const double threshold = 0.01 * peak_pressure;
+  for (std::size_t k = 1; k < rings.size(); ++k)
+    if (rings[k].first > r_peak && rings[k].second <= threshold) {
+      const auto [r0, p0] = rings[k - 1];
+      const auto [r1, p1] = rings[k];
+      return p0 > p1 ? r0 + (p0 - threshold) / (p0 - p1) * (r1 - r0) : r1;
+    }
+  return rings.back().first;
+}
+
 } // namespace
 
 ProfileSummary pressure_profile(const Scene& scene, const ContactPair& pair,
@@ -131,34 +163,7 @@ ProfileSummary pressure_profile(const Scene& scene, const ContactPair& pair,
     summary.min_pressure = std::min(summary.min_pressure, summary.samples[k].second);
   }
   summary.peak_pressure = summary.samples[peak].second;
-  // The radius where the mean pressure of the samples at one radius (equal to 1e-9 of the
-  // largest: an axisymmetric mesh has rings of them, whose order within a ring is round-off)
-  // falls below 1% of the peak, beyond the peak's radius.
-  std::vector<std::pair<double, double>> rings;
-  std::vector<int> in_ring;
-  const double same = 1e-9 * summary.samples.back().first;
-  for (const auto& [r, p] : summary.samples) {
-    if (!rings.empty() && r - rings.back().first / in_ring.back() <= same) {
-      rings.back().first += r;
-      rings.back().second += p;
-      ++in_ring.back();
-    } else {
-      rings.emplace_back(r, p);
-      in_ring.push_back(1);
-    }
-  }
-  for (std::size_t k = 0; k < rings.size(); ++k)
-    rings[k] = {rings[k].first / in_ring[k], rings[k].second / in_ring[k]};
-  const double threshold = 0.01 * summary.peak_pressure;
-  const double r_peak = summary.samples[peak].first;
-  summary.contact_radius = rings.back().first;
-  for (std::size_t k = 1; k < rings.size(); ++k)
-    if (rings[k].first > r_peak && rings[k].second <= threshold) {
-      const auto [r0, p0] = rings[k - 1];
-      const auto [r1, p1] = rings[k];
-      summary.contact_radius = p0 > p1 ? r0 + (p0 - threshold) / (p0 - p1) * (r1 - r0) : r1;
-      break;
-    }
+  summary.contact_radius = contact_radius(summary.samples, summary.samples[peak].first);
   if (!profile.hertz_a)
     return summary;
   const double a = *profile.hertz_a, p0 = *profile.hertz_p0;
