@@ -11,6 +11,73 @@ Eigen::Matrix3d deformation_gradient(const ElementGeometry& element, int q,
   return Eigen::Matrix3d::Identity() + u_e.transpose().lazyProduct(element.gradient(q));
 }
 
+namespace {
+
+/// K's block (i, k) and, by symmetry, (k, i): K(3a+i, 3b+k) = K(3b+k, 3a+i) = block(a, b).
+void set_symmetric_block(const Eigen::MatrixXd& block, int i, int k, Eigen::MatrixXd& K) {
+  const int n = static_cast<int>(block.rows());
+  for (int b = 0; b < n; ++b)
+    for (int a = 0; a < n; ++a) {
+      K(3 * a + i, 3 * b + k) = block(a, b);
+      K(3 * b + k, 3 * a + i) = block(a, b);
+    }
+}
+
+/// The tangent of a linear material, A its constant elasticity tensor; H a work matrix of n
+/// x 3 n_q.
+void linear_tangent(const ElementGeometry& element, const Matrix9d& A, Eigen::MatrixXd& H,
+                    Eigen::MatrixXd& K) {
+  const int n = element.basis.n_local();
+  const int n_q = element.n_quadrature_points();
+  const Eigen::MatrixXd& G_all = element.gradients; // [G_q]_q, (n x 3 n_q)
+  // A constant: K_ik = sum_JL A_iJkL P_JL with P_JL = sum_q w G_qJ G_qL^T, six products of
+  // inner dimension n_q (a third of the general path's).
+  thread_local std::array<Eigen::MatrixXd, 9> P;
+  using Columns = Eigen::Map<const Eigen::MatrixXd, 0, Eigen::OuterStride<>>;
+  const auto column = [&](int J) { // (n x n_q): dR_a / dX_J at every point
+    return Columns(G_all.data() + J * n, n, n_q, Eigen::OuterStride<>(3 * n));
+  };
+  for (int J = 0; J < 3; ++J) {
+    H.leftCols(n_q).noalias() = column(J) * element.weights.asDiagonal();
+    for (int L = J; L < 3; ++L)
+      P[3 * J + L].noalias() = H.leftCols(n_q) * column(L).transpose();
+  }
+  for (int i = 0; i < 3; ++i)
+    for (int k = i; k < 3; ++k) {
+      Eigen::MatrixXd block = Eigen::MatrixXd::Zero(n, n);
+      for (int J = 0; J < 3; ++J)
+        for (int L = 0; L < 3; ++L) {
+          const double a = A(3 * i + J, 3 * k + L);
+          if (a == 0.0)
+            continue;
+          if (J <= L)
+            block.noalias() += a * P[3 * J + L];
+          else
+            block.noalias() += a * P[3 * L + J].transpose();
+        }
+      set_symmetric_block(block, i, k, K);
+    }
+}
+
+/// The tangent of a hyperelastic material, wA its weighted elasticity tensor at each point.
+void hyperelastic_tangent(const ElementGeometry& element, const std::vector<Matrix9d>& wA,
+                          Eigen::MatrixXd& H, Eigen::MatrixXd& K) {
+  const int n = element.basis.n_local();
+  const int n_q = element.n_quadrature_points();
+  const Eigen::MatrixXd& G_all = element.gradients; // [G_q]_q, (n x 3 n_q)
+  Eigen::MatrixXd block(n, n);
+  for (int i = 0; i < 3; ++i)
+    for (int k = i; k < 3; ++k) {
+      for (int q = 0; q < n_q; ++q)
+        H.middleCols<3>(3 * q).noalias() =
+            G_all.middleCols<3>(3 * q) * wA[q].block<3, 3>(3 * i, 3 * k);
+      block.noalias() = H * G_all.transpose();
+      set_symmetric_block(block, i, k, K);
+    }
+}
+
+} // namespace
+
 bool element_residual_tangent(const ElementGeometry& element, const Material& material,
                               const Eigen::MatrixXd& u_e, Eigen::VectorXd& R, Eigen::MatrixXd* K) {
   const int n = element.basis.n_local();
@@ -22,7 +89,6 @@ bool element_residual_tangent(const ElementGeometry& element, const Material& ma
   // with the points side by side, K_ik = [G_q w A_ik]_q [G_q]_q^T (inner dimension 3 n_q):
   // a matrix product that runs at the machine's speed, where n_q rank-3 updates of the block
   // would stream it through memory once per point.
-  const Eigen::MatrixXd& G_all = element.gradients; // [G_q]_q, (n x 3 n_q)
   thread_local Eigen::MatrixXd H;
   thread_local std::vector<Matrix9d> wA;
   Matrix9d A = Matrix9d::Zero(); // (the first point's: the constant one of a linear material)
@@ -49,53 +115,10 @@ bool element_residual_tangent(const ElementGeometry& element, const Material& ma
   if (!K)
     return true;
   K->resize(3 * n, 3 * n);
-  if (linear) {
-    // A constant: K_ik = sum_JL A_iJkL P_JL with P_JL = sum_q w G_qJ G_qL^T, six products of
-    // inner dimension n_q (a third of the general path's).
-    thread_local std::array<Eigen::MatrixXd, 9> P;
-    using Columns = Eigen::Map<const Eigen::MatrixXd, 0, Eigen::OuterStride<>>;
-    const auto column = [&](int J) { // (n x n_q): dR_a / dX_J at every point
-      return Columns(G_all.data() + J * n, n, n_q, Eigen::OuterStride<>(3 * n));
-    };
-    for (int J = 0; J < 3; ++J) {
-      H.leftCols(n_q).noalias() = column(J) * element.weights.asDiagonal();
-      for (int L = J; L < 3; ++L)
-        P[3 * J + L].noalias() = H.leftCols(n_q) * column(L).transpose();
-    }
-    for (int i = 0; i < 3; ++i)
-      for (int k = i; k < 3; ++k) {
-        Eigen::MatrixXd block = Eigen::MatrixXd::Zero(n, n);
-        for (int J = 0; J < 3; ++J)
-          for (int L = 0; L < 3; ++L) {
-            const double a = A(3 * i + J, 3 * k + L);
-            if (a == 0.0)
-              continue;
-            if (J <= L)
-              block.noalias() += a * P[3 * J + L];
-            else
-              block.noalias() += a * P[3 * L + J].transpose();
-          }
-        for (int b = 0; b < n; ++b)
-          for (int a = 0; a < n; ++a) {
-            (*K)(3 * a + i, 3 * b + k) = block(a, b);
-            (*K)(3 * b + k, 3 * a + i) = block(a, b);
-          }
-      }
-    return true;
-  }
-  Eigen::MatrixXd block(n, n);
-  for (int i = 0; i < 3; ++i)
-    for (int k = i; k < 3; ++k) {
-      for (int q = 0; q < n_q; ++q)
-        H.middleCols<3>(3 * q).noalias() =
-            G_all.middleCols<3>(3 * q) * wA[q].block<3, 3>(3 * i, 3 * k);
-      block.noalias() = H * G_all.transpose();
-      for (int b = 0; b < n; ++b)
-        for (int a = 0; a < n; ++a) {
-          (*K)(3 * a + i, 3 * b + k) = block(a, b);
-          (*K)(3 * b + k, 3 * a + i) = block(a, b);
-        }
-    }
+  if (linear)
+    linear_tangent(element, A, H, *K);
+  else
+    hyperelastic_tangent(element, wA, H, *K);
   return true;
 }
 
