@@ -170,6 +170,50 @@ Eigen::MatrixXd node_coordinates(const ControlNet& X, const std::vector<int>& no
   return Xe;
 }
 
+/// The B-splines (NURBS: before the weights) at the points of a tensor rule of n[d] points per
+/// direction, side by side, per point its values and 3 derivatives (n_local x 4 n_q): with the
+/// Kronecker factors of C_e, as products of the 1D extracted Bernstein polynomials
+/// N_d = C_d B_d (Borden et al. 2011); Lagrange: the polynomials themselves.
+Eigen::MatrixXd element_basis_values(const LocalBasis& basis,
+                                     const std::vector<ParametricPoint>& points,
+                                     const std::array<int, 3>& n) {
+  const int n_q = static_cast<int>(points.size());
+  Eigen::MatrixXd B(basis.n_local(), 4 * n_q);
+  if (!basis.is_nurbs()) {
+    for (int q = 0; q < n_q; ++q)
+      polynomial_basis(basis, points[q], B.col(4 * q), B.middleCols<3>(4 * q + 1));
+  } else {
+    MORTISE_ASSERT(basis.extraction_factors[0].size() > 0);
+    // Per direction and 1D point (the tensor rule's first direction fastest): (2 x p+1)
+    // values and derivatives of the extracted 1D functions.
+    std::array<std::vector<Eigen::MatrixXd>, 3> splines;
+    for (int d = 0; d < 3; ++d) {
+      Eigen::MatrixXd bernstein(2, basis.degree[d] + 1);
+      const int stride = d == 0 ? 1 : d == 1 ? n[0] : n[0] * n[1];
+      for (int k = 0; k < n[d]; ++k) {
+        bernstein_derivatives(basis.degree[d], points[k * stride][d], 1, bernstein);
+        splines[d].push_back(bernstein * basis.extraction_factors[d].transpose());
+      }
+    }
+    for (int q = 0; q < n_q; ++q) {
+      const std::array<const Eigen::MatrixXd*, 3> spline{
+          &splines[0][q % n[0]], &splines[1][(q / n[0]) % n[1]], &splines[2][q / (n[0] * n[1])]};
+      int a = 0;
+      const Eigen::MatrixXd &s0 = *spline[0], &s1 = *spline[1], &s2 = *spline[2];
+      for (int k = 0; k < s2.cols(); ++k)
+        for (int j = 0; j < s1.cols(); ++j)
+          for (int i = 0; i < s0.cols(); ++i, ++a) {
+            const double u = s0(0, i), v = s1(0, j), w = s2(0, k);
+            B(a, 4 * q) = u * v * w;
+            B(a, 4 * q + 1) = s0(1, i) * v * w;
+            B(a, 4 * q + 2) = u * s1(1, j) * w;
+            B(a, 4 * q + 3) = u * v * s2(1, k);
+          }
+    }
+  }
+  return B;
+}
+
 ElementGeometry element_geometry(std::vector<int> nodes, LocalBasis basis, int region,
                                  const ControlNet& X, QuadratureChoice choice) {
   ElementGeometry g;
@@ -189,43 +233,7 @@ ElementGeometry element_geometry(std::vector<int> nodes, LocalBasis basis, int r
   g.gradients.resize(n_local, 3 * n_q);
   g.weights.resize(n_q);
   g.points.resize(n_q, 3);
-  // The B-splines (NURBS: before the weights) at every point side by side, per point its
-  // values and 3 derivatives: with the Kronecker factors of C_e, as products of the 1D
-  // extracted Bernstein polynomials N_d = C_d B_d (Borden et al. 2011); Lagrange: the
-  // polynomials themselves.
-  Eigen::MatrixXd B(n_local, 4 * n_q);
-  if (!g.basis.is_nurbs()) {
-    for (int q = 0; q < n_q; ++q)
-      polynomial_basis(g.basis, points[q], B.col(4 * q), B.middleCols<3>(4 * q + 1));
-  } else {
-    MORTISE_ASSERT(g.basis.extraction_factors[0].size() > 0);
-    // Per direction and 1D point (the tensor rule's first direction fastest): (2 x p+1)
-    // values and derivatives of the extracted 1D functions.
-    std::array<std::vector<Eigen::MatrixXd>, 3> splines;
-    for (int d = 0; d < 3; ++d) {
-      Eigen::MatrixXd bernstein(2, g.basis.degree[d] + 1);
-      const int stride = d == 0 ? 1 : d == 1 ? n[0] : n[0] * n[1];
-      for (int k = 0; k < n[d]; ++k) {
-        bernstein_derivatives(g.basis.degree[d], points[k * stride][d], 1, bernstein);
-        splines[d].push_back(bernstein * g.basis.extraction_factors[d].transpose());
-      }
-    }
-    for (int q = 0; q < n_q; ++q) {
-      const std::array<const Eigen::MatrixXd*, 3> spline{
-          &splines[0][q % n[0]], &splines[1][(q / n[0]) % n[1]], &splines[2][q / (n[0] * n[1])]};
-      int a = 0;
-      const Eigen::MatrixXd &s0 = *spline[0], &s1 = *spline[1], &s2 = *spline[2];
-      for (int k = 0; k < s2.cols(); ++k)
-        for (int j = 0; j < s1.cols(); ++j)
-          for (int i = 0; i < s0.cols(); ++i, ++a) {
-            const double u = s0(0, i), v = s1(0, j), w = s2(0, k);
-            B(a, 4 * q) = u * v * w;
-            B(a, 4 * q + 1) = s0(1, i) * v * w;
-            B(a, 4 * q + 2) = u * s1(1, j) * w;
-            B(a, 4 * q + 3) = u * v * s2(1, k);
-          }
-    }
-  }
+  const Eigen::MatrixXd B = element_basis_values(g.basis, points, n);
   // Per point, into the element's own storage: R and dR/dt (the quotient rule, as in
   // rational_basis), J = dX/dt, then dR/dX = dR/dt J^-1. Products of this size are coefficient
   // loops (lazyProduct): Eigen's blocked GEMM would pack them first.
