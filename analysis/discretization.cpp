@@ -338,6 +338,46 @@ std::vector<int> BodyDiscretization::boundary_nodes(const std::string& name) con
   return nodes;
 }
 
+namespace {
+
+/// Faces of named boundaries: the elements of boundary(patch, side), whose control points are
+/// boundary_indices(patch, side) of the volume.
+void add_boundary_faces(const MultiPatch& multipatch, const std::vector<std::vector<int>>& global,
+                        const std::vector<int>& first_element, QuadratureChoice choice,
+                        BodyDiscretization& body) {
+  for (const auto& [name, sides] : multipatch.boundaries) {
+    std::vector<FaceGeometry>& faces = body.faces[name];
+    for (const PatchSide& s : sides) {
+      const NurbsPatch& patch = multipatch.patches[s.patch];
+      const NurbsPatch face = boundary(patch, s.side);
+      const std::vector<int> on_volume = boundary_indices(patch, s.side);
+      const BezierExtraction extraction = bezier_extraction(face);
+      const int d = side_direction(s.side);
+      const bool is_max = side_is_max(s.side);
+      const int f0 = is_max ? (d + 1) % 3 : (d + 2) % 3;
+      const int f1 = is_max ? (d + 2) % 3 : (d + 1) % 3;
+      for (int e = 0; e < extraction.n_elements(); ++e) {
+        const std::vector<int> local = extraction.element_control_points(face, e);
+        std::vector<int> nodes;
+        for (const int a : local)
+          nodes.push_back(global[s.patch][on_volume[a]]);
+        // the volume element behind the face element
+        const std::array<int, 3> fe = extraction.element_index(e);
+        std::array<int, 3> ve{0, 0, 0};
+        ve[d] = is_max ? patch.n_elements(d) - 1 : 0;
+        ve[f0] = fe[0];
+        ve[f1] = fe[1];
+        const int element = first_element[s.patch] + ve[0] +
+                            patch.n_elements(0) * (ve[1] + patch.n_elements(1) * ve[2]);
+        faces.push_back(face_geometry(nodes, nurbs_local_basis(extraction, face, e, local), element,
+                                      body.reference_nodes, choice));
+      }
+    }
+  }
+}
+
+} // namespace
+
 BodyDiscretization discretize(const MultiPatch& multipatch, QuadratureChoice choice) {
   MORTISE_CHECK(multipatch.parametric_dimension() == 3,
                 "the analysis needs volume patches; the model has "
@@ -387,37 +427,7 @@ BodyDiscretization discretize(const MultiPatch& multipatch, QuadratureChoice cho
       throw Error("patch " + std::to_string(p) + ", element " + std::to_string(failed) + ": " +
                   failure);
   }
-  // Faces of named boundaries: the elements of boundary(patch, side), whose control points are
-  // boundary_indices(patch, side) of the volume.
-  for (const auto& [name, sides] : multipatch.boundaries) {
-    std::vector<FaceGeometry>& faces = body.faces[name];
-    for (const PatchSide& s : sides) {
-      const NurbsPatch& patch = multipatch.patches[s.patch];
-      const NurbsPatch face = boundary(patch, s.side);
-      const std::vector<int> on_volume = boundary_indices(patch, s.side);
-      const BezierExtraction extraction = bezier_extraction(face);
-      const int d = side_direction(s.side);
-      const bool is_max = side_is_max(s.side);
-      const int f0 = is_max ? (d + 1) % 3 : (d + 2) % 3;
-      const int f1 = is_max ? (d + 2) % 3 : (d + 1) % 3;
-      for (int e = 0; e < extraction.n_elements(); ++e) {
-        const std::vector<int> local = extraction.element_control_points(face, e);
-        std::vector<int> nodes;
-        for (const int a : local)
-          nodes.push_back(global[s.patch][on_volume[a]]);
-        // the volume element behind the face element
-        const std::array<int, 3> fe = extraction.element_index(e);
-        std::array<int, 3> ve{0, 0, 0};
-        ve[d] = is_max ? patch.n_elements(d) - 1 : 0;
-        ve[f0] = fe[0];
-        ve[f1] = fe[1];
-        const int element = first_element[s.patch] + ve[0] +
-                            patch.n_elements(0) * (ve[1] + patch.n_elements(1) * ve[2]);
-        faces.push_back(face_geometry(nodes, nurbs_local_basis(extraction, face, e, local), element,
-                                      body.reference_nodes, choice));
-      }
-    }
-  }
+  add_boundary_faces(multipatch, global, first_element, choice, body);
   return body;
 }
 
