@@ -209,6 +209,94 @@ void patch_side_names(const Json& j, std::set<std::string>& names) {
       patch_side_names(value, names);
 }
 
+QuadratureChoice quadrature_at(const Json& j, const Context& at) {
+  if (!j.contains("quadrature"))
+    return QuadratureChoice::two_p;
+  const std::string q = json::string_at(j["quadrature"], at["quadrature"]);
+  if (q == "p+1")
+    return QuadratureChoice::p_plus_1;
+  if (q != "2p")
+    at["quadrature"].fail("unknown rule \"" + q + "\"; expected \"p+1\" or \"2p\"");
+  return QuadratureChoice::two_p;
+}
+
+/// A body's "geometry": a file (relative to the scene; a .msh is a Lagrange mesh, put into
+/// parsed.model) or a constructor; the NURBS model, if it is one.
+std::optional<MultiPatch> geometry_at(const Json& j, const Context& at,
+                                      const std::string& directory, ParsedBody& parsed) {
+  const Json& g = j["geometry"];
+  if (g.is_object())
+    return constructed_geometry(g, at["geometry"]);
+  if (!g.is_string())
+    at["geometry"].fail(std::string("expected a file name or a constructor object, got ") +
+                        g.type_name());
+  const std::string file = (std::filesystem::path(directory) / g.get<std::string>()).string();
+  const bool is_msh = file_extension(file) == ".msh";
+  if (is_msh && j.contains("refine"))
+    at["refine"].fail("a .msh body is already a Lagrange mesh: it cannot be refined");
+  try {
+    if (!is_msh)
+      return read_geometry(file, &parsed.notes);
+    parsed.model.lagrange = read_msh(file);
+  } catch (const Error& e) {
+    at["geometry"].fail(e.what());
+  }
+  return std::nullopt;
+}
+
+/// The model refined by a body's "refine".
+MultiPatch refined_at(MultiPatch nurbs, const Json& r, const Context& rc) {
+  json::expect_keys(r, rc, {}, {"elevate", "h", "insert", "grade", "order"});
+  auto list = [&](const char* key) {
+    return r.contains(key) ? json::strings_at(r[key], rc[key]) : std::vector<std::string>{};
+  };
+  try {
+    return apply_refinement(
+        nurbs,
+        parse_refinement_options(list("elevate"), list("h"), list("insert"), list("grade"),
+                                 r.contains("order") ? json::string_at(r["order"], rc["order"])
+                                                     : "elevate-first"));
+  } catch (const Error& e) {
+    rc.fail(e.what());
+  }
+}
+
+/// A body's "discretization": its type (nurbs or lagrange; default: the model's) and the
+/// Lagrange conversion's settings.
+std::string discretization_at(const Json& j, const Context& at, bool is_msh,
+                              LagrangeConversion& conversion) {
+  if (!j.contains("discretization"))
+    return is_msh ? "lagrange" : "nurbs";
+  const Json& d = j["discretization"];
+  const Context dc = at["discretization"];
+  json::expect_keys(d, dc, {"type"}, {"order", "nodes", "matched"});
+  const std::string type = json::string_at(d["type"], dc["type"]);
+  if (type != "nurbs" && type != "lagrange")
+    dc["type"].fail("unknown discretization \"" + type + "\"; expected nurbs or lagrange");
+  if (type == "nurbs" && is_msh)
+    dc["type"].fail("a .msh body is a Lagrange mesh");
+  if (d.contains("order")) {
+    conversion.order = json::integer_at(d["order"], dc["order"]);
+    if (conversion.order < 1 || conversion.order > 4)
+      dc["order"].fail("Lagrange orders 1 to 4 are supported, got " + d["order"].dump());
+  }
+  if (d.contains("nodes")) {
+    const std::string nodes = json::string_at(d["nodes"], dc["nodes"]);
+    if (nodes == "gll")
+      conversion.placement = NodePlacement::gauss_lobatto;
+    else if (nodes != "equispaced")
+      dc["nodes"].fail("unknown node placement \"" + nodes + "\"; expected equispaced or gll");
+  }
+  if (d.contains("matched")) {
+    conversion.matched = true;
+    if (d["matched"].is_string())
+      conversion.matched_surface = d["matched"].get<std::string>();
+    else
+      conversion.matched = json::boolean_at(d["matched"], dc["matched"]);
+  }
+  return type;
+}
+
 ParsedBody body_at(const Json& j, const Context& at, const std::string& directory,
                    const std::set<std::string>& patch_sides) {
   json::expect_keys(j, at, {"name", "geometry"},
@@ -220,96 +308,18 @@ ParsedBody body_at(const Json& j, const Context& at, const std::string& director
   body.name = json::name_at(j["name"], at["name"]);
   if (j.contains("material"))
     body.material = material_at(j["material"], at["material"]);
-  // Quadrature
-  QuadratureChoice quadrature = QuadratureChoice::two_p;
-  if (j.contains("quadrature")) {
-    const std::string q = json::string_at(j["quadrature"], at["quadrature"]);
-    if (q == "p+1")
-      quadrature = QuadratureChoice::p_plus_1;
-    else if (q != "2p")
-      at["quadrature"].fail("unknown rule \"" + q + "\"; expected \"p+1\" or \"2p\"");
-  }
-  // Geometry: a file (relative to the scene) or a constructor
-  const Json& g = j["geometry"];
-  std::optional<MultiPatch> nurbs;
-  if (g.is_string()) {
-    const std::string file = (std::filesystem::path(directory) / g.get<std::string>()).string();
-    if (file_extension(file) == ".msh") {
-      if (j.contains("refine"))
-        at["refine"].fail("a .msh body is already a Lagrange mesh: it cannot be refined");
-      try {
-        parsed.model.lagrange = read_msh(file);
-      } catch (const Error& e) {
-        at["geometry"].fail(e.what());
-      }
-    } else {
-      try {
-        nurbs = read_geometry(file, &parsed.notes);
-      } catch (const Error& e) {
-        at["geometry"].fail(e.what());
-      }
-    }
-  } else if (g.is_object()) {
-    nurbs = constructed_geometry(g, at["geometry"]);
-  } else {
-    at["geometry"].fail(std::string("expected a file name or a constructor object, got ") +
-                        g.type_name());
-  }
+  const QuadratureChoice quadrature = quadrature_at(j, at);
+  std::optional<MultiPatch> nurbs = geometry_at(j, at, directory, parsed);
   if (nurbs) // faces by patch and side, where the scene asks for them and the file names none
     for (const std::string& name : patch_sides) {
       const int patch = std::stoi(name.substr(0, name.find(':')));
       if (patch < static_cast<int>(nurbs->patches.size()) && !nurbs->boundaries.count(name))
         nurbs->boundaries[name] = {{patch, side_from_name(name.substr(name.find(':') + 1))}};
     }
-  if (nurbs && j.contains("refine")) {
-    const Json& r = j["refine"];
-    const Context rc = at["refine"];
-    json::expect_keys(r, rc, {}, {"elevate", "h", "insert", "grade", "order"});
-    auto list = [&](const char* key) {
-      return r.contains(key) ? json::strings_at(r[key], rc[key]) : std::vector<std::string>{};
-    };
-    try {
-      nurbs = apply_refinement(
-          *nurbs,
-          parse_refinement_options(list("elevate"), list("h"), list("insert"), list("grade"),
-                                   r.contains("order") ? json::string_at(r["order"], rc["order"])
-                                                       : "elevate-first"));
-    } catch (const Error& e) {
-      rc.fail(e.what());
-    }
-  }
-  // Discretization
-  std::string type = parsed.model.lagrange ? "lagrange" : "nurbs";
+  if (nurbs && j.contains("refine"))
+    nurbs = refined_at(std::move(*nurbs), j["refine"], at["refine"]);
   LagrangeConversion conversion;
-  if (j.contains("discretization")) {
-    const Json& d = j["discretization"];
-    const Context dc = at["discretization"];
-    json::expect_keys(d, dc, {"type"}, {"order", "nodes", "matched"});
-    type = json::string_at(d["type"], dc["type"]);
-    if (type != "nurbs" && type != "lagrange")
-      dc["type"].fail("unknown discretization \"" + type + "\"; expected nurbs or lagrange");
-    if (type == "nurbs" && parsed.model.lagrange)
-      dc["type"].fail("a .msh body is a Lagrange mesh");
-    if (d.contains("order")) {
-      conversion.order = json::integer_at(d["order"], dc["order"]);
-      if (conversion.order < 1 || conversion.order > 4)
-        dc["order"].fail("Lagrange orders 1 to 4 are supported, got " + d["order"].dump());
-    }
-    if (d.contains("nodes")) {
-      const std::string nodes = json::string_at(d["nodes"], dc["nodes"]);
-      if (nodes == "gll")
-        conversion.placement = NodePlacement::gauss_lobatto;
-      else if (nodes != "equispaced")
-        dc["nodes"].fail("unknown node placement \"" + nodes + "\"; expected equispaced or gll");
-    }
-    if (d.contains("matched")) {
-      conversion.matched = true;
-      if (d["matched"].is_string())
-        conversion.matched_surface = d["matched"].get<std::string>();
-      else
-        conversion.matched = json::boolean_at(d["matched"], dc["matched"]);
-    }
-  }
+  const std::string type = discretization_at(j, at, parsed.model.lagrange.has_value(), conversion);
   if (j.contains("region_materials")) {
     std::vector<std::string> names =
         nurbs ? nurbs->patch_names : parsed.model.lagrange->region_names;
@@ -376,8 +386,8 @@ struct BodyLookup {
   }
 };
 
-void read_bodies(const Json& root, const Context& top, const std::string& directory,
-                 Scene& scene, BodyLookup& lookup) {
+void read_bodies(const Json& root, const Context& top, const std::string& directory, Scene& scene,
+                 BodyLookup& lookup) {
   std::set<std::string> patch_sides;
   patch_side_names(root, patch_sides);
   const Json& bodies = json::array_at(root["bodies"], top["bodies"]);
@@ -509,8 +519,7 @@ ReactionGroup reaction_group_at(const Json& r, const Context& at, const BodyLook
 
 /// The face reactions of the conditions, then the scene's "reactions" (sums over several faces,
 /// and moments).
-void read_reactions(const Json& root, const Context& top, const BodyLookup& lookup,
-                    Scene& scene) {
+void read_reactions(const Json& root, const Context& top, const BodyLookup& lookup, Scene& scene) {
   scene.reaction_groups = face_reaction_groups(scene.bodies, scene.loads);
   if (!root.contains("reactions"))
     return;
