@@ -50,6 +50,23 @@ ParametricPoint nearest_sample(const NurbsPatch& master, const Eigen::Vector3d& 
   return best;
 }
 
+/// The Newton step A dxi = f of the projection (11), or with A not positive definite (far from
+/// a curved surface) a scaled gradient step; with a bound active, along the free direction only
+/// (not both active).
+Eigen::Vector2d projection_step(const Eigen::Matrix2d& A, const Eigen::Vector2d& f,
+                                const std::array<bool, 2>& active) {
+  Eigen::Vector2d step = Eigen::Vector2d::Zero();
+  if (!active[0] && !active[1]) {
+    Eigen::LLT<Eigen::Matrix2d> llt(A);
+    if (llt.info() == Eigen::Success)
+      return llt.solve(f);
+    return f / A.diagonal().cwiseAbs().maxCoeff();
+  }
+  const int b = active[0] ? 1 : 0;
+  step[b] = A(b, b) > 0 ? f[b] / A(b, b) : f[b] / std::abs(A(b, b) + 1e-300);
+  return step;
+}
+
 } // namespace
 
 Projection closest_point_projection(const NurbsPatch& master, const Eigen::Vector3d& x_s,
@@ -105,17 +122,7 @@ Projection closest_point_projection(const NurbsPatch& master, const Eigen::Vecto
     const bool on_bound = active[0] || active[1];
     if (balanced)
       return finish(on_bound);
-    Eigen::Vector2d step = Eigen::Vector2d::Zero();
-    if (!on_bound) {
-      Eigen::LLT<Eigen::Matrix2d> llt(A);
-      if (llt.info() == Eigen::Success)
-        step = llt.solve(f);
-      else // A not positive definite (far from a curved surface): a scaled gradient step
-        step = f / A.diagonal().cwiseAbs().maxCoeff();
-    } else {
-      const int b = active[0] ? 1 : 0; // the free direction (both active: balanced above)
-      step[b] = A(b, b) > 0 ? f[b] / A(b, b) : f[b] / std::abs(A(b, b) + 1e-300);
-    }
+    Eigen::Vector2d step = projection_step(A, f, active);
     if (step.norm() > limit)
       step *= limit / step.norm();
     // Backtrack until the distance or |f| decreases. (Near the solution the distance is flat to

@@ -56,12 +56,13 @@ std::string number(double v) {
   return out.str();
 }
 
-void chart(std::ostringstream& svg, const Plot& plot, int width, int height, int top) {
-  static const char* colours[] = {"#1f77b4", "#d62728", "#2ca02c", "#ff7f0e",
-                                  "#9467bd", "#8c564b", "#e377c2", "#7f7f7f"};
-  const int left = 80, right = 20, head = 30, foot = 50;
-  const double plot_w = width - left - right, plot_h = height - head - foot;
-  double x0 = std::numeric_limits<double>::infinity(), x1 = -x0, y0 = x0, y1 = -x0;
+/// The axes' ranges: the finite points' bounds, widened by 5% (a point or nothing: around it,
+/// or [0, 1]).
+void axis_ranges(const Plot& plot, double& x0, double& x1, double& y0, double& y1) {
+  x0 = std::numeric_limits<double>::infinity();
+  x1 = -x0;
+  y0 = x0;
+  y1 = -x0;
   for (const PlotSeries& s : plot.series)
     for (const auto& [x, y] : s.points)
       if (std::isfinite(x) && std::isfinite(y)) {
@@ -81,6 +82,15 @@ void chart(std::ostringstream& svg, const Plot& plot, int width, int height, int
   };
   widen(x0, x1);
   widen(y0, y1);
+}
+
+void chart(std::ostringstream& svg, const Plot& plot, int width, int height, int top) {
+  static const char* colours[] = {"#1f77b4", "#d62728", "#2ca02c", "#ff7f0e",
+                                  "#9467bd", "#8c564b", "#e377c2", "#7f7f7f"};
+  const int left = 80, right = 20, head = 30, foot = 50;
+  const double plot_w = width - left - right, plot_h = height - head - foot;
+  double x0, x1, y0, y1;
+  axis_ranges(plot, x0, x1, y0, y1);
   auto px = [&](double x) { return left + (x - x0) / (x1 - x0) * plot_w; };
   auto py = [&](double y) { return top + head + (y1 - y) / (y1 - y0) * plot_h; };
   svg << "<g font-family=\"sans-serif\" font-size=\"12\">\n";
