@@ -200,7 +200,7 @@ void finish_run(const RunOptions& options, const Scene& scene, const ContactScen
                 RunSummary& summary, std::ostream& out) {
   const StepRecord& last = summary.last;
   if (contact)
-    contact_writer->finish(*contact);
+    contact_writer->finish(*contact, writer);
   const std::string& directory = summary.directory;
   summary.linear_solves = solver.n_solves();
   auto print_times = [&] {
@@ -303,7 +303,7 @@ RunSummary run_scene(const RunOptions& options, std::ostream& out) {
     writing.converged = false;
     try {
       if (contact)
-        contact_writer->finish(*contact);
+        contact_writer->finish(*contact, writer);
       writer.finish(solver, &writing, seconds_since(start));
     } catch (const Error&) {
     }

@@ -221,9 +221,11 @@ void ContactResultWriter::write_history(const std::vector<ContactPair>& pairs) {
   write_text_file_atomically(directory_ + "/contact.csv", csv.str());
 }
 
-void ContactResultWriter::finish(const MortarContact& contact) {
-  if (!rows_.empty() && !rows_.front().empty())
-    write_history(contact.pairs());
+void ContactResultWriter::finish(const MortarContact& contact, ResultWriter& writer) {
+  if (rows_.empty() || rows_.front().empty())
+    return;
+  write_history(contact.pairs());
+  writer.set_summary_section("contact", summary_section(contact.pairs()));
 }
 
 void ContactResultWriter::write_profile(std::size_t k, const ContactPair& pair,
@@ -346,15 +348,17 @@ void ContactResultWriter::write_step(const StepRecord& record, const StaticSolve
   for (std::size_t k = 0; k < pairs.size(); ++k)
     rows_[k].push_back({record.step, record.time, contact.states()[k],
                         pressure_range(pairs[k].slave, contact.states()[k])});
-  if (history_rewrite_due(rows_.front().size()))
-    write_history(pairs);
   writer.add_file("contact.csv");
   for (std::size_t k = 0; k < pairs.size(); ++k)
     if (contact_.profiles[k])
       write_profile(k, pairs[k], contact.states()[k], writer);
   if (vtu)
     write_vtu(record, solver, contact, writer);
-  writer.set_summary_section("contact", summary_section(pairs));
+  // (on the schedule of the running summary.json, which has a row per step too)
+  if (history_rewrite_due(rows_.front().size())) {
+    write_history(pairs);
+    writer.set_summary_section("contact", summary_section(pairs));
+  }
 }
 
 } // namespace mortise

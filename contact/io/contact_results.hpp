@@ -48,13 +48,14 @@ public:
   /// `contact`: its profiles are read (its pairs may have been moved into the MortarContact).
   ContactResultWriter(const Scene& scene, const ContactScene& contact, std::string directory);
 
-  /// Writes the files of a converged step and puts the "contact" section into `writer`'s summary
-  /// (call before writer.write_step).
+  /// Writes the files of a converged step and, when history_rewrite_due, contact.csv and the
+  /// "contact" section of `writer`'s summary (call before writer.write_step).
   void write_step(const StepRecord& record, const StaticSolver& solver,
                   const MortarContact& contact, bool vtu, ResultWriter& writer);
 
-  /// Writes contact.csv of the steps so far (write_step does only when history_rewrite_due).
-  void finish(const MortarContact& contact);
+  /// Writes contact.csv and the summary's "contact" section of the steps so far (call before
+  /// writer.finish).
+  void finish(const MortarContact& contact, ResultWriter& writer);
 
   /// The profile of pair k at the last step written (none without a "profile" entry).
   const std::optional<ProfileSummary>& profile(int k) const { return profiles_[k]; }
