@@ -404,11 +404,11 @@ void read_bodies(const Json& root, const Context& top, const std::string& direct
   }
 }
 
-RigidMotionCondition rigid_motion_at(const Json& c, const Context& at) {
+/// The "rigid_motion" of a condition into `motion`.
+void read_rigid_motion(const Json& c, const Context& at, RigidMotionCondition& motion) {
   const Json& r = c["rigid_motion"];
   const Context rc = at["rigid_motion"];
   json::expect_keys(r, rc, {}, {"translation", "center", "axis", "angle_degrees"});
-  RigidMotionCondition motion;
   if (r.contains("translation"))
     motion.translation = json::vector3_at(r["translation"], rc["translation"]);
   if (r.contains("center"))
@@ -422,7 +422,6 @@ RigidMotionCondition rigid_motion_at(const Json& c, const Context& at) {
         json::number_at(r["angle_degrees"], rc["angle_degrees"]) * std::numbers::pi / 180;
   motion.f_translation = function_at(c, "translation_function", at);
   motion.f_rotation = function_at(c, "rotation_function", at);
-  return motion;
 }
 
 /// One entry of "boundary_conditions": exactly one of fix, symmetry, displacement, rigid_motion.
@@ -461,7 +460,8 @@ void read_condition(const Json& c, const Context& at, const BodyLookup& lookup, 
                                json::number_at(value, at["displacement"][comp]), f, false, face,
                                label});
   } else {
-    RigidMotionCondition motion = rigid_motion_at(c, at);
+    RigidMotionCondition motion;
+    read_rigid_motion(c, at, motion);
     motion.body = body;
     motion.nodes = nodes;
     motion.face = face;
