@@ -45,7 +45,7 @@ namespace {
 
 /// Every piece of the master is bilinear (N1, L1): a piece continued beyond its edge is its own
 /// plane, which leaves the neighbouring piece at most reach x sin(kink angle) away; a curved piece
-/// continued as a polynomial departs from the surface faster (BENCHMARKS.md, session 20).
+/// continued as a polynomial departs from the surface faster.
 bool flat_pieces(const MasterSurface& master) {
   for (const MasterPatch& piece : master.patches)
     if (piece.reference.degree(0) > 1 || piece.reference.degree(1) > 1)

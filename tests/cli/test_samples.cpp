@@ -183,8 +183,7 @@ TEST_F(Samples, BlockIroningWithLagrangeElementsSlides) {
 
 TEST_F(Samples, BlockIroningOscillatesLessWithCubicThanWithQuadraticNurbs) {
   // The N2 and N3 short samples whole (10 sliding steps): the paper's Fig. 8, the oscillation
-  // falling with the order (here 0.46% and 0.13%; on a block of unit elements, as fine as the
-  // slab's, N3's was above N2's: BENCHMARKS.md, session 22).
+  // falling with the order (here 0.46% and 0.13%).
   const double n2 = rz_oscillation(analyze(sample("ironing/ironing_n2_short.json"), "n2"));
   const double n3 = rz_oscillation(analyze(sample("ironing/ironing_n3_short.json"), "n3"));
   EXPECT_LT(n3, n2);

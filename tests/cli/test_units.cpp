@@ -120,8 +120,9 @@ TEST_F(Units, HertzInGigapascalsAndMillimetresHasTheSameNewtonHistoryAndErrors) 
 
 TEST_F(Units, AStiffMaterialWithASmallEpsNConvergesToTheSameAnswer) {
   // E and the loads x 1e12 with eps_N left at 10: the augmented Lagrangian's answer does not
-  // depend on eps_N, and the gaps of the points that turn active are weighed as forces, so no
-  // step is "converged" while they are open (once it stopped at iteration 1, peak +19%).
+  // depend on eps_N, and the gaps of the points that turn active are weighed as forces (by the
+  // contact stiffness E*/h, far above eps_N here), so no step is "converged" while they are
+  // open.
   Json stiff = scaled(hertz(true), 1e12, 1);
   stiff["contact"][0]["eps_N"] = 10;
   const Json reference = summary_of(hertz(true), "coarse");
