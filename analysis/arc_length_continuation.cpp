@@ -3,7 +3,7 @@
 #include "analysis/line_search.hpp"
 #include "analysis/newton_solver.hpp"
 
-#include "geometry/error.hpp"
+#include "core/error.hpp"
 
 #include <cmath>
 #include <iomanip>

@@ -2,7 +2,7 @@
 
 #include "analysis/phase_times.hpp"
 
-#include "geometry/error.hpp"
+#include "core/error.hpp"
 
 #include <cmath>
 #include <limits>

@@ -2,20 +2,13 @@
 
 #include "analysis/element_kernel.hpp"
 #include "analysis/phase_times.hpp"
-#include "geometry/error.hpp"
+#include "core/error.hpp"
 
 #include <algorithm>
 #include <limits>
 #include <omp.h>
 
 namespace mortise {
-
-DofMap::DofMap(const std::vector<Body>& bodies) {
-  for (const Body& b : bodies) {
-    offset.push_back(n_dofs);
-    n_dofs += 3 * b.mesh.n_nodes();
-  }
-}
 
 namespace {
 
@@ -180,7 +173,7 @@ coloured_groups(const std::vector<ElementGeometry>& elements, const NodeGraph& g
 } // namespace
 
 SystemAssembler::SystemAssembler(const std::vector<Body>& bodies)
-    : bodies_(bodies), dofs_(bodies), patterns_(bodies.size()) {
+    : bodies_(bodies), dofs_(dof_map(bodies)), patterns_(bodies.size()) {
   const PhaseTimer timer(Phase::pattern);
   std::vector<NodeGraph> graphs;
   for (const Body& body : bodies)

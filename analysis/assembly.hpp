@@ -1,5 +1,5 @@
 #pragma once
-// The global system of several bodies: a DofMap of 3 displacement components per node, the sparse
+// The global system of several bodies (their DofMap of 3 displacement components per node): the sparse
 // pattern built once from the node adjacency (O(nnz)), and parallel assembly (OpenMP) whose
 // result does not depend on the thread count: groups of consecutive elements are coloured so that
 // no two groups of a colour share a node, the groups of a colour are computed and scattered in
@@ -7,39 +7,17 @@
 // sums its terms in a fixed order). The position in the
 // tangent of every local entry is computed with the pattern, so the scatter is a plain add.
 
-#include "analysis/discretization.hpp"
-#include "analysis/materials.hpp"
+#include "analysis/body.hpp"
 
 #include <Eigen/SparseCore>
 
 #include <cstdint>
-#include <map>
 #include <string>
 #include <vector>
 
 namespace mortise {
 
 using SparseMatrix = Eigen::SparseMatrix<double, Eigen::ColMajor, int>;
-
-struct Body {
-  std::string name;
-  BodyDiscretization mesh;
-  Material material; ///< of every element whose region has no material of its own
-  /// Materials of regions (ElementGeometry::region: a NURBS patch, a physical volume of a .msh).
-  std::map<int, Material> region_materials;
-  const Material& material_of(int region) const {
-    const auto found = region_materials.find(region);
-    return found == region_materials.end() ? material : found->second;
-  }
-};
-
-/// Global dof of (body, node, component): offset[body] + 3 node + component.
-struct DofMap {
-  std::vector<int> offset;
-  int n_dofs = 0;
-  explicit DofMap(const std::vector<Body>& bodies);
-  int dof(int body, int node, int component) const { return offset[body] + 3 * node + component; }
-};
 
 class SystemAssembler {
 public:

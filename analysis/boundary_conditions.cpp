@@ -1,6 +1,6 @@
 #include "analysis/boundary_conditions.hpp"
 
-#include "geometry/error.hpp"
+#include "core/error.hpp"
 
 #include <algorithm>
 
@@ -58,7 +58,7 @@ void prescribed_dofs(const std::vector<Body>& bodies, const DofMap& dofs, const 
 }
 
 void check_conditions(const std::vector<Body>& bodies, const LoadCase& loads) {
-  const DofMap dofs(bodies);
+  const DofMap dofs = dof_map(bodies);
   std::vector<const std::string*> held(dofs.n_dofs, nullptr); // the first hold of every dof
   for (const DisplacementCondition& c : loads.displacements)
     if (c.hold)
@@ -123,7 +123,7 @@ Reaction reaction(const ReactionGroup& group, const std::vector<Body>& bodies, c
 
 std::vector<ReactionGroup> face_reaction_groups(const std::vector<Body>& bodies,
                                                 const LoadCase& loads) {
-  const DofMap dofs(bodies);
+  const DofMap dofs = dof_map(bodies);
   std::vector<char> counted(dofs.n_dofs, 0);
   std::vector<ReactionGroup> groups;
   auto group_of = [&](int body, const std::string& face) -> ReactionGroup& {

@@ -2,7 +2,7 @@
 
 #include "geometry/bezier_extraction.hpp"
 #include "geometry/bspline_basis.hpp"
-#include "geometry/error.hpp"
+#include "core/error.hpp"
 #include "geometry/quadrature.hpp"
 
 #include <algorithm>

@@ -4,7 +4,7 @@
 #include "analysis/newton_solver.hpp"
 #include "analysis/relaxation.hpp"
 
-#include "geometry/error.hpp"
+#include "core/error.hpp"
 
 #include <chrono>
 #include <sstream>

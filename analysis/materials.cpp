@@ -1,6 +1,6 @@
 #include "analysis/materials.hpp"
 
-#include "geometry/error.hpp"
+#include "core/error.hpp"
 
 #include <cmath>
 

@@ -4,7 +4,7 @@
 // each tangent of that pattern only factorized (JOB = 2). Built only with MORTISE_HAVE_MUMPS.
 #include "analysis/linear_solver.hpp"
 #include "analysis/phase_times.hpp"
-#include "geometry/error.hpp"
+#include "core/error.hpp"
 
 #include <dmumps_c.h>
 

@@ -2,7 +2,7 @@
 
 #include "analysis/line_search.hpp"
 
-#include "geometry/error.hpp"
+#include "core/error.hpp"
 
 #include <chrono>
 #include <cmath>

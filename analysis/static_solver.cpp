@@ -3,7 +3,7 @@
 #include "analysis/newton_solver.hpp"
 #include "analysis/rigid_modes.hpp"
 
-#include "geometry/error.hpp"
+#include "core/error.hpp"
 
 #include <ostream>
 

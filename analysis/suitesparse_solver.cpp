@@ -3,7 +3,7 @@
 #include "analysis/linear_solver.hpp"
 
 #include "analysis/phase_times.hpp"
-#include "geometry/error.hpp"
+#include "core/error.hpp"
 
 #ifdef MORTISE_HAVE_SUITESPARSE
 #include <Eigen/CholmodSupport>

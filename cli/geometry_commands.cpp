@@ -3,7 +3,7 @@
 #include <CLI/CLI.hpp>
 
 #include "geometry/constructors.hpp"
-#include "geometry/error.hpp"
+#include "core/error.hpp"
 #include "geometry/io/file_utilities.hpp"
 #include "geometry/io/geometry_file.hpp"
 #include "geometry/io/gmsh_mesh.hpp"

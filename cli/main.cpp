@@ -10,7 +10,7 @@
 #include "cli/exchange_commands.hpp"
 #include "cli/geometry_commands.hpp"
 #include "cli/version.hpp"
-#include "geometry/error.hpp"
+#include "core/error.hpp"
 
 #include <CLI/CLI.hpp>
 

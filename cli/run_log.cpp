@@ -1,7 +1,7 @@
 #include "cli/run_log.hpp"
 
 #include "analysis/phase_times.hpp"
-#include "geometry/error.hpp"
+#include "core/error.hpp"
 
 #include <algorithm>
 #include <atomic>

@@ -9,7 +9,7 @@
 #include "analysis/static_solver.hpp"
 #include "contact/io/contact_results.hpp"
 #include "contact/io/contact_scene.hpp"
-#include "geometry/error.hpp"
+#include "core/error.hpp"
 #include "geometry/io/file_utilities.hpp"
 
 #include <chrono>

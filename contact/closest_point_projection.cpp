@@ -1,6 +1,6 @@
 #include "contact/closest_point_projection.hpp"
 
-#include "geometry/error.hpp"
+#include "core/error.hpp"
 
 #include <algorithm>
 #include <cmath>

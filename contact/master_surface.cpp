@@ -1,7 +1,7 @@
 #include "contact/master_surface.hpp"
 
 #include "geometry/bspline_basis.hpp"
-#include "geometry/error.hpp"
+#include "core/error.hpp"
 
 #include <algorithm>
 #include <cmath>

@@ -4,7 +4,7 @@
 // question for a slave point: where is its closest point projection, and which master control
 // points (with which basis values and derivatives) carry it.
 
-#include "analysis/assembly.hpp"
+#include "core/dof_map.hpp"
 #include "analysis/discretization.hpp"
 #include "contact/closest_point_projection.hpp"
 #include "contact/contact_search.hpp"

@@ -4,7 +4,7 @@
 
 #include "analysis/phase_times.hpp"
 
-#include "geometry/error.hpp"
+#include "core/error.hpp"
 
 #include <algorithm>
 #include <limits>

@@ -1,6 +1,6 @@
 #include "contact/slave_surface.hpp"
 
-#include "geometry/error.hpp"
+#include "core/error.hpp"
 #include "geometry/quadrature.hpp"
 
 #include <algorithm>

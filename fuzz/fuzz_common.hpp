@@ -5,7 +5,7 @@
 // as it reports a crash, a leak, undefined behaviour, a hang (-timeout) or a memory blow-up
 // (-rss_limit_mb).
 
-#include "geometry/error.hpp"
+#include "core/error.hpp"
 #include "geometry/io/geometry_file.hpp"
 #include "geometry/quadrature.hpp"
 #include "geometry/refinement_options.hpp"

@@ -1,6 +1,6 @@
 #include "geometry/bspline_basis.hpp"
 
-#include "geometry/error.hpp"
+#include "core/error.hpp"
 
 #include <algorithm>
 

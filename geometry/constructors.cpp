@@ -1,6 +1,6 @@
 #include "geometry/constructors.hpp"
 
-#include "geometry/error.hpp"
+#include "core/error.hpp"
 #include "geometry/refinement.hpp"
 
 #include <cmath>

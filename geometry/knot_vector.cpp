@@ -1,6 +1,6 @@
 #include "geometry/knot_vector.hpp"
 
-#include "geometry/error.hpp"
+#include "core/error.hpp"
 
 #include <algorithm>
 #include <cmath>

@@ -1,6 +1,6 @@
 #include "geometry/lagrange_mesh.hpp"
 
-#include "geometry/error.hpp"
+#include "core/error.hpp"
 #include "geometry/quadrature.hpp"
 
 #include <algorithm>

@@ -1,6 +1,6 @@
 #include "geometry/multipatch.hpp"
 
-#include "geometry/error.hpp"
+#include "core/error.hpp"
 
 #include <algorithm>
 #include <cmath>

@@ -1,6 +1,6 @@
 #include "geometry/quadrature.hpp"
 
-#include "geometry/error.hpp"
+#include "core/error.hpp"
 
 #include <cmath>
 #include <numbers>

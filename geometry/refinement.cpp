@@ -1,7 +1,7 @@
 #include "geometry/refinement.hpp"
 
 #include "geometry/bspline_basis.hpp"
-#include "geometry/error.hpp"
+#include "core/error.hpp"
 
 #include <algorithm>
 #include <cmath>

@@ -1,6 +1,6 @@
 #include "geometry/refinement_options.hpp"
 
-#include "geometry/error.hpp"
+#include "core/error.hpp"
 
 #include <charconv>
 #include <sstream>

@@ -5,7 +5,7 @@
 #include "analysis/phase_times.hpp"
 
 #include "analysis/postprocess.hpp"
-#include "geometry/error.hpp"
+#include "core/error.hpp"
 #include "geometry/io/file_utilities.hpp"
 #include "geometry/io/vtk_bezier.hpp"
 #include "geometry/io/vtk_lagrange.hpp"

@@ -523,7 +523,7 @@ void read_reactions(const Json& root, const Context& top, const BodyLookup& look
   scene.reaction_groups = face_reaction_groups(scene.bodies, scene.loads);
   if (!root.contains("reactions"))
     return;
-  const DofMap dofs(scene.bodies);
+  const DofMap dofs = dof_map(scene.bodies);
   std::vector<char> constrained;
   Eigen::VectorXd values;
   prescribed_dofs(scene.bodies, dofs, scene.loads, 0.0, constrained, values);

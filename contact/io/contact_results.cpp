@@ -3,7 +3,7 @@
 #include "analysis/io/svg_plot.hpp"
 #include "analysis/phase_times.hpp"
 
-#include "geometry/error.hpp"
+#include "core/error.hpp"
 #include "geometry/io/file_utilities.hpp"
 #include "geometry/io/vtk_bezier.hpp"
 #include "geometry/io/vtk_lagrange.hpp"

@@ -1,6 +1,6 @@
 #include "geometry/io/brep_surfaces.hpp"
 
-#include "geometry/error.hpp"
+#include "core/error.hpp"
 
 #include <algorithm>
 #include <array>

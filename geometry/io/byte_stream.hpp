@@ -3,7 +3,7 @@
 // same binary writes and reads them, so values go as their in-memory bytes. The reader checks
 // every length against what is left, so damaged bytes are an Error, never a read past the end.
 
-#include "geometry/error.hpp"
+#include "core/error.hpp"
 
 #include <cstddef>
 #include <cstring>

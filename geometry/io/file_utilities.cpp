@@ -1,6 +1,6 @@
 #include "geometry/io/file_utilities.hpp"
 
-#include "geometry/error.hpp"
+#include "core/error.hpp"
 
 #include <algorithm>
 #include <cstdio>

@@ -1,6 +1,6 @@
 #include "geometry/io/geometry_file.hpp"
 
-#include "geometry/error.hpp"
+#include "core/error.hpp"
 #include "geometry/io/file_utilities.hpp"
 #include "geometry/io/gismo_xml.hpp"
 #include "geometry/io/json_geometry.hpp"

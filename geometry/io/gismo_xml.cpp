@@ -1,6 +1,6 @@
 #include "geometry/io/gismo_xml.hpp"
 
-#include "geometry/error.hpp"
+#include "core/error.hpp"
 #include "geometry/io/file_utilities.hpp"
 
 #include <pugixml.hpp>

@@ -1,6 +1,6 @@
 #include "geometry/io/gmsh_mesh.hpp"
 
-#include "geometry/error.hpp"
+#include "core/error.hpp"
 #include "geometry/io/byte_stream.hpp"
 #include "geometry/io/file_utilities.hpp"
 #include "geometry/io/gmsh_session.hpp"

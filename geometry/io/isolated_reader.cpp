@@ -1,6 +1,6 @@
 #include "geometry/io/isolated_reader.hpp"
 
-#include "geometry/error.hpp"
+#include "core/error.hpp"
 #include "geometry/io/byte_stream.hpp"
 
 #include <algorithm>

@@ -2,7 +2,7 @@
 // Validating access to JSON input (nlohmann-json) for the file readers: every error names the file
 // and the JSON path of the entry, e.g. "scene.json: bodies[0].material.E: expected a number".
 
-#include "geometry/error.hpp"
+#include "core/error.hpp"
 
 #include <Eigen/Core>
 #include <nlohmann/json.hpp>

@@ -3,7 +3,7 @@
 #include "geometry/io/vtk_writer.hpp"
 
 #include "geometry/bezier_extraction.hpp"
-#include "geometry/error.hpp"
+#include "core/error.hpp"
 #include "geometry/io/file_utilities.hpp"
 
 #include <vtkCellData.h>

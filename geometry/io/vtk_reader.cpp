@@ -1,6 +1,6 @@
 #include "geometry/io/vtk_reader.hpp"
 
-#include "geometry/error.hpp"
+#include "core/error.hpp"
 #include "geometry/io/file_utilities.hpp"
 #include "geometry/io/vtk_writer.hpp"
 

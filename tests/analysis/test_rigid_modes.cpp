@@ -28,7 +28,7 @@ std::vector<Body> block() {
 /// The free motions of the block with components of the given faces held.
 std::vector<RigidMotion> free_with(const std::vector<Body>& bodies,
                                    const std::vector<std::pair<std::string, int>>& holds) {
-  const DofMap dofs(bodies);
+  const DofMap dofs = dof_map(bodies);
   std::vector<char> constrained(dofs.n_dofs, 0);
   for (const auto& [face, component] : holds)
     for (const int node : bodies[0].mesh.boundary_nodes(face))

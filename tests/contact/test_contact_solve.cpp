@@ -74,7 +74,7 @@ struct Solved {
 };
 
 Solved solve(ContactProblem& s, int steps = 1) {
-  const DofMap dofs(s.bodies);
+  const DofMap dofs = dof_map(s.bodies);
   MortarContact contact(s.pairs, dofs);
   StaticSolver solver(s.bodies, s.loads, NewtonSettings{});
   solver.add_contribution(contact);

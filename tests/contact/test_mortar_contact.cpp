@@ -135,7 +135,7 @@ struct BlockOnValley {
 
 struct TangentCase {
   CylinderScene scene;
-  DofMap dofs{scene.bodies};
+  DofMap dofs = dof_map(scene.bodies);
   std::unique_ptr<MortarContact> contact;
   Eigen::VectorXd x;
   std::vector<int> columns;
@@ -215,7 +215,7 @@ TEST(MortarContact, PenaltyTangentEqualsFiniteDifferencesOnACylinder) {
 TEST(ContactKinematics, GapVariationsEqualFiniteDifferencesOnACylinder) {
   for (const MasterKind kind : {MasterKind::nurbs, MasterKind::lagrange}) {
     const CylinderScene scene(kind);
-    const DofMap dofs(scene.bodies);
+    const DofMap dofs = dof_map(scene.bodies);
     const ContactPair pair = scene.pair(ContactMethod::augmented_lagrangian);
     Eigen::VectorXd x = Eigen::VectorXd::Zero(dofs.n_dofs);
     std::mt19937 rng(7);
@@ -295,7 +295,7 @@ TEST(MasterConfiguration, LagrangeProjectionCrossesFacetEdgesAndHandlesConvexKin
                     discretize(to_lagrange(cylinder, {1, NodePlacement::equispaced, false, ""}),
                                QuadratureChoice::p_plus_1),
                     LinearElastic{LameParameters::from_young_poisson(1.0, 0.3)}});
-  const DofMap dofs(bodies);
+  const DofMap dofs = dof_map(bodies);
   MasterSurface master;
   master.body = 0;
   master.facets = lagrange_master_facets(bodies[0].mesh, "outer");
@@ -339,7 +339,7 @@ TEST(MasterConfiguration, LagrangeProjectionCrossesFacetEdgesAndHandlesConvexKin
 
 TEST(MortarContact, AFarSlaveSurfaceIsNotProjectedAndCarriesNothing) {
   CylinderScene scene;
-  const DofMap dofs(scene.bodies);
+  const DofMap dofs = dof_map(scene.bodies);
   std::vector<ContactPair> pairs;
   pairs.push_back(scene.pair(ContactMethod::augmented_lagrangian));
   MortarContact contact(std::move(pairs), dofs);
@@ -376,7 +376,7 @@ TEST(MortarContact, FarSlavePointsAreLeftOutLikeOutsideOnes) {
   // weighted gaps alone: the state is the same (a far point once made its whole control point
   // inactive, though the rest of its support penetrates).
   CylinderScene scene(MasterKind::nurbs, 0.15);
-  const DofMap dofs(scene.bodies);
+  const DofMap dofs = dof_map(scene.bodies);
   std::array<ContactState, 2> states;
   for (const double margin : {0.0, 0.02}) {
     std::vector<ContactPair> pairs;
@@ -403,7 +403,7 @@ TEST(MortarContact, SlavePointsOutsideTheMasterAreLeftOutOfTheWeightedGaps) {
   // The cylinder is 0.15 wide (|y| <= 0.075), the block's face 0.6 (|y| <= 0.3): Gauss points
   // with |y| > 0.075 project outside the master and are left out of both integrals of (42).
   CylinderScene scene(MasterKind::nurbs, 0.15);
-  const DofMap dofs(scene.bodies);
+  const DofMap dofs = dof_map(scene.bodies);
   std::vector<ContactPair> pairs;
   pairs.push_back(scene.pair(ContactMethod::augmented_lagrangian));
   MortarContact contact(std::move(pairs), dofs);
@@ -463,7 +463,7 @@ TEST(MortarContact, TangentEqualsFiniteDifferencesAtTheConvexKinksOfATrilinearMa
   // onto the facets. Every point penetrates, every control point is active.
   const BlockOnValley scene;
   const std::vector<Body>& bodies = scene.bodies;
-  const DofMap dofs(bodies);
+  const DofMap dofs = dof_map(bodies);
   std::vector<ContactPair> pairs;
   pairs.push_back(scene.pair());
   EXPECT_EQ(pairs[0].master.patches.size(), 4u); // 2 x 2 C1 pieces
@@ -516,7 +516,7 @@ TEST(MasterConfiguration, ASlavePointKeepsItsPieceAcrossAConcaveKinkWithinTheHys
   MasterSurface master;
   master.body = 0;
   master.patches = master_patches(slab, global_control_points(slab, n_global), "zmax");
-  const DofMap dofs(bodies);
+  const DofMap dofs = dof_map(bodies);
   const MasterConfiguration configuration(master, Eigen::VectorXd::Zero(dofs.n_dofs), dofs, 1.0);
   const double root = std::sqrt(1.25);
   const MasterPoint left = configuration.project({-0.5, 0.1, -0.2});
@@ -548,7 +548,7 @@ TEST(MortarContact, TheKinkHysteresisReachesFartherOnABilinearMaster) {
   // (the trilinear valley slab), a tenth on curved ones (the L2 and the NURBS cylinder); a value
   // given stays.
   auto reach = [](ContactPair pair, const std::vector<Body>& bodies) {
-    const DofMap dofs(bodies);
+    const DofMap dofs = dof_map(bodies);
     MortarContact contact({std::move(pair)}, dofs);
     return contact.pairs()[0].kink_hysteresis / contact.pairs()[0].slave.largest_facet;
   };
@@ -561,7 +561,7 @@ TEST(MortarContact, TheKinkHysteresisReachesFartherOnABilinearMaster) {
   }
   ContactPair given = valley.pair();
   given.kink_hysteresis = 0.02;
-  const DofMap dofs(valley.bodies);
+  const DofMap dofs = dof_map(valley.bodies);
   MortarContact contact({given}, dofs);
   EXPECT_EQ(contact.pairs()[0].kink_hysteresis, 0.02);
 }
@@ -574,7 +574,7 @@ TEST(MortarContact, ItsDiscreteStateNamesTheMasterPieceOfEverySlavePoint) {
   // active, and the pieces are the same.
   const BlockOnValley scene;
   const std::vector<Body>& bodies = scene.bodies;
-  const DofMap dofs(bodies);
+  const DofMap dofs = dof_map(bodies);
   std::vector<ContactPair> pairs;
   pairs.push_back(scene.pair());
   pairs.back().eps_N = 10; // (lambda_hat_A = 10 + 10 g_NA > 0 for these gaps: tensile)
@@ -619,7 +619,7 @@ TEST(MortarContact, TheOpenSupportRuleIsASettingThatKeepsNurbsPointsOf41) {
   // lambda_A = -1: lambda_hat_A = -1 + 10 g_NA <= 0 makes them active by (41). The open-support
   // rule (for Lagrange slaves) would drop them all: no support has been touched.
   CylinderScene scene;
-  const DofMap dofs(scene.bodies);
+  const DofMap dofs = dof_map(scene.bodies);
   std::array<int, 2> active{-1, -1};
   int n_points = 0;
   for (const bool open_support : {false, true}) {
@@ -652,7 +652,7 @@ namespace {
 /// first trial, next() a trial from the last one accepted, again() a trial that replaces the last.
 struct SwitchingCase {
   CylinderScene scene;
-  DofMap dofs{scene.bodies};
+  DofMap dofs = dof_map(scene.bodies);
   std::unique_ptr<MortarContact> contact;
   Eigen::VectorXd x;
   explicit SwitchingCase(int hold_after, double growth_limit = 0.7, double release_limit = 0.7) {
@@ -767,7 +767,7 @@ TEST(MortarContact, ARollBackBeforeAnyCommitStartsFromTheEmptyHistory) {
   // after it is that of a new contribution (the committed history exists from construction;
   // the sanitizer build checks that nothing freed is read).
   const BlockOnValley scene;
-  const DofMap dofs(scene.bodies);
+  const DofMap dofs = dof_map(scene.bodies);
   MortarContact fresh({scene.pair()}, dofs), rolled({scene.pair()}, dofs);
   Eigen::VectorXd x = Eigen::VectorXd::Zero(dofs.n_dofs + fresh.n_unknowns());
   x.tail(fresh.n_unknowns()).setConstant(-1.0);
@@ -787,7 +787,7 @@ TEST(MortarContact, ARestoredHistoryUndoesALaterCommit) {
   // moved 0.4 along x (onto the valley's right pieces) and that state committed. With the copy
   // restored, a solve's first trial at the first position repeats the first discrete state.
   const BlockOnValley scene;
-  const DofMap dofs(scene.bodies);
+  const DofMap dofs = dof_map(scene.bodies);
   MortarContact contact({scene.pair()}, dofs);
   Eigen::VectorXd x = Eigen::VectorXd::Zero(dofs.n_dofs + contact.n_unknowns());
   x.tail(contact.n_unknowns()).setConstant(-1.0);

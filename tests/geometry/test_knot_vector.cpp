@@ -1,4 +1,4 @@
-#include "geometry/error.hpp"
+#include "core/error.hpp"
 #include "geometry/knot_vector.hpp"
 
 #include <gtest/gtest.h>

@@ -1,4 +1,4 @@
-#include "geometry/error.hpp"
+#include "core/error.hpp"
 #include "geometry/refinement.hpp"
 #include "support/random_patches.hpp"
 #include "support/tolerances.hpp"

@@ -1,7 +1,7 @@
 #pragma once
 // The error a scene text gives (scene files are read relative to the samples).
 #include "analysis/io/scene_file.hpp"
-#include "geometry/error.hpp"
+#include "core/error.hpp"
 
 #include <string>
 

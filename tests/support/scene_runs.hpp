@@ -1,7 +1,7 @@
 #pragma once
 // Sample scenes run in-process (run_scene), as `mortise analyze -q` would run them.
 #include "cli/run_scene.hpp"
-#include "geometry/error.hpp"
+#include "core/error.hpp"
 #include "support/command.hpp"
 
 #include <nlohmann/json.hpp>

@@ -2,7 +2,7 @@
 // conflict, reactions with each dof counted once and moments, materials per patch.
 #include "analysis/io/scene_file.hpp"
 #include "analysis/static_solver.hpp"
-#include "geometry/error.hpp"
+#include "core/error.hpp"
 
 #include "support/scene_errors.hpp"
 #include "support/text.hpp"

@@ -1,5 +1,5 @@
 #include "analysis/io/scene_file.hpp"
-#include "geometry/error.hpp"
+#include "core/error.hpp"
 
 #include "support/scene_errors.hpp"
 #include "support/text.hpp"

@@ -1,6 +1,6 @@
 #include "analysis/io/scene_file.hpp"
 #include "contact/io/contact_scene.hpp"
-#include "geometry/error.hpp"
+#include "core/error.hpp"
 
 #include "support/text.hpp"
 
