@@ -7,6 +7,7 @@ add_library(mortise_geometry
   bezier_extraction.cpp
   quadrature.cpp
   multipatch.cpp
+  c1_pieces.cpp
   constructors.cpp
   lagrange_mesh.cpp
   refinement_options.cpp
