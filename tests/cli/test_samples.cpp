@@ -120,7 +120,7 @@ TEST_F(Samples, RingWithLagrangeElementsHasNegativePressureAtTheContactEdge) {
 TEST_F(Samples, RingFirstStepsWithTheAugmentedLagrangianConvergeUpToTableOnesLimit) {
   // Table 1's study (bench/ring_tables.py): the ring N2 sample reduced to one step of size Uz,
   // no cutback, 20 iterations, no relaxation. With AL every size up to 0.045 converges
-  // (BENCHMARKS.md, session 24: the limit 0.043-0.045, penalty 1e1's 0.023-0.025); without the
+  // (BENCHMARKS.md: AL's limit 0.049, penalty 1e1's 0.024); without the
   // release limit (mortar_contact.hpp) 0.035 and 0.045 do not (the first solve's zone is let go
   // of at once: 18 -> 8 -> 0 active).
   for (int k = 1; k <= 9; ++k) {
