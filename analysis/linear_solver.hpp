@@ -39,7 +39,7 @@ std::unique_ptr<LinearSolver> make_linear_solver(LinearSolverKind kind);
 
 /// OpenBLAS's idle threads wait for the next call spinning on sched_yield for 2^28 cycles
 /// (about 0.1 s) before they sleep: most of a core beside every factorization and solve of
-/// MUMPS or CHOLMOD (a fifth to a third of a run's CPU, BENCHMARKS.md). Unless the user set
+/// MUMPS or CHOLMOD (a fifth to a third of a run's CPU). Unless the user set
 /// OPENBLAS_THREAD_TIMEOUT, this sets it to 2^16 cycles (tens of microseconds, longer than the
 /// gaps between a factorization's calls) and has OpenBLAS take it: call it before any solve.
 /// Without OpenBLAS it does nothing. (libgomp's idle threads sleep on their own: its default

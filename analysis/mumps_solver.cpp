@@ -79,7 +79,7 @@ public:
       // MUMPS's choice for larger systems is SCOTCH (INFOG(7) = 3), whose random generator starts
       // elsewhere at every analysis in Debian's build: the same tangent would factorize to other
       // round-off, so that a run whose path is sensitive to it (a fold) would differ from run to
-      // run. PORD (4, bundled with MUMPS) is deterministic and as fast there (BENCHMARKS.md).
+      // run. PORD (4, bundled with MUMPS) is deterministic and as fast there.
       if (id_.infog[6] == 3) {
         id_.icntl[6] = 4;
         dmumps_c(&id_);

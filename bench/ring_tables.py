@@ -3,12 +3,11 @@
 
 Table 1: the largest first step (the magnitude of the prescribed Uz) that converges without a
 cutback, for the augmented Lagrangian and for penalty with eps_N = 1e1 ... 1e4: the largest size
-below which every first step converges. The sizes that converge do not form an interval
-(BENCHMARKS.md, sessions 23 and 24: isolated failures among sizes that converge, for every
-method), so a bisection between a step that converges and one that does not finds some edge of
-that set, not its first one, unless the bracket holds no other failure: the sizes are scanned
-upward from 0.0005 by a factor of --growth (1.05) to the first that fails, and bisected between
-it and the last that converged. --grid H also runs every first step H, 2 H, ... up to 0.25 and
+below which every first step converges. The sizes that converge need not form an interval
+(a failure can sit among sizes that converge), so a bisection between a step that converges and
+one that does not finds some edge of that set, not its first one, unless the bracket holds no
+other failure: the sizes are scanned upward from 0.0005 by a factor of --growth (1.05) to the
+first that fails, and bisected between it and the last that converged. --grid H also runs every first step H, 2 H, ... up to 0.25 and
 reports, per method, the sizes that converge, the first that fails and the largest that
 converges.
 Table 2: the residual norms of one representative step of size 0.0071 (the 10th) with AL.

@@ -120,9 +120,8 @@ TEST_F(Samples, RingWithLagrangeElementsHasNegativePressureAtTheContactEdge) {
 TEST_F(Samples, RingFirstStepsWithTheAugmentedLagrangianConvergeUpToTableOnesLimit) {
   // Table 1's study (bench/ring_tables.py): the ring N2 sample reduced to one step of size Uz,
   // no cutback, 20 iterations, no relaxation. With AL every size up to 0.045 converges
-  // (BENCHMARKS.md: AL's limit 0.049, penalty 1e1's 0.024); without the
-  // release limit (mortar_contact.hpp) 0.035 and 0.045 do not (the first solve's zone is let go
-  // of at once: 18 -> 8 -> 0 active).
+  // (BENCHMARKS.md: AL's limit 0.049, penalty 1e1's 0.024), the release limit
+  // (active_set_policy.hpp) keeping the first solve's zone from being let go of at once.
   for (int k = 1; k <= 9; ++k) {
     const double size = 0.005 * k;
     Json scene = ring_pressed("ring/ring_n2.json", -size, 1);

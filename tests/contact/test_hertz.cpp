@@ -102,7 +102,7 @@ TEST(Hertz, NurbsN2OnTheGradedMeshMatchesTheExactSolution) {
 TEST(Hertz, CoarseLagrangeStartsConvergeWithoutCutbacks) {
   // The coarse graded mesh (u 20, w 6, v 3) converted to L2: its first iterate brings points
   // with small positive gaps into the active set; an open-support bound of 1% of the support
-  // (952b1ad) let them cycle into a singular tangent (BENCHMARKS.md, 2026-12-16).
+  // would let them cycle into a singular tangent.
   const std::string coarse = test::with(
       sample_text(), R"("refine": {"grade": ["u=max:48:0.75:0.053", "w=max:14:0.75:0.1"]})",
       R"("refine": {"grade": ["u=max:20:0.75:0.1", "w=max:6:0.75:0.1"], "h": ["v=3"]},
@@ -226,9 +226,9 @@ TEST(Hertz, ThePolesFunctionIsSharedAmongItsRing) {
 }
 
 TEST(Hertz, N4OnTheCoarseMeshHasNoSpikeAtThePole) {
-  // The pole's own multiplier, fixed by a weighted gap over a sliver of area, made the peak
-  // +35.8% (2.33 p0 at the pole with the shell linear through the thickness); shared with its
-  // ring: -0.7%, the pole at 0.91 p0 (BENCHMARKS.md).
+  // A multiplier of the pole's own, fixed by a weighted gap over a sliver of area, would put
+  // the peak at +36% (2.33 p0 at the pole with the shell linear through the thickness); shared
+  // with its ring: -0.7%, the pole at 0.91 p0.
   Scene scene = coarse_n4_scene();
   const HertzRun n4 = solve(scene);
   ASSERT_TRUE(n4.converged) << n4.log;
