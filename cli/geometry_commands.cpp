@@ -2,8 +2,8 @@
 
 #include <CLI/CLI.hpp>
 
-#include "geometry/constructors.hpp"
 #include "core/error.hpp"
+#include "geometry/constructors.hpp"
 #include "geometry/io/file_utilities.hpp"
 #include "geometry/io/geometry_file.hpp"
 #include "geometry/io/gmsh_mesh.hpp"
@@ -292,8 +292,25 @@ struct CreateOptions {
   double r_inner = 0.8, r_outer = 1.0, inner_radius = 0.5, angle = 180.0, width = 1.0;
 };
 
-void add_output_option(const std::shared_ptr<CreateOptions>& o, CLI::App* command) {
+/// An option of three numbers x,y,z.
+void add_point_option(CLI::App* command, const std::string& name, std::vector<double>& point,
+                      const std::string& help) {
+  command->add_option(name, point, help)->delimiter(',')->expected(3);
+}
+
+/// The command's -o option and its action: the model that `build` makes of the options, written
+/// there.
+void writes_model(CLI::App* command, const std::shared_ptr<CreateOptions>& o,
+                  std::function<int()>& run,
+                  std::function<MultiPatch(const CreateOptions&)> build) {
   command->add_option("-o,--output", o->output, "Output file: .json, .xml or .vtu")->required();
+  command->callback([&run, o, build] {
+    run = [o, build] {
+      check_output(o->output);
+      write_geometry(build(*o), o->output);
+      return 0;
+    };
+  });
 }
 
 void add_box_command(CLI::App* create, const std::shared_ptr<CreateOptions>& o,
@@ -301,20 +318,10 @@ void add_box_command(CLI::App* create, const std::shared_ptr<CreateOptions>& o,
   CLI::App* box_command = create->add_subcommand(
       "box", "Axis-parallel box (a slab or a block), one trilinear patch with the faces xmin "
              "... zmax. Example: mortise create box --origin 0,0,0 --size 20,10,5 -o slab.json");
-  box_command->add_option("--origin", o->origin, "Lowest corner x,y,z (default 0,0,0)")
-      ->delimiter(',')
-      ->expected(3);
-  box_command->add_option("--size", o->size, "Edge lengths x,y,z (default 1,1,1)")
-      ->delimiter(',')
-      ->expected(3);
-  add_output_option(o, box_command);
-  box_command->callback([&run, o] {
-    run = [o] {
-      check_output(o->output);
-      write_geometry(box(parse_vector(o->origin, "--origin"), parse_vector(o->size, "--size")),
-                     o->output);
-      return 0;
-    };
+  add_point_option(box_command, "--origin", o->origin, "Lowest corner x,y,z (default 0,0,0)");
+  add_point_option(box_command, "--size", o->size, "Edge lengths x,y,z (default 1,1,1)");
+  writes_model(box_command, o, run, [](const CreateOptions& c) {
+    return box(parse_vector(c.origin, "--origin"), parse_vector(c.size, "--size"));
   });
 }
 
@@ -324,21 +331,12 @@ void add_sphere_shell_command(CLI::App* create, const std::shared_ptr<CreateOpti
       "sphere-shell", "One eighth of a spherical shell: the lower hemisphere cut by x = 0 and "
                       "y = 0 about the centre (the Hertz body). Example: mortise create "
                       "sphere-shell --inner-radius 0.8 --outer-radius 1 -o shell.json");
-  shell->add_option("--center", o->center, "Centre x,y,z (default 0,0,0)")
-      ->delimiter(',')
-      ->expected(3);
+  add_point_option(shell, "--center", o->center, "Centre x,y,z (default 0,0,0)");
   // (--inner-radius as for cylinder-shell; --r-inner and --r-outer are the older names)
   shell->add_option("--inner-radius,--r-inner", o->r_inner, "Inner radius (default 0.8)");
   shell->add_option("--outer-radius,--r-outer", o->r_outer, "Outer radius (default 1)");
-  add_output_option(o, shell);
-  shell->callback([&run, o] {
-    run = [o] {
-      check_output(o->output);
-      write_geometry(
-          spherical_shell_octant(parse_vector(o->center, "--center"), o->r_inner, o->r_outer),
-          o->output);
-      return 0;
-    };
+  writes_model(shell, o, run, [](const CreateOptions& c) {
+    return spherical_shell_octant(parse_vector(c.center, "--center"), c.r_inner, c.r_outer);
   });
 }
 
@@ -349,26 +347,17 @@ void add_cylinder_shell_command(CLI::App* create, const std::shared_ptr<CreateOp
                         "one patch per layer (the elastic ring, the cylinder die). Example: "
                         "mortise create cylinder-shell --inner-radius 0.475 --layers "
                         "0.025,0.025 --angle 160 --width 0.8 -o ring.json");
-  cylinder
-      ->add_option("--center", o->center, "A point of the axis, mid-width: x,y,z (default 0,0,0)")
-      ->delimiter(',')
-      ->expected(3);
+  add_point_option(cylinder, "--center", o->center,
+                   "A point of the axis, mid-width: x,y,z (default 0,0,0)");
   cylinder->add_option("--inner-radius", o->inner_radius, "Inner radius (default 0.5)");
   cylinder
       ->add_option("--layers", o->layers, "Layer thicknesses, inside out: t1,t2,... (default 0.1)")
       ->delimiter(',');
   cylinder->add_option("--angle", o->angle, "Enclosed angle in degrees (default 180)");
   cylinder->add_option("--width", o->width, "Width along the axis (default 1)");
-  add_output_option(o, cylinder);
-  cylinder->callback([&run, o] {
-    run = [o] {
-      check_output(o->output);
-      write_geometry(cylindrical_shell_sector(parse_vector(o->center, "--center"), o->inner_radius,
-                                              o->layers, o->angle * std::numbers::pi / 180.0,
-                                              o->width),
-                     o->output);
-      return 0;
-    };
+  writes_model(cylinder, o, run, [](const CreateOptions& c) {
+    return cylindrical_shell_sector(parse_vector(c.center, "--center"), c.inner_radius, c.layers,
+                                    c.angle * std::numbers::pi / 180.0, c.width);
   });
 }
 

@@ -93,11 +93,9 @@ std::string file_name(const std::string& name) {
 
 /// The radius where the mean pressure of the samples (r, p), sorted, at one radius (equal to
 /// 1e-9 of the largest: an axisymmetric mesh has rings of them, whose order within a ring is
-/// round-off) falls below 1% of the peak, beyond the peak's radius r_peak.
-double contact_radius(const std::vector<std::pair<double, double>>& samples, double r_peak) {
-  double peak_pressure = samples.front().second;
-  for (const auto& sample : samples)
-    peak_pressure = std::max(peak_pressure, sample.second);
+/// round-off) falls below 1% of the peak pressure, beyond the peak's radius r_peak.
+double contact_radius(const std::vector<std::pair<double, double>>& samples, double r_peak,
+                      double peak_pressure) {
   std::vector<std::pair<double, double>> rings;
   std::vector<int> in_ring;
   const double same = 1e-9 * samples.back().first;
@@ -163,7 +161,8 @@ ProfileSummary pressure_profile(const Scene& scene, const ContactPair& pair,
     summary.min_pressure = std::min(summary.min_pressure, summary.samples[k].second);
   }
   summary.peak_pressure = summary.samples[peak].second;
-  summary.contact_radius = contact_radius(summary.samples, summary.samples[peak].first);
+  summary.contact_radius =
+      contact_radius(summary.samples, summary.samples[peak].first, summary.peak_pressure);
   if (!profile.hertz_a)
     return summary;
   const double a = *profile.hertz_a, p0 = *profile.hertz_p0;
