@@ -1,6 +1,7 @@
 # The analysis stage: knows geometry, not contact.
 find_package(OpenMP REQUIRED)
 add_library(mortise_analysis
+  basis_values.cpp
   discretization.cpp
   materials.cpp
   element_kernel.cpp

@@ -1,9 +1,7 @@
 #include "analysis/discretization.hpp"
 
-#include "geometry/bezier_extraction.hpp"
-#include "geometry/bspline_basis.hpp"
 #include "core/error.hpp"
-#include "geometry/quadrature.hpp"
+#include "geometry/bezier_extraction.hpp"
 
 #include <algorithm>
 #include <array>
@@ -68,99 +66,7 @@ double& memory_limit() {
   return limit;
 }
 
-int LocalBasis::n_local() const {
-  int n = 1;
-  for (int d = 0; d < dimension; ++d)
-    n *= degree[d] + 1;
-  return n;
-}
-
 namespace {
-
-/// The polynomial tensor-product basis at t (Bernstein for NURBS, before the extraction, or
-/// with the extraction's Kronecker factors the extracted B-splines; Lagrange): values into
-/// `values` (n_local) and d/dt into `derivatives` (n_local x dim).
-template <class Values, class Derivatives>
-void polynomial_basis(const LocalBasis& basis, const ParametricPoint& t, Values&& values,
-                      Derivatives&& derivatives) {
-  const int dim = basis.dimension;
-  std::array<Eigen::MatrixXd, 3> univariate;
-  for (int d = 0; d < 3; ++d) {
-    if (d >= dim) {
-      univariate[d] = Eigen::MatrixXd::Ones(2, 1);
-      univariate[d](1, 0) = 0.0;
-      continue;
-    }
-    univariate[d].resize(2, basis.degree[d] + 1);
-    if (basis.is_nurbs()) {
-      bernstein_derivatives(basis.degree[d], t[d], 1, univariate[d]);
-      if (basis.extraction_factors[d].size())
-        univariate[d] = (univariate[d] * basis.extraction_factors[d].transpose()).eval();
-    } else
-      lagrange_basis(basis.lagrange_nodes, t[d], 1, univariate[d]);
-  }
-  int a = 0;
-  for (int k = 0; k < univariate[2].cols(); ++k)
-    for (int j = 0; j < univariate[1].cols(); ++j)
-      for (int i = 0; i < univariate[0].cols(); ++i, ++a) {
-        const std::array<int, 3> local{i, j, k};
-        values[a] = univariate[0](0, i) * univariate[1](0, j) * univariate[2](0, k);
-        for (int d = 0; d < dim; ++d) {
-          double product = 1.0;
-          for (int e = 0; e < 3; ++e)
-            product *= univariate[e](e == d ? 1 : 0, local[e]);
-          derivatives(a, d) = product;
-        }
-      }
-}
-
-/// The NURBS functions from the B-splines N and their derivatives dN on the element:
-/// R = w N / W, dR = (w dN - R dW) / W with W = w . N (eq. (22)-(23)).
-template <class N_type, class dN_type>
-void rational_basis(const Eigen::VectorXd& weights, const N_type& N, const dN_type& dN,
-                    Eigen::VectorXd& values, Eigen::MatrixXd& derivatives) {
-  const double W = weights.dot(N);
-  const Eigen::RowVectorXd dW = weights.transpose() * dN;
-  values = weights.cwiseProduct(N) / W;
-  derivatives = (weights.asDiagonal() * dN - values * dW) / W;
-}
-
-} // namespace
-
-void evaluate_local_basis(const LocalBasis& basis, const ParametricPoint& t,
-                          Eigen::VectorXd& values, Eigen::MatrixXd& derivatives) {
-  const int n = basis.n_local();
-  values.resize(n);
-  derivatives.resize(n, basis.dimension);
-  polynomial_basis(basis, t, values, derivatives);
-  if (!basis.is_nurbs())
-    return;
-  // N = C B (the Bezier extraction of a face; a volume element's factors were applied by
-  // polynomial_basis)
-  const bool extract = basis.extraction.size() > 0;
-  const Eigen::VectorXd N = extract ? Eigen::VectorXd(basis.extraction * values) : values;
-  const Eigen::MatrixXd dN =
-      extract ? Eigen::MatrixXd(basis.extraction * derivatives) : derivatives;
-  rational_basis(basis.weights, N, dN, values, derivatives);
-}
-
-namespace {
-
-/// Tensor Gauss rule on [0, 1]^dim with n[d] points in direction d: points and weights.
-void tensor_rule(int dim, const std::array<int, 3>& n, std::vector<ParametricPoint>& points,
-                 std::vector<double>& weights) {
-  std::array<QuadratureRule, 3> rules;
-  for (int d = 0; d < 3; ++d)
-    rules[d] = d < dim ? gauss_legendre(n[d]) : QuadratureRule{{0.0}, {1.0}};
-  points.clear();
-  weights.clear();
-  for (int k = 0; k < rules[2].size(); ++k)
-    for (int j = 0; j < rules[1].size(); ++j)
-      for (int i = 0; i < rules[0].size(); ++i) {
-        points.push_back({rules[0].points[i], rules[1].points[j], rules[2].points[k]});
-        weights.push_back(rules[0].weights[i] * rules[1].weights[j] * rules[2].weights[k]);
-      }
-}
 
 /// The rows of X of the given nodes: (n_local x 3).
 Eigen::MatrixXd node_coordinates(const ControlNet& X, const std::vector<int>& nodes) {
@@ -168,50 +74,6 @@ Eigen::MatrixXd node_coordinates(const ControlNet& X, const std::vector<int>& no
   for (std::size_t a = 0; a < nodes.size(); ++a)
     Xe.row(a) = X.row(nodes[a]);
   return Xe;
-}
-
-/// The B-splines (NURBS: before the weights) at the points of a tensor rule of n[d] points per
-/// direction, side by side, per point its values and 3 derivatives (n_local x 4 n_q): with the
-/// Kronecker factors of C_e, as products of the 1D extracted Bernstein polynomials
-/// N_d = C_d B_d (Borden et al. 2011); Lagrange: the polynomials themselves.
-Eigen::MatrixXd element_basis_values(const LocalBasis& basis,
-                                     const std::vector<ParametricPoint>& points,
-                                     const std::array<int, 3>& n) {
-  const int n_q = static_cast<int>(points.size());
-  Eigen::MatrixXd B(basis.n_local(), 4 * n_q);
-  if (!basis.is_nurbs()) {
-    for (int q = 0; q < n_q; ++q)
-      polynomial_basis(basis, points[q], B.col(4 * q), B.middleCols<3>(4 * q + 1));
-  } else {
-    MORTISE_ASSERT(basis.extraction_factors[0].size() > 0);
-    // Per direction and 1D point (the tensor rule's first direction fastest): (2 x p+1)
-    // values and derivatives of the extracted 1D functions.
-    std::array<std::vector<Eigen::MatrixXd>, 3> splines;
-    for (int d = 0; d < 3; ++d) {
-      Eigen::MatrixXd bernstein(2, basis.degree[d] + 1);
-      const int stride = d == 0 ? 1 : d == 1 ? n[0] : n[0] * n[1];
-      for (int k = 0; k < n[d]; ++k) {
-        bernstein_derivatives(basis.degree[d], points[k * stride][d], 1, bernstein);
-        splines[d].push_back(bernstein * basis.extraction_factors[d].transpose());
-      }
-    }
-    for (int q = 0; q < n_q; ++q) {
-      const std::array<const Eigen::MatrixXd*, 3> spline{
-          &splines[0][q % n[0]], &splines[1][(q / n[0]) % n[1]], &splines[2][q / (n[0] * n[1])]};
-      int a = 0;
-      const Eigen::MatrixXd &s0 = *spline[0], &s1 = *spline[1], &s2 = *spline[2];
-      for (int k = 0; k < s2.cols(); ++k)
-        for (int j = 0; j < s1.cols(); ++j)
-          for (int i = 0; i < s0.cols(); ++i, ++a) {
-            const double u = s0(0, i), v = s1(0, j), w = s2(0, k);
-            B(a, 4 * q) = u * v * w;
-            B(a, 4 * q + 1) = s0(1, i) * v * w;
-            B(a, 4 * q + 2) = u * s1(1, j) * w;
-            B(a, 4 * q + 3) = u * v * s2(1, k);
-          }
-    }
-  }
-  return B;
 }
 
 ElementGeometry element_geometry(std::vector<int> nodes, LocalBasis basis, int region,
@@ -223,46 +85,13 @@ ElementGeometry element_geometry(std::vector<int> nodes, LocalBasis basis, int r
   std::array<int, 3> n;
   for (int d = 0; d < 3; ++d)
     n[d] = quadrature_points(choice, g.basis.degree[d]);
-  std::vector<ParametricPoint> points;
-  std::vector<double> weights;
-  tensor_rule(3, n, points, weights);
-  const int n_q = static_cast<int>(points.size());
-  const int n_local = g.basis.n_local();
-  const Eigen::MatrixXd Xe = node_coordinates(X, g.nodes);
-  g.values.resize(n_q, n_local);
-  g.gradients.resize(n_local, 3 * n_q);
-  g.weights.resize(n_q);
-  g.points.resize(n_q, 3);
-  const Eigen::MatrixXd B = element_basis_values(g.basis, points, n);
-  // Per point, into the element's own storage: R and dR/dt (the quotient rule, as in
-  // rational_basis), J = dX/dt, then dR/dX = dR/dt J^-1. Products of this size are coefficient
-  // loops (lazyProduct): Eigen's blocked GEMM would pack them first.
-  const Eigen::VectorXd& w = g.basis.weights;
-  for (int q = 0; q < n_q; ++q) {
-    const auto N = B.col(4 * q);
-    const auto dN = B.middleCols<3>(4 * q + 1);
-    auto dR = g.gradients.middleCols<3>(3 * q);
-    if (g.basis.is_nurbs()) {
-      const double W = w.dot(N);
-      const Eigen::RowVector3d dW = w.transpose().lazyProduct(dN);
-      g.values.row(q) = w.cwiseProduct(N).transpose() / W;
-      dR = (w.asDiagonal() * dN - g.values.row(q).transpose().lazyProduct(dW)) / W;
-    } else {
-      g.values.row(q) = N.transpose();
-      dR = dN;
-    }
-    const Eigen::Matrix3d J = Xe.transpose().lazyProduct(dR); // dX/dt
-    const double det = J.determinant();
-    MORTISE_CHECK(det > 0.0, "element with det(dX/dt) = "
-                                 << det
-                                 << " <= 0 at a quadrature point: the geometry is inverted "
-                                    "or its patch is left-handed");
-    const Eigen::Matrix3d J_inverse = J.inverse();
-    for (int a = 0; a < n_local; ++a)
-      dR.row(a) = (dR.row(a) * J_inverse).eval();
-    g.weights[q] = weights[q] * det;
-    g.points.row(q) = g.values.row(q).lazyProduct(Xe);
-  }
+  BasisValues v = basis_values(g.basis, tensor_gauss_rule(3, n),
+                               update_values | update_gradients | update_measure | update_points,
+                               node_coordinates(X, g.nodes));
+  g.values = std::move(v.values);
+  g.gradients = std::move(v.gradients);
+  g.weights = std::move(v.measure);
+  g.points = std::move(v.points);
   return g;
 }
 
@@ -272,30 +101,18 @@ FaceGeometry face_geometry(std::vector<int> nodes, LocalBasis basis, int element
   g.nodes = std::move(nodes);
   g.basis = std::move(basis);
   g.element = element;
-  std::array<int, 3> n{quadrature_points(choice, g.basis.degree[0]),
-                       quadrature_points(choice, g.basis.degree[1]), 1};
-  std::vector<ParametricPoint> points;
-  std::vector<double> weights;
-  tensor_rule(2, n, points, weights);
-  const int n_q = static_cast<int>(points.size());
-  const int n_local = g.basis.n_local();
-  const Eigen::MatrixXd Xe = node_coordinates(X, g.nodes);
-  g.values.resize(n_q, n_local);
-  g.normals.resize(n_q, 3);
-  g.points.resize(n_q, 3);
-  g.derivatives.resize(n_q);
-  g.gauss_weights.resize(n_q);
-  Eigen::VectorXd R;
-  Eigen::MatrixXd dR;
-  for (int q = 0; q < n_q; ++q) {
-    evaluate_local_basis(g.basis, points[q], R, dR);
-    const Eigen::Matrix<double, 3, 2> T = Xe.transpose() * dR;
-    g.values.row(q) = R.transpose();
-    g.normals.row(q) = weights[q] * T.col(0).cross(T.col(1)).transpose();
-    g.points.row(q) = (Xe.transpose() * R).transpose();
-    g.derivatives[q] = dR;
-    g.gauss_weights[q] = weights[q];
-  }
+  const TensorRule rule = tensor_gauss_rule(2, {quadrature_points(choice, g.basis.degree[0]),
+                                                quadrature_points(choice, g.basis.degree[1]), 1});
+  BasisValues v = basis_values(
+      g.basis, rule, update_values | update_parametric_derivatives | update_normals | update_points,
+      node_coordinates(X, g.nodes));
+  g.values = std::move(v.values);
+  g.derivatives = std::move(v.parametric);
+  g.normals = std::move(v.normals);
+  g.points = std::move(v.points);
+  g.gauss_weights.resize(rule.n_points());
+  for (int q = 0; q < rule.n_points(); ++q)
+    g.gauss_weights[q] = rule.weight(q);
   return g;
 }
 

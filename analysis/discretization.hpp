@@ -3,11 +3,10 @@
 // basis on the reference cube, their nodes (control points for NURBS, nodes for Lagrange), and the
 // reference-configuration geometry at every quadrature point, computed once and kept.
 //
-// NURBS elements use the Bezier extraction: R = diag(w_e) C_e B / (w_e . C_e B), B the Bernstein
-// polynomials on [0, 1]^dim; Lagrange elements use Lagrange polynomials on their reference nodes.
-// Either way the analysis sees one thing. Local functions are ordered with the first direction
-// fastest (bezier_extraction.hpp, lagrange_mesh.hpp).
+// NURBS and Lagrange elements alike carry a LocalBasis, evaluated by basis_values
+// (basis_values.hpp): the analysis sees one thing.
 
+#include "analysis/basis_values.hpp"
 #include "geometry/lagrange_mesh.hpp"
 #include "geometry/multipatch.hpp"
 
@@ -23,25 +22,6 @@ enum class QuadratureChoice {
   two_p     ///< 2p (at least 2): what the paper uses
 };
 int quadrature_points(QuadratureChoice choice, int degree);
-
-/// The local basis of one element (volume or face) on the reference box [0, 1]^dim.
-struct LocalBasis {
-  int dimension = 3;
-  std::array<int, 3> degree{1, 1, 1};
-  /// NURBS faces: C_e (n_local x n_local); empty for volume elements and Lagrange
-  Eigen::MatrixXd extraction;
-  /// NURBS volume elements: C_e's Kronecker factors C_2 (x) C_1 (x) C_0, one per direction
-  /// (p_d+1 x p_d+1), so that the B-splines are products of 1D extractions; else empty.
-  std::array<Eigen::MatrixXd, 3> extraction_factors;
-  Eigen::VectorXd weights;            ///< NURBS: w_e (n_local)
-  std::vector<double> lagrange_nodes; ///< Lagrange: reference node coordinates (one direction)
-  int n_local() const;
-  bool is_nurbs() const { return extraction.size() > 0 || extraction_factors[0].size() > 0; }
-};
-
-/// Values (n_local) and derivatives with respect to the reference coordinates (n_local x dim).
-void evaluate_local_basis(const LocalBasis& basis, const ParametricPoint& t,
-                          Eigen::VectorXd& values, Eigen::MatrixXd& derivatives);
 
 /// A volume element with its quadrature data in the reference configuration.
 struct ElementGeometry {
@@ -65,7 +45,6 @@ struct FaceGeometry {
   Eigen::MatrixXd values;  ///< (n_q x n_local)
   Eigen::MatrixXd normals; ///< (n_q x 3) outward unit normal times Gauss weight times area Jacobian
   Eigen::MatrixXd points;  ///< (n_q x 3) X at the quadrature points
-  Eigen::MatrixXd tangents;                 ///< (n_q x 6) dX/ds, dX/dt at the quadrature points
   std::vector<Eigen::MatrixXd> derivatives; ///< n_q matrices (n_local x 2): dR_a/ds, dR_a/dt
   Eigen::VectorXd gauss_weights;            ///< (n_q) weights of the reference rule
   int n_quadrature_points() const { return static_cast<int>(points.rows()); }

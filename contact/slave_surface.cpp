@@ -1,7 +1,6 @@
 #include "contact/slave_surface.hpp"
 
 #include "core/error.hpp"
-#include "geometry/quadrature.hpp"
 
 #include <algorithm>
 #include <map>
@@ -82,7 +81,7 @@ SlaveSurface slave_surface(const BodyDiscretization& mesh, int body, const std::
   for (int a = 0; a < slave.n_points(); ++a)
     point_of[slave.nodes[a]] = a;
   slave.areas.setZero(slave.n_points());
-  const QuadratureRule rule = gauss_legendre(n_gauss);
+  const TensorRule rule = tensor_gauss_rule(2, {n_gauss, n_gauss, 1});
   for (const FaceGeometry& f : mesh.faces.at(face)) {
     SlaveFacet facet;
     for (const int node : f.nodes)
@@ -95,30 +94,20 @@ SlaveSurface slave_surface(const BodyDiscretization& mesh, int body, const std::
         ring.push_back(facet.points[b]);
     }
     const int n_local = static_cast<int>(f.nodes.size());
-    facet.values.resize(n_gauss * n_gauss, n_local);
-    facet.multipliers.resize(n_gauss * n_gauss, n_local);
-    facet.weights.resize(n_gauss * n_gauss);
-    facet.points_x.resize(n_gauss * n_gauss, 3);
     Eigen::MatrixXd X(n_local, 3);
     for (int a = 0; a < n_local; ++a)
       X.row(a) = mesh.reference_nodes.row(f.nodes[a]);
-    Eigen::VectorXd R;
-    Eigen::MatrixXd dR;
-    for (int j = 0; j < n_gauss; ++j)
-      for (int i = 0; i < n_gauss; ++i) {
-        const int g = i + n_gauss * j;
-        evaluate_local_basis(f.basis, {rule.points[i], rule.points[j], 0.0}, R, dR);
-        const Eigen::Matrix<double, 3, 2> T = X.transpose() * dR;
-        facet.values.row(g) = R.transpose();
-        facet.multipliers.row(g) =
-            facet.poles.empty()
-                ? R.transpose()
-                : multiplier_functions(facet, {rule.points[i], rule.points[j], 0.0}).transpose();
-        facet.weights[g] = rule.weights[i] * rule.weights[j] * T.col(0).cross(T.col(1)).norm();
-        facet.points_x.row(g) = (X.transpose() * R).transpose();
-        for (int a = 0; a < n_local; ++a) // A_A (40)
-          slave.areas[facet.points[a]] += facet.multipliers(g, a) * facet.weights[g];
-      }
+    BasisValues v = basis_values(f.basis, rule, update_values | update_measure | update_points, X);
+    facet.multipliers = v.values;
+    if (!facet.poles.empty())
+      for (int g = 0; g < rule.n_points(); ++g)
+        facet.multipliers.row(g) = multiplier_functions(facet, rule.point(g)).transpose();
+    facet.values = std::move(v.values);
+    facet.weights = std::move(v.measure);
+    facet.points_x = std::move(v.points);
+    for (int g = 0; g < rule.n_points(); ++g)
+      for (int a = 0; a < n_local; ++a) // A_A (40)
+        slave.areas[facet.points[a]] += facet.multipliers(g, a) * facet.weights[g];
     const Eigen::Vector3d diagonal = X.colwise().maxCoeff() - X.colwise().minCoeff();
     slave.largest_facet = std::max(slave.largest_facet, diagonal.norm());
     slave.facets.push_back(std::move(facet));
