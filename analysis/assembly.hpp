@@ -1,6 +1,6 @@
 #pragma once
-// The global system of several bodies (their DofMap of 3 displacement components per node): the sparse
-// pattern built once from the node adjacency (O(nnz)), and parallel assembly (OpenMP) whose
+// The global system of several bodies (their DofMap of 3 displacement components per node): the
+// sparse pattern built once from the node adjacency (O(nnz)), and parallel assembly (OpenMP) whose
 // result does not depend on the thread count: groups of consecutive elements are coloured so that
 // no two groups of a colour share a node, the groups of a colour are computed and scattered in
 // parallel (each group's elements in order), and the colours one after the other (every entry

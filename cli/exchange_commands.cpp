@@ -2,8 +2,8 @@
 
 #include <CLI/CLI.hpp>
 
-#include "geometry/constructors.hpp"
 #include "core/error.hpp"
+#include "geometry/constructors.hpp"
 #include "geometry/io/file_utilities.hpp"
 #include "geometry/io/geometry_file.hpp"
 #include "geometry/io/gmsh_cad.hpp"

@@ -1,7 +1,7 @@
 #include "contact/contact_search.hpp"
 
-#include "geometry/bezier_extraction.hpp"
 #include "core/error.hpp"
+#include "geometry/bezier_extraction.hpp"
 
 #include <algorithm>
 #include <numeric>

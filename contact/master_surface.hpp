@@ -4,10 +4,10 @@
 // question for a slave point: where is its closest point projection, and which master control
 // points (with which basis values and derivatives) carry it.
 
-#include "core/dof_map.hpp"
 #include "analysis/discretization.hpp"
 #include "contact/closest_point_projection.hpp"
 #include "contact/contact_search.hpp"
+#include "core/dof_map.hpp"
 
 #include <array>
 #include <optional>

@@ -1,7 +1,7 @@
 #include "geometry/nurbs_patch.hpp"
 
-#include "geometry/bspline_basis.hpp"
 #include "core/error.hpp"
+#include "geometry/bspline_basis.hpp"
 
 #include <cmath>
 

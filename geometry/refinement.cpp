@@ -1,7 +1,7 @@
 #include "geometry/refinement.hpp"
 
-#include "geometry/bspline_basis.hpp"
 #include "core/error.hpp"
+#include "geometry/bspline_basis.hpp"
 
 #include <algorithm>
 #include <cmath>

@@ -2,8 +2,8 @@
 
 #include "geometry/io/vtk_writer.hpp"
 
-#include "geometry/bezier_extraction.hpp"
 #include "core/error.hpp"
+#include "geometry/bezier_extraction.hpp"
 #include "geometry/io/file_utilities.hpp"
 
 #include <vtkCellData.h>

@@ -1,8 +1,8 @@
 // Contact between two Lagrange bodies through a scene: the die of the cylinder ironing example
 // (benchmarks.md sect. 5) pressed into its slab, both L2; the master is projected on facet by
 // facet across its C0 edges.
-#include "analysis/static_solver.hpp"
 #include "analysis/io/scene_file.hpp"
+#include "analysis/static_solver.hpp"
 #include "contact/io/contact_scene.hpp"
 
 #include <gtest/gtest.h>

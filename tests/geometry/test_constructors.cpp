@@ -1,5 +1,5 @@
-#include "geometry/constructors.hpp"
 #include "core/error.hpp"
+#include "geometry/constructors.hpp"
 #include "geometry/quadrature.hpp"
 #include "geometry/refinement.hpp"
 #include "support/random_patches.hpp"

@@ -1,6 +1,6 @@
 // CAD exchange: NURBS surfaces to STEP / BREP through OpenCASCADE and back, exactly.
-#include "geometry/constructors.hpp"
 #include "core/error.hpp"
+#include "geometry/constructors.hpp"
 #include "geometry/io/brep_surfaces.hpp"
 #include "geometry/io/gmsh_cad.hpp"
 #include "geometry/io/gmsh_session.hpp"

@@ -1,7 +1,7 @@
 // .msh files: written by mortise and read back by gmsh itself; made by gmsh's mesher and read by
 // mortise.
-#include "geometry/constructors.hpp"
 #include "core/error.hpp"
+#include "geometry/constructors.hpp"
 #include "geometry/io/gmsh_mesh.hpp"
 #include "geometry/io/gmsh_session.hpp"
 #include "geometry/refinement.hpp"

@@ -1,7 +1,7 @@
 // run_isolated: a reader in a child process whose crash, hang, memory hunger or stray exception
 // becomes one Error naming the file, and the results that cross the process boundary.
-#include "geometry/constructors.hpp"
 #include "core/error.hpp"
+#include "geometry/constructors.hpp"
 #include "geometry/io/isolated_reader.hpp"
 
 #include <gtest/gtest.h>
