@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""The Hertz ladder (issue 11): run time against error at rising refinement.
+"""The Hertz ladder: run time against error at rising refinement.
 
 From samples/hertz/hertz.json it derives, for every level (u, w) of the sample's grading (75% of
 the u elements within 5.3% of the parametric length next to the contact point, 75% of the w
@@ -19,16 +19,16 @@ Usage: bench/hertz_ladder.py [--mortise build/cli/mortise] [--out out/hertz_ladd
 """
 import argparse
 import json
-import math
 import os
 import statistics
 import subprocess
 import sys
 import time
 
+from svg_chart import line_chart
+
 LEVELS = [(12, 4), (24, 7), (48, 14), (96, 28)]
 VARIANTS = ["N2", "N3", "L1"]
-COLOURS = {"N2": "#1f77b4", "N3": "#2ca02c", "L1": "#d62728"}
 
 
 def scene_for(sample, sample_dir, variant, u, w):
@@ -47,44 +47,11 @@ def scene_for(sample, sample_dir, variant, u, w):
 
 def svg_plot(rows, path):
     """A log-log plot of the L2 error (%) against the wall time (s), one line per variant."""
-    width, height, left, right, top, bottom = 640, 420, 70, 110, 20, 50
-    times = [r["seconds"] for r in rows]
-    errors = [100 * r["l2_error"] for r in rows]
-    def decades(values):
-        return math.floor(math.log10(min(values))), math.ceil(math.log10(max(values)))
-    t0, t1 = decades(times)
-    e0, e1 = decades(errors)
-    def x(t):
-        return left + (math.log10(t) - t0) / (t1 - t0) * (width - left - right)
-    def y(e):
-        return height - bottom - (math.log10(e) - e0) / (e1 - e0) * (height - top - bottom)
-    out = ['<svg xmlns="http://www.w3.org/2000/svg" width="%d" height="%d" font-family="sans-serif" font-size="12">' % (width, height),
-           '<rect width="100%" height="100%" fill="white"/>']
-    for d in range(t0, t1 + 1):
-        out.append('<line x1="%.1f" y1="%d" x2="%.1f" y2="%d" stroke="#ddd"/>' % (x(10 ** d), top, x(10 ** d), height - bottom))
-        out.append('<text x="%.1f" y="%d" text-anchor="middle">%g</text>' % (x(10 ** d), height - bottom + 16, 10 ** d))
-    for d in range(e0, e1 + 1):
-        out.append('<line x1="%d" y1="%.1f" x2="%d" y2="%.1f" stroke="#ddd"/>' % (left, y(10 ** d), width - right, y(10 ** d)))
-        out.append('<text x="%d" y="%.1f" text-anchor="end">%g%%</text>' % (left - 6, y(10 ** d) + 4, 10 ** d))
-    out.append('<rect x="%d" y="%d" width="%d" height="%d" fill="none" stroke="black"/>' % (left, top, width - left - right, height - top - bottom))
-    out.append('<text x="%d" y="%d" text-anchor="middle">wall time of the whole run [s]</text>' % ((left + width - right) // 2, height - 12))
-    out.append('<text transform="translate(16,%d) rotate(-90)" text-anchor="middle">L2 error of the pressure</text>' % ((top + height - bottom) // 2))
-    for k, variant in enumerate(VARIANTS):
-        points = sorted((r["seconds"], 100 * r["l2_error"]) for r in rows if r["variant"] == variant)
-        if not points:
-            continue
-        colour = COLOURS[variant]
-        out.append('<polyline fill="none" stroke="%s" stroke-width="2" points="%s"/>' % (
-            colour, " ".join("%.1f,%.1f" % (x(t), y(e)) for t, e in points)))
-        for t, e in points:
-            out.append('<circle cx="%.1f" cy="%.1f" r="3.5" fill="%s"/>' % (x(t), y(e), colour))
-        ly = top + 20 + 20 * k
-        out.append('<line x1="%d" y1="%d" x2="%d" y2="%d" stroke="%s" stroke-width="2"/>' % (width - right + 12, ly, width - right + 36, ly, colour))
-        out.append('<text x="%d" y="%d">%s</text>' % (width - right + 42, ly + 4, variant))
-    out.append('</svg>')
-    os.makedirs(os.path.dirname(path) or ".", exist_ok=True)
-    with open(path, "w") as f:
-        f.write("\n".join(out) + "\n")
+    series = [(variant, sorted((r["seconds"], 100 * r["l2_error"]) for r in rows
+                               if r["variant"] == variant)) for variant in VARIANTS]
+    line_chart(path, [(name, points) for name, points in series if points],
+               "wall time of the whole run [s]", "L2 error of the pressure [%]", log_x=True,
+               log_y=True)
 
 
 def main():

@@ -1,9 +1,11 @@
 #!/usr/bin/env bash
-# The Hertz study of benchmarks.md sect. 1, run on demand: N2..N4 and L1..L4 (Lagrange converted
-# from the same refined NURBS at the same contact surface resolution, `matched` along the slave
-# surface) on two graded meshes, against the exact solution. Prints a Markdown table (dofs, Newton
-# iterations, run time, peak pressure error, contact radius error, L2 error of p, minimum pressure)
-# and keeps each run's outputs in out/hertz_study/NAME/ (NAME_profile.csv: p/p0 against r/a).
+# The Hertz study (the paper's example 1; BENCHMARKS.md), run on demand: N2..N4 and L1..L4
+# (Lagrange converted from the same refined NURBS at the same contact surface resolution,
+# `matched` along the slave surface) on two graded meshes, against the exact solution. Prints a
+# Markdown table (dofs, Newton iterations, run time, peak pressure error, contact radius error, L2
+# error of p, minimum pressure), keeps each run's outputs in out/hertz_study/NAME/
+# (NAME_profile.csv: p/p0 against r/a) and plots the profiles of each level
+# (bench/hertz_study_plot.py: bench/results/hertz_study_LEVEL_{nurbs,lagrange}.svg).
 # Usage: bench/hertz_study.sh [mortise] [repetitions]   (needs python3 for the summary table)
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
@@ -53,4 +55,7 @@ print("| %s | %s | %d | %d | %d | %.1f | %+.1f%% | %+.1f%% | %.1f%% | %.3f |" % 
     h["min_pressure_over_p0"]))
 PY
   done
+done
+for level in ${LEVELS:-coarse base}; do
+  python3 "$root/bench/hertz_study_plot.py" "$out" "$level" --svg "$root/bench/results/hertz_study"
 done

@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""The elastic ring's Tables 1 and 2 (the paper's sect. 6.2; benchmarks.md sect. 2).
+"""The elastic ring's Tables 1 and 2 (the paper's sect. 6.2; BENCHMARKS.md).
 
 Table 1: the largest first step (the magnitude of the prescribed Uz) that converges without a
 cutback, for the augmented Lagrangian and for penalty with eps_N = 1e1 ... 1e4: the largest size
@@ -14,13 +14,23 @@ Table 2: the residual norms of one representative step of size 0.0071 (the 10th)
 
 Usage: bench/ring_tables.py [--mortise build/cli/mortise] [--scene samples/ring/ring_n2.json]
        [--out out/ring_tables] [--growth 1.05] [--bisections 7] [--grid 0.005]
-Writes OUT/tables.json and prints both tables. Each trial is one `mortise analyze` run.
+       [--svg bench/results/ring]
+Writes OUT/tables.json, prints both tables and plots them beside the paper's values
+(SVG_table1.svg: the largest first steps, SVG_table2.svg: the residuals). Each trial is one
+`mortise analyze` run.
 """
 import argparse
 import json
+import math
 import os
 import subprocess
 import sys
+
+from svg_chart import bar_chart, line_chart
+
+# The paper's Tables 1 and 2 (sect. 6.2)
+PAPER_TABLE1 = [0.0208, 0.0139, 0.0083, 0.0071, 0.0036]
+PAPER_TABLE2 = [1.0, 2.5e-3, 3.5e-5, 7.0e-10]
 
 
 def run(mortise, scene, out, name):
@@ -63,6 +73,7 @@ def main():
                         help="the factor between scanned first steps")
     parser.add_argument("--bisections", type=int, default=7)
     parser.add_argument("--grid", type=float, help="also every first step on this grid")
+    parser.add_argument("--svg", default="bench/results/ring", help="the plots' path prefix")
     args = parser.parse_args()
     os.makedirs(args.out, exist_ok=True)
     with open(args.scene) as f:
@@ -131,6 +142,13 @@ def main():
     with open(os.path.join(args.out, "tables.json"), "w") as f:
         json.dump({"table1": table1, "table2": {"step": n, "step_size": 0.0071,
                                                   "relative_residuals": table2}}, f, indent=1)
+    bar_chart(args.svg + "_table1.svg",
+              ["AL" if r["method"] == "al" else "P 1e%d" % round(math.log10(r["eps_N"])) for r in table1],
+              ["the paper", "mortise"], [PAPER_TABLE1, [r["largest_first_step"] for r in table1]],
+              "largest first step |Uz|")
+    line_chart(args.svg + "_table2.svg",
+               [("the paper", list(enumerate(PAPER_TABLE2))), ("mortise", list(enumerate(table2)))],
+               "Newton iteration of step 10 (AL, size 0.0071)", "|r| / |r_0|", log_y=True)
 
 
 if __name__ == "__main__":
