@@ -38,10 +38,15 @@ NurbsPatch::NurbsPatch(std::vector<KnotVector> knot_vectors, ControlNet control_
                                                          << " weights (one per control point), got "
                                                          << weights_.size());
   for (int a = 0; a < expected; ++a) {
-    MORTISE_CHECK(control_points_.row(a).allFinite(),
-                  "control point " << a << " has a coordinate that is not a finite number");
-    MORTISE_CHECK(std::isfinite(weights_[a]) && weights_[a] > 0.0,
-                  "weight " << a << " is " << weights_[a] << "; expected a positive number");
+    MORTISE_CHECK(control_points_.row(a).allFinite() &&
+                      control_points_.row(a).cwiseAbs().maxCoeff() <= max_coordinate,
+                  "control point " << a
+                                   << " has a coordinate that is not a finite number of "
+                                      "magnitude at most "
+                                   << max_coordinate);
+    MORTISE_CHECK(weights_[a] >= 1.0 / max_weight && weights_[a] <= max_weight,
+                  "weight " << a << " is " << weights_[a]
+                            << "; expected a number in [1e-100, 1e100]");
   }
 }
 

@@ -48,6 +48,12 @@ std::string side_name(Side side);
 /// Inverse of side_name; throws mortise::Error for an unknown name.
 Side side_from_name(const std::string& name);
 
+/// The bounds of a patch's data: weights in [1 / max_weight, max_weight] and coordinates of at
+/// most max_coordinate in magnitude, so that the homogeneous coordinates w x and every rational
+/// basis R = w N / (w . N), its derivatives and refinements stay finite numbers.
+inline constexpr double max_weight = 1e100;
+inline constexpr double max_coordinate = 1e100;
+
 class NurbsPatch {
 public:
   NurbsPatch() = default;

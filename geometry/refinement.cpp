@@ -381,30 +381,49 @@ NurbsPatch refine(const NurbsPatch& patch, int direction, int t, const std::vect
   return elevate_degree(insert_knots(patch, direction, knots), direction, t);
 }
 
-std::vector<double> graded_knots(double a, double b, const Grading& grading) {
+void check_grading(const Grading& grading) {
   const int n = grading.n_elements;
   MORTISE_CHECK(n >= 1, "a grading needs at least one element, got " << n);
-  std::vector<double> sizes; // element lengths from the refined side on, fractions of b - a
   if (grading.law == Grading::Law::piecewise_uniform) {
     const double f = grading.fraction_elements;
     const double l = grading.fraction_length;
-    MORTISE_CHECK(f > 0.0 && f < 1.0, "the fraction of elements " << f
-                                                                  << " must lie strictly between 0 "
-                                                                     "and 1");
-    MORTISE_CHECK(l > 0.0 && l < 1.0, "the fraction of length " << l
-                                                                << " must lie strictly between 0 "
-                                                                   "and 1");
-    const int n_fine = static_cast<int>(std::lround(f * n));
+    MORTISE_CHECK(f > 0.0 && f < 1.0,
+                  "the fraction of elements " << f << " must lie strictly between 0 and 1");
+    MORTISE_CHECK(l > 0.0 && l < 1.0,
+                  "the fraction of length " << l << " must lie strictly between 0 and 1");
+    const long n_fine = std::lround(f * n);
     MORTISE_CHECK(n_fine >= 1 && n_fine < n, "a grading of " << n << " elements with fraction " << f
-                                                             << " leaves a zone without elements; "
-                                                                "use more elements");
-    sizes.assign(n_fine, l / n_fine);
-    sizes.insert(sizes.end(), n - n_fine, (1.0 - l) / (n - n_fine));
+                                                             << " leaves a zone without "
+                                                                "elements; use more elements");
+    // the two zones' element lengths l / n_fine and (1 - l) / (n - n_fine)
+    const double fine = l / static_cast<double>(n_fine);
+    const double coarse = (1.0 - l) / static_cast<double>(n - n_fine);
+    MORTISE_CHECK(std::min(fine, coarse) >= 1e-12 * std::max(fine, coarse),
+                  "a grading of " << n << " elements with fractions " << f << " and " << l
+                                  << " makes elements 1e12 times smaller than others");
   } else {
     const double r = grading.ratio;
     MORTISE_CHECK(r > 0.0 && std::isfinite(r), "the geometric ratio " << r << " must be positive");
+    // the smallest element is r^-(n-1) (r > 1) or r^(n-1) (r < 1) of the largest
+    MORTISE_CHECK((n - 1) * std::abs(std::log10(r)) <= 12.0,
+                  "a geometric grading of " << n << " elements with ratio " << r
+                                            << " makes elements more than 1e12 times smaller "
+                                               "than others");
+  }
+}
+
+std::vector<double> graded_knots(double a, double b, const Grading& grading) {
+  check_grading(grading);
+  const int n = grading.n_elements;
+  std::vector<double> sizes; // element lengths from the refined side on, fractions of b - a
+  if (grading.law == Grading::Law::piecewise_uniform) {
+    const double l = grading.fraction_length;
+    const int n_fine = static_cast<int>(std::lround(grading.fraction_elements * n));
+    sizes.assign(n_fine, l / n_fine);
+    sizes.insert(sizes.end(), n - n_fine, (1.0 - l) / (n - n_fine));
+  } else {
     double size = 1.0;
-    for (int e = 0; e < n; ++e, size *= r)
+    for (int e = 0; e < n; ++e, size *= grading.ratio)
       sizes.push_back(size);
     double total = 0.0;
     for (const double s : sizes)

@@ -61,7 +61,12 @@ struct Grading {
   double ratio = 1.0;
 };
 
-/// The n_elements - 1 interior knots of the grading law on [a, b], increasing.
+/// Throws naming what is wrong unless the law makes n_elements elements of positive length, none
+/// less than 1e-12 of the largest (O(1): no knot is computed).
+void check_grading(const Grading& grading);
+
+/// The n_elements - 1 interior knots of the grading law on [a, b], increasing (check_grading
+/// first).
 std::vector<double> graded_knots(double a, double b, const Grading& grading);
 
 /// Inserts the graded knots of `grading` into `direction` (knots already present are not

@@ -101,7 +101,17 @@ RefinementOptions parse_refinement_options(const std::vector<std::string>& eleva
       grading.fraction_elements = parse_number(parts[2], "grade", spec);
       grading.fraction_length = parse_number(parts[3], "grade", spec);
     }
-    graded_knots(0.0, 1.0, grading); // validates the law now, with the option in the message
+    // the law and the size checked here, where the elements are counted, with the option named
+    MORTISE_CHECK(grading.n_elements <= refinement_limit(),
+                  "--grade " << spec << ": " << grading.n_elements << " elements, more than the "
+                             << refinement_limit()
+                             << " control points mortise refines to (--max-control-points "
+                                "raises it)");
+    try {
+      check_grading(grading);
+    } catch (const Error& error) {
+      throw Error("--grade " + spec + ": " + error.what());
+    }
     options.directions[directions[0]].grading = grading;
   }
   if (order == "elevate-first")

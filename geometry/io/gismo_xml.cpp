@@ -161,9 +161,12 @@ NurbsPatch geometry_in(const pugi::xml_node& geometry, const XmlContext& at) {
       at.fail(basis.child("weights"),
               "expected " + std::to_string(n) + " weights, got " + std::to_string(weights.size()));
     for (long a = 0; a < n; ++a) {
-      if (!(weights[a] > 0.0))
-        at.fail(basis.child("weights"), "weight " + std::to_string(a) + " is " +
-                                            std::to_string(weights[a]) + "; expected > 0");
+      if (!(weights[a] >= 1.0 / max_weight && weights[a] <= max_weight)) {
+        std::ostringstream weight;
+        weight << weights[a];
+        at.fail(basis.child("weights"), "weight " + std::to_string(a) + " is " + weight.str() +
+                                            "; expected a number in [1e-100, 1e100]");
+      }
       w[a] = weights[a];
     }
   }

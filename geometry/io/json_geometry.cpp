@@ -89,9 +89,13 @@ NurbsPatch patch_at(const Json& j, const Context& at, std::string& name) {
                          " weights (one per control point), got " + std::to_string(w.size()));
     for (long a = 0; a < n; ++a) {
       weights[a] = number_at(w[a], at["weights"][a]);
-      if (!(weights[a] > 0.0))
-        at["weights"][a].fail("weight " + std::to_string(weights[a]) +
-                              " is not positive; weights must be > 0");
+      if (!(weights[a] >= 1.0 / max_weight && weights[a] <= max_weight)) {
+        std::ostringstream weight;
+        weight << weights[a];
+        at["weights"][a].fail("weight " + weight.str() +
+                              (weights[a] > 0.0 ? " is out of range" : " is not positive") +
+                              "; weights must lie in [1e-100, 1e100]");
+      }
     }
   }
   try {
