@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdio>
 #include <ctime>
+#include <exception>
 #include <sstream>
 #include <sys/resource.h>
 #include <vector>
@@ -121,16 +122,20 @@ double peak_resident_mebibytes() {
 
 namespace {
 std::atomic<int> innermost_phase{-1}; ///< for current_phase(), read by other threads
-}
+int unwound_phase = -1;               ///< for phase_left_by_exception()
+} // namespace
 
-PhaseTimer::PhaseTimer(Phase phase) {
+PhaseTimer::PhaseTimer(Phase phase) : phase_(phase), uncaught_(std::uncaught_exceptions()) {
   credit_innermost(); // pauses the enclosing phase
   running().open.push_back(phase);
   ++table().calls[static_cast<int>(phase)];
   innermost_phase = static_cast<int>(phase);
+  unwound_phase = -1;
 }
 
 PhaseTimer::~PhaseTimer() {
+  if (std::uncaught_exceptions() > uncaught_ && unwound_phase < 0)
+    unwound_phase = static_cast<int>(phase_);
   credit_innermost();
   running().open.pop_back(); // the enclosing phase resumes from now
   innermost_phase = running().open.empty() ? -1 : static_cast<int>(running().open.back());
@@ -139,6 +144,10 @@ PhaseTimer::~PhaseTimer() {
 const char* current_phase() {
   const int p = innermost_phase;
   return p < 0 ? nullptr : phase_name(static_cast<Phase>(p));
+}
+
+const char* phase_left_by_exception() {
+  return unwound_phase < 0 ? nullptr : phase_name(static_cast<Phase>(unwound_phase));
 }
 
 std::string readable_seconds(double seconds) {

@@ -52,11 +52,19 @@ public:
   ~PhaseTimer();
   PhaseTimer(const PhaseTimer&) = delete;
   PhaseTimer& operator=(const PhaseTimer&) = delete;
+
+private:
+  Phase phase_;
+  int uncaught_; ///< std::uncaught_exceptions() at the start: more at the end is an unwinding
 };
 
 /// The name of the phase being timed now (the innermost PhaseTimer), or nullptr; safe to call
 /// from another thread (a progress display).
 const char* current_phase();
+
+/// The innermost phase that the last exception left (its PhaseTimer the first to be unwound),
+/// or nullptr if none since a phase last started: where a caught std::bad_alloc happened.
+const char* phase_left_by_exception();
 
 /// The table printed at the end of a run: per phase its calls, wall and CPU seconds and share of
 /// the wall time `total_wall` (the rest is "other"), then the peak memory.

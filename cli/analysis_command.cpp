@@ -2,6 +2,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include "cli/option_checks.hpp"
 #include "cli/run_log.hpp"
 #include "cli/run_scene.hpp"
 
@@ -17,8 +18,8 @@
 namespace mortise {
 namespace {
 
-/// Set by SIGINT or SIGTERM: the run stops before its next Newton iteration (a second signal
-/// ends the process at once).
+/// Set by SIGINT, SIGTERM or SIGHUP (a closed terminal): the run stops before its next Newton
+/// iteration (a second signal ends the process at once).
 volatile std::sig_atomic_t stop_signal = 0;
 
 void on_stop_signal(int signal) {
@@ -32,6 +33,7 @@ void stop_on_signals() {
   action.sa_flags = SA_RESETHAND;
   sigaction(SIGINT, &action, nullptr);
   sigaction(SIGTERM, &action, nullptr);
+  sigaction(SIGHUP, &action, nullptr);
 }
 
 } // namespace
@@ -41,7 +43,7 @@ void add_analysis_command(CLI::App& app, std::function<int()>& run) {
     std::string scene, output;
     std::vector<std::string> overrides;
     int threads = 0;
-    bool quiet = false, verbose = false, check = false;
+    bool quiet = false, verbose = false, check = false, wait = false;
   };
   auto o = std::make_shared<Options>();
   CLI::App* analyze = app.add_subcommand(
@@ -59,14 +61,17 @@ void add_analysis_command(CLI::App& app, std::function<int()>& run) {
                    "The most control points a body's refinement may make (default 1e8: about "
                    "3 GiB of coordinates alone); past it the scene is refused before anything "
                    "is allocated")
-      ->check(CLI::PositiveNumber);
+      ->check(finite_positive);
   analyze
       ->add_option_function<double>(
           "--max-memory", [](double gib) { memory_limit() = gib * (1 << 30); },
           "The most memory (GiB) a body's elements and tangent may take by mortise's estimate "
           "(default: the machine's physical memory); past it the scene is refused before the "
           "body is discretized")
-      ->check(CLI::PositiveNumber);
+      ->check(finite_positive);
+  analyze->add_flag("--wait", o->wait,
+                    "If another run writes into the output folder, wait for it to end (without: "
+                    "the run is refused at once, naming the other)");
   analyze->add_flag("-q,--quiet", o->quiet, "Print only the summary");
   analyze->add_flag("-v,--verbose", o->verbose, "Print every Newton iteration");
   analyze->add_option("--set", o->overrides,
@@ -76,7 +81,9 @@ void add_analysis_command(CLI::App& app, std::function<int()>& run) {
                     "Read and discretize the scene, print what would run (bodies, dofs, steps, "
                     "contact pairs, the tangent's size and the memory so far) and stop: nothing "
                     "is solved or written");
-  analyze->callback([&run, o] {
+  analyze->callback([&run, o, analyze] {
+    if (analyze->count("--output") && o->output.empty())
+      throw CLI::ValidationError("--output", "the output folder must not be empty");
     run = [o] {
       if (o->threads > 0)
         omp_set_num_threads(o->threads);
@@ -84,11 +91,13 @@ void add_analysis_command(CLI::App& app, std::function<int()>& run) {
       options.verbosity =
           o->quiet ? Verbosity::quiet : (o->verbose ? Verbosity::verbose : Verbosity::normal);
       options.check = o->check;
+      options.wait = o->wait;
       options.live_line = stdout_is_terminal();
       stop_on_signals();
       options.stop_requested = [] { return stop_signal != 0; };
+      options.interrupt_status = [] { return 128 + stop_signal; };
       const RunSummary summary = run_scene(options, std::cout);
-      if (summary.exit_status == 130) {
+      if (summary.last.interrupted) {
         const int done = summary.last.step - 1;
         std::cerr << "mortise: " << o->scene << ": interrupted (" << strsignal(stop_signal)
                   << ") in step " << summary.last.step << "; "

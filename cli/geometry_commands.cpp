@@ -2,6 +2,8 @@
 
 #include <CLI/CLI.hpp>
 
+#include "cli/option_checks.hpp"
+
 #include "core/error.hpp"
 #include "geometry/constructors.hpp"
 #include "geometry/io/file_utilities.hpp"
@@ -441,7 +443,7 @@ void add_refine_command(CLI::App& app, std::function<int()>& run) {
       ->add_option("--max-control-points", refinement_limit(),
                    "The most control points the refinement may make (default 1e8: about 3 GiB "
                    "of coordinates alone); past it the command is refused before it allocates")
-      ->check(CLI::PositiveNumber);
+      ->check(finite_positive);
   refine->add_option("--order", o->order,
                      "elevate-first (default: k-refinement, new knots get continuity C^{p-1} of "
                      "the raised degree) or insert-first (h- then p-refinement)");

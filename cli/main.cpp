@@ -1,9 +1,10 @@
 // mortise: isogeometric contact mechanics, from CAD-like NURBS geometry to contact analysis.
 //
 // This file wires the command line together; the work happens in the libraries. Every
-// mortise::Error and every command-line error is printed as one line "mortise: error: ..." (or
-// CLI11's message) and the exit status is 1; anything else that escapes is an internal error,
-// status 2.
+// mortise::Error, every command-line error and running out of memory is printed as one line
+// "mortise: error: ..." (or CLI11's message) and the exit status is 1; anything else that escapes
+// is an internal error, status 2. SIGXFSZ (a file past the size limit, ulimit -f) is ignored: the
+// write fails and is reported like a full disk.
 
 #include "analysis/linear_solver.hpp"
 #include "cli/analysis_command.hpp"
@@ -14,9 +15,11 @@
 
 #include <CLI/CLI.hpp>
 
+#include <csignal>
 #include <iostream>
 
 int main(int argc, char** argv) {
+  std::signal(SIGXFSZ, SIG_IGN);
   mortise::let_idle_blas_threads_sleep();
   CLI::App app{"mortise: exact NURBS geometry, refinement and isogeometric contact analysis"};
   app.set_version_flag("--version", mortise::version_text);
@@ -34,6 +37,9 @@ int main(int argc, char** argv) {
     return run ? run() : 0;
   } catch (const mortise::Error& e) {
     std::cerr << "mortise: error: " << e.what() << "\n";
+    return 1;
+  } catch (const std::bad_alloc&) {
+    std::cerr << "mortise: error: out of memory (a coarser model, or a machine with more)\n";
     return 1;
   } catch (const std::exception& e) {
     std::cerr << "mortise: internal error: " << e.what() << "\n";

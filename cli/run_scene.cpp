@@ -4,6 +4,7 @@
 #include "cli/version.hpp"
 
 #include "analysis/discretization.hpp"
+#include "analysis/io/output_folder.hpp"
 #include "analysis/io/results.hpp"
 #include "analysis/io/scene_file.hpp"
 #include "analysis/static_solver.hpp"
@@ -212,7 +213,7 @@ void finish_run(const RunOptions& options, const Scene& scene, const ContactScen
   if (!last.converged) {
     writer.finish(solver, &last, seconds_since(start));
     print_times();
-    summary.exit_status = last.interrupted ? 130 : 1;
+    summary.exit_status = last.interrupted ? options.interrupt_status() : 1;
     if (!last.interrupted) { // (into the log too: the error line of the run)
       summary.message = failure_message(options, scene, last, directory);
       std::cerr << "mortise: error: " << summary.message << "\n";
@@ -224,6 +225,38 @@ void finish_run(const RunOptions& options, const Scene& scene, const ContactScen
   out << directory << ": " << scene.steps << " steps converged, " << solver.n_solves()
       << " linear solves, " << readable_seconds(summary.seconds) << "\n";
   print_results(scene, contact_scene, solver, contact, contact_writer, summary, out);
+}
+
+/// A run that ends in an error (an output that cannot be written, memory run out): summary.json
+/// says "failed" and why, if it can still be written; throws the Error the run ends with (with
+/// the summary's failure in it, if the summary could not be written: the run's last line).
+[[noreturn]] void fail_run(const std::string& reason, const MortarContact* contact,
+                           ContactResultWriter* contact_writer, ResultWriter& writer,
+                           const StaticSolver& solver, double seconds, StepRecord& writing) {
+  writing.failure = reason;
+  writing.converged = false;
+  try {
+    if (contact)
+      contact_writer->finish(*contact, writer);
+  } catch (const Error&) { // (secondary: the summary says why the run failed)
+  }
+  try {
+    writer.finish(solver, &writing, seconds);
+  } catch (const Error& e) {
+    throw Error(reason + "; and " + writer.directory() + "/summary.json could not be written (" +
+                e.what() + "): the run's status is failed");
+  }
+  throw Error(reason);
+}
+
+/// Where the memory ran out: the phase being timed and the memory in use.
+std::string out_of_memory_message() {
+  std::ostringstream message;
+  const char* phase = phase_left_by_exception();
+  message << "out of memory" << (phase ? std::string(" in the phase \"") + phase + "\"" : "")
+          << " (peak resident memory " << std::setprecision(4) << peak_resident_mebibytes()
+          << " MiB; a coarser model, fewer threads or a machine with more memory)";
+  return message.str();
 }
 
 std::string log_header(const RunOptions& options, const std::string& scene_text) {
@@ -256,23 +289,26 @@ RunSummary run_scene(const RunOptions& options, std::ostream& out) {
   StaticSolver solver(scene.bodies, scene.loads, scene.newton, scene.linear_solver);
   // Contact adds multipliers and its share of the system; a scene without pairs has none.
   std::optional<MortarContact> contact;
-  std::optional<ContactResultWriter> contact_writer;
   if (!contact_scene.pairs.empty()) {
     contact.emplace(std::move(contact_scene.pairs), solver.dofs());
     solver.add_contribution(*contact);
-    if (!options.check)
-      contact_writer.emplace(scene, contact_scene, directory);
   }
   const MortarContact* pairs = contact ? &*contact : nullptr;
   if (options.check) {
     report_check(options.scene, scene, solver, pairs, out);
     return summary;
   }
-  ResultWriter writer(scene, directory);
+  OutputFolder folder(directory, "mortise analyze " + options.scene + " -o " + directory,
+                      options.wait);
+  ResultWriter writer(scene, folder);
+  std::optional<ContactResultWriter> contact_writer;
+  if (contact)
+    contact_writer.emplace(scene, contact_scene, directory);
   // What is printed from here (std::cout, std::cerr), and every Newton iteration, also goes to
   // OUT/mortise.log.
-  RunLog log(directory + "/mortise.log", log_header(options, scene_text));
   writer.add_file("mortise.log");
+  RunLog log(directory + "/mortise.log", log_header(options, scene_text));
+  writer.start(solver);
   solver.set_stop_request(options.stop_requested);
   if (options.verbosity != Verbosity::quiet)
     print_scene(options, scene, solver, pairs, out);
@@ -295,22 +331,21 @@ RunSummary run_scene(const RunOptions& options, std::ostream& out) {
     if (options.verbosity != Verbosity::quiet)
       print_step(step, scene.steps, pairs, seconds_since(start), out);
   };
+  auto fail = [&](const std::string& reason) {
+    fail_run(reason, contact ? &*contact : nullptr, contact ? &*contact_writer : nullptr, writer,
+             solver, seconds_since(start), writing);
+  };
   try {
     summary.last = solver.run(scene.steps, on_step, Verbosity::verbose, iterations);
+    finish_run(options, scene, contact_scene, solver, pairs, contact ? &*contact_writer : nullptr,
+               writer, start, summary, out);
   } catch (const Error& e) {
-    // An output that cannot be written (a full disk): summary.json says so, if it still can.
-    writing.failure = e.what();
-    writing.converged = false;
-    try {
-      if (contact)
-        contact_writer->finish(*contact, writer);
-      writer.finish(solver, &writing, seconds_since(start));
-    } catch (const Error&) {
-    }
+    if (writing.failure.empty())
+      fail(e.what());
     throw;
+  } catch (const std::bad_alloc&) {
+    fail(out_of_memory_message());
   }
-  finish_run(options, scene, contact_scene, solver, pairs, contact ? &*contact_writer : nullptr,
-             writer, start, summary, out);
   return summary;
 }
 

@@ -25,12 +25,16 @@ struct RunOptions {
   bool check = false;     ///< read and discretize, print what would run, solve nothing
   bool live_line = false; ///< the Newton iterations on one live terminal line
   std::function<bool()> stop_requested; ///< asked before every iteration (a signal's flag)
+  bool wait = false; ///< wait for another run that holds the output folder (else refused)
+  /// The exit status of an interruption by stop_requested (128 + the signal's number).
+  std::function<int()> interrupt_status = [] { return 130; };
 };
 
 /// What a run did, beside the files it wrote.
 struct RunSummary {
-  /// 0: every step converged (or --check); 1: a step failed (`message` says which and why, and
-  /// it is in OUT/mortise.log); 130: interrupted.
+  /// 0: every step converged (or --check); 1: a step failed or an output could not be written
+  /// (`message` says which and why, and it is in OUT/mortise.log); interrupt_status():
+  /// interrupted.
   int exit_status = 0;
   std::string message;
   std::string directory;
@@ -49,7 +53,8 @@ struct RunSummary {
 };
 
 /// Runs a scene; throws mortise::Error where the scene cannot be read or its output folder not
-/// made (before anything is solved).
+/// taken (before anything is solved: analysis/io/output_folder.hpp). Running out of memory is a
+/// failed run (exit status 1, the phase it happened in named) like any other.
 RunSummary run_scene(const RunOptions& options, std::ostream& out);
 
 } // namespace mortise

@@ -2,16 +2,18 @@
 # Builds the libFuzzer targets of fuzz/ with clang (ASan, UBSan) in build-fuzz/ and runs each for
 # SECONDS (default 60) on a seed corpus from samples/ and tests/data/. New inputs and any crash
 # go to out/fuzz/TARGET/; the script fails if a target finds anything.
-# Usage: scripts/fuzz.sh [SECONDS] [TARGET ...]   (TARGET: geometry_json gismo_xml scene msh)
+# Usage: scripts/fuzz.sh [SECONDS] [TARGET ...]
+#        (TARGET: geometry_json gismo_xml scene msh overrides)
 #        scripts/fuzz.sh ci   (CI: a fixed seed and a fixed number of inputs per target, about a
 #                              minute each, so that a CI run repeats a run that passed here)
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 seconds=${1:-60}
 shift || true
-declare -A ci_runs=([geometry_json]=150000 [gismo_xml]=150000 [scene]=40000 [msh]=20000)
+declare -A ci_runs=([geometry_json]=150000 [gismo_xml]=150000 [scene]=40000 [msh]=20000
+                    [overrides]=20000)
 targets=("$@")
-((${#targets[@]})) || targets=(geometry_json gismo_xml scene msh)
+((${#targets[@]})) || targets=(geometry_json gismo_xml scene msh overrides)
 build="$root/build-fuzz"
 CXX=clang++ CC=clang cmake -S "$root" -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
   -DMORTISE_FUZZ=ON -DMORTISE_BUILD_TESTS=OFF -DMORTISE_BUILD_BENCH=OFF > /dev/null
@@ -49,6 +51,7 @@ done
 "$build/cli/mortise" convert "$root/samples/geometry/die.json" --to lagrange --msh-version 2.2 \
   -o "$work/msh/seeds/die_v22.msh" > /dev/null
 cp "$root/tests/data/damaged.msh" "$work/msh/seeds/"
+seed overrides "$root"/fuzz/seeds/overrides/*.txt
 status=0
 for t in "${targets[@]}"; do
   mkdir -p "$work/$t/corpus"

@@ -79,19 +79,23 @@ std::string csv_field(const std::string& text) {
 
 } // namespace
 
-ResultWriter::ResultWriter(const Scene& scene, std::string directory)
-    : scene_(scene), directory_(std::move(directory)) {
-  std::error_code error;
-  std::filesystem::create_directories(directory_, error);
-  MORTISE_CHECK(!error && std::filesystem::is_directory(directory_, error),
-                directory_ << ": cannot create the output directory (" << error.message() << ")");
-  const std::filesystem::path manifest = std::filesystem::path(directory_) / "manifest.txt";
-  if (std::filesystem::is_regular_file(manifest, error)) {
-    std::istringstream listed(read_text_file(manifest.string()));
-    for (std::string name; std::getline(listed, name);)
-      if (!name.empty() && name.find('/') == std::string::npos && name != "." && name != "..")
-        std::filesystem::remove(std::filesystem::path(directory_) / name, error);
-    std::filesystem::remove(manifest, error);
+ResultWriter::ResultWriter(const Scene& scene, OutputFolder& folder)
+    : scene_(scene), folder_(folder), directory_(folder.directory()) {}
+
+void ResultWriter::start(const StaticSolver& solver) {
+  try {
+    write_summary(solver, nullptr, -1.0);
+  } catch (const Error& error) {
+    // A disk full from the start: the reserve given up (the run goes on without one).
+    try {
+      if (folder_.free_reserve()) {
+        write_summary(solver, nullptr, -1.0);
+        return;
+      }
+    } catch (const Error&) {
+    }
+    throw Error(directory_ + "/summary.json could not be written (" + error.what() +
+                "): the run's status is failed, nothing was solved");
   }
 }
 
@@ -131,11 +135,11 @@ void ResultWriter::write_reaction_history() {
     }
     csv << "\n";
   }
+  folder_.claim("reactions.csv");
   write_text_file_atomically(directory_ + "/reactions.csv", csv.str());
-  files_.insert("reactions.csv");
   if (!scene_.reaction_groups.empty()) {
+    folder_.claim("reactions.svg");
     write_text_file_atomically(directory_ + "/reactions.svg", reaction_plots());
-    files_.insert("reactions.svg");
   }
 }
 
@@ -161,6 +165,7 @@ void ResultWriter::write_step(const StepRecord& record, const StaticSolver& solv
       projecting.reset();
       const std::string file = step_file(body.name, static_cast<int>(written_.size()));
       const std::string path = directory_ + "/" + file;
+      folder_.claim(file);
       if (model.nurbs) {
         // the deformed exact geometry: control points moved by their displacements
         MultiPatch deformed = *model.nurbs;
@@ -188,7 +193,6 @@ void ResultWriter::write_step(const StepRecord& record, const StaticSolver& solv
                            time);
       }
       written.files.push_back(file);
-      files_.insert(file);
     }
     written_.push_back(written);
   };
@@ -197,8 +201,8 @@ void ResultWriter::write_step(const StepRecord& record, const StaticSolver& solv
     // once, with the first frames.
     if (written_.empty()) {
       write_frame(0, 0.0, Eigen::VectorXd::Zero(solver.displacement().size()));
+      folder_.claim("open_in_paraview.py");
       write_paraview_script();
-      files_.insert("open_in_paraview.py");
     }
     write_frame(record.step, record.time, solver.displacement());
     // one .pvd time series per body
@@ -206,12 +210,14 @@ void ResultWriter::write_step(const StepRecord& record, const StaticSolver& solv
       std::vector<std::pair<double, std::string>> series;
       for (const Written& w : written_)
         series.emplace_back(w.time, w.files[b]);
+      folder_.claim(scene_.bodies[b].name + ".pvd");
       write_pvd(directory_ + "/" + scene_.bodies[b].name + ".pvd", series);
-      files_.insert(scene_.bodies[b].name + ".pvd");
     }
   }
   if (history_rewrite_due(steps_.size())) // ("running", with the steps so far)
     write_summary(solver, nullptr, -1.0);
+  if (steps_.size() == 1) // the first result: the previous run's files go
+    folder_.release_previous();
 }
 
 /// Per reaction group and component: (name, the history over the steps (time, value)).
@@ -329,9 +335,46 @@ void ResultWriter::set_summary_section(const std::string& key, const std::string
 
 void ResultWriter::finish(const StaticSolver& solver, const StepRecord* failed, double seconds) {
   const PhaseTimer timer(Phase::output);
-  if (!steps_.empty())
-    write_reaction_history();
-  write_summary(solver, failed, seconds);
+  std::string summary;
+  try {
+    summary = write_summary(solver, failed, seconds); // the status first
+  } catch (const Error&) {
+    // A full disk: the reserve given up for the status, and the summary written again.
+    if (!folder_.free_reserve())
+      throw;
+    summary = write_summary(solver, failed, seconds);
+  }
+  try {
+    if (!steps_.empty())
+      write_reaction_history();
+    if (scene_.output.report)
+      write_report(summary);
+    folder_.write_manifest();
+  } catch (const Error& error) {
+    if (failed) // the status says why the run failed; what is missing beside it is secondary
+      return;
+    // never "converged" when the run ends in an error
+    StepRecord output_failure;
+    output_failure.step = steps_.empty() ? 1 : steps_.back().step + 1;
+    output_failure.time = steps_.empty() ? 0.0 : steps_.back().time;
+    output_failure.converged = false;
+    output_failure.failure = error.what();
+    folder_.free_reserve();
+    write_summary(solver, &output_failure, seconds);
+    throw;
+  }
+}
+
+void ResultWriter::write_report(const std::string& summary) {
+  folder_.claim("report.html");
+  std::vector<ReportFigure> figures;
+  for (const std::string& name : folder_.claimed())
+    if (name.size() > 4 && name.substr(name.size() - 4) == ".svg")
+      figures.push_back({name, read_text_file(directory_ + "/" + name)});
+  const std::set<std::string>& files = folder_.claimed();
+  write_text_file_atomically(
+      directory_ + "/report.html",
+      html_report(nlohmann::ordered_json::parse(summary), figures, {files.begin(), files.end()}));
 }
 
 namespace {
@@ -404,8 +447,8 @@ OrderedJson failure_json(const StepRecord& failed) {
 
 } // namespace
 
-void ResultWriter::write_summary(const StaticSolver& solver, const StepRecord* failed,
-                                 double seconds) {
+std::string ResultWriter::write_summary(const StaticSolver& solver, const StepRecord* failed,
+                                        double seconds) {
   using Json = nlohmann::ordered_json;
   Json summary;
   summary["scene"] = scene_.source;
@@ -447,23 +490,10 @@ void ResultWriter::write_summary(const StaticSolver& solver, const StepRecord* f
   timing["total"] = {{"wall", seconds >= 0 ? seconds : 0.0}, {"cpu", process_cpu_seconds()}};
   timing["peak_resident_mib"] = peak_resident_mebibytes();
   summary["timing"] = timing;
-  write_text_file_atomically(directory_ + "/summary.json", summary.dump(1) + "\n");
-  files_.insert("summary.json");
-  if (scene_.output.report && (failed || seconds >= 0)) { // at the end of the run
-    files_.insert("report.html");
-    std::vector<ReportFigure> figures;
-    for (const std::string& name : files_)
-      if (name.size() > 4 && name.substr(name.size() - 4) == ".svg")
-        figures.push_back({name, read_text_file(directory_ + "/" + name)});
-    write_text_file_atomically(directory_ + "/report.html",
-                               html_report(summary, figures, {files_.begin(), files_.end()}));
-  }
-  // The manifest last: it lists what is there.
-  files_.insert("manifest.txt");
-  std::string manifest;
-  for (const std::string& name : files_)
-    manifest += name + "\n";
-  write_text_file_atomically(directory_ + "/manifest.txt", manifest);
+  folder_.claim("summary.json");
+  std::string text = summary.dump(1) + "\n";
+  write_text_file_atomically(directory_ + "/summary.json", text);
+  return text;
 }
 
 } // namespace mortise

@@ -9,10 +9,10 @@
 //   open_in_paraview.py  a ParaView (pvpython) script: every series with curved cells;
 //   report.html    the run for a browser (report.hpp).
 
+#include "analysis/io/output_folder.hpp"
 #include "analysis/scene.hpp"
 #include "analysis/static_solver.hpp"
 
-#include <set>
 #include <string>
 #include <vector>
 
@@ -31,21 +31,25 @@ bool history_rewrite_due(std::size_t rows);
 
 class ResultWriter {
 public:
-  /// Creates `directory` if needed. A run owns its folder through `manifest.txt`, the list of
-  /// the files it wrote: the files an earlier run listed there are removed first (files that
-  /// no run of mortise wrote are left alone), so that no step file of a longer earlier run
-  /// sits beside the new ones.
-  ResultWriter(const Scene& scene, std::string directory);
+  /// Writes into `folder` (output_folder.hpp: every file claimed before it is written, the
+  /// previous run's files removed once the first step's are written).
+  ResultWriter(const Scene& scene, OutputFolder& folder);
 
+  /// summary.json as "running", before the first step (on a full disk with the folder's reserve
+  /// given up for it); throws mortise::Error if it cannot be written.
+  void start(const StaticSolver& solver);
   /// Records step `record` of the converged state of `solver`; writes the VTK files if `vtu`.
   void write_step(const StepRecord& record, const StaticSolver& solver, bool vtu);
-  /// Writes the reaction history and summary.json with the final status (a failed step and its
-  /// reason, if any).
+  /// Writes summary.json with the final status (a failed step and its reason, if any) first
+  /// (on a full disk with the folder's reserve given up for it), then the reaction history, the
+  /// report and the manifest. Throws mortise::Error if summary.json cannot be written, or if
+  /// another file cannot be written in a run that did not fail otherwise: summary.json then says
+  /// "failed" and why.
   void finish(const StaticSolver& solver, const StepRecord* failed, double seconds);
 
-  const std::string& directory() const { return directory_; }
-  /// Lists a file (a name in the directory) that another stage wrote into it in the manifest.
-  void add_file(const std::string& name) { files_.insert(name); }
+  const std::string& directory() const { return folder_.directory(); }
+  /// Claims a name of the folder for a file that another stage is about to write into it.
+  void add_file(const std::string& name) { folder_.claim(name); }
 
   /// A time series (a .pvd of the directory) that another stage wrote, for open_in_paraview.py:
   /// shown coloured by the point array `field`, with cells curved like those of body `body`.
@@ -57,10 +61,13 @@ public:
 private:
   /// reactions.csv and reactions.svg of the steps so far.
   void write_reaction_history();
-  void write_summary(const StaticSolver& solver, const StepRecord* failed, double seconds);
+  /// summary.json ("running" if seconds < 0 and no step failed); returns its text.
+  std::string write_summary(const StaticSolver& solver, const StepRecord* failed, double seconds);
+  void write_report(const std::string& summary);
   void write_paraview_script() const;
 
   const Scene& scene_;
+  OutputFolder& folder_;
   std::string directory_;
   struct Written {
     int step;
@@ -74,7 +81,6 @@ private:
   reaction_histories(std::size_t group) const;
   std::string reaction_plots() const;
   std::vector<std::pair<std::string, std::string>> sections_;
-  std::set<std::string> files_; ///< written by this run (the manifest)
   struct Series {
     std::string pvd, field;
     int body;

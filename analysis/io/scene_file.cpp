@@ -703,6 +703,8 @@ std::string apply_overrides(const std::string& text, const std::string& source,
     MORTISE_CHECK(equals != std::string::npos && equals > 0,
                   "--set " << entry << ": expected PATH=VALUE, e.g. contact[0].eps_N=100");
     const std::string path = entry.substr(0, equals), value = entry.substr(equals + 1);
+    MORTISE_CHECK(path.front() != '.' && path.back() != '.',
+                  "--set " << entry << ": an empty key in the path");
     // The path as a list of object keys and array indices.
     Json* node = &root;
     std::string walked;
@@ -718,7 +720,8 @@ std::string apply_overrides(const std::string& text, const std::string& source,
         MORTISE_CHECK(node->is_array(), "--set " << entry << ": " << source << ": "
                                                  << (walked.empty() ? "the scene" : walked)
                                                  << " is not an array");
-        const std::size_t index = std::stoul(digits);
+        // (more digits than any array has entries: not converted, which could overflow)
+        const std::size_t index = digits.size() <= 9 ? std::stoul(digits) : node->size();
         MORTISE_CHECK(index < node->size(), "--set " << entry << ": " << source << ": " << walked
                                                      << " has " << node->size() << " entries");
         node = &(*node)[index];
@@ -735,6 +738,10 @@ std::string apply_overrides(const std::string& text, const std::string& source,
                                                 << (walked.empty() ? "the scene" : walked)
                                                 << " is not an object");
       const bool last = end == std::string::npos;
+      // A missing object on the way is made (--set solver.x=1 in a scene without "solver");
+      // a missing array is not: its entries' index would mean nothing.
+      if (!last && !node->contains(key) && path[end] == '.')
+        (*node)[key] = Json::object();
       MORTISE_CHECK(last || node->contains(key), "--set " << entry << ": " << source << ": "
                                                           << (walked.empty() ? "the scene" : walked)
                                                           << " has no \"" << key << "\"");

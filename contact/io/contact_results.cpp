@@ -284,18 +284,18 @@ void ContactResultWriter::write_vtu(const StepRecord& record, const StaticSolver
   for (std::size_t k = 0; k < pairs.size(); ++k) {
     const std::string file =
         step_file(file_name(pairs[k].name), static_cast<int>(written_.size()) + 1);
+    writer.add_file(file);
     write_slave_vtu(scene_, pairs[k], contact.states()[k], solver.displacement(), solver.dofs(),
                     directory_ + "/" + file, record.time);
     files.push_back(file);
-    writer.add_file(file);
   }
   written_.emplace_back(record.time, files);
   for (std::size_t k = 0; k < pairs.size(); ++k) {
     std::vector<std::pair<double, std::string>> series;
     for (const auto& [time, names] : written_)
       series.emplace_back(time, names[k]);
-    write_pvd(directory_ + "/" + file_name(pairs[k].name) + ".pvd", series);
     writer.add_file(file_name(pairs[k].name) + ".pvd");
+    write_pvd(directory_ + "/" + file_name(pairs[k].name) + ".pvd", series);
     writer.add_series(file_name(pairs[k].name) + ".pvd", "contact_pressure", pairs[k].slave.body);
   }
 }

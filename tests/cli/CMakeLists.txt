@@ -3,6 +3,9 @@ set(MORTISE_TEST_LIBS mortise_geometry_io ${VTK_LIBRARIES})
 mortise_test(test_cli test_cli.cpp)
 add_dependencies(test_cli mortise)
 target_compile_definitions(test_cli PRIVATE MORTISE_VERSION="${PROJECT_VERSION}")
+set(MORTISE_TEST_LIBS "")
+mortise_test(test_output_folder test_output_folder.cpp)
+add_dependencies(test_output_folder mortise)
 # The sample regressions run whole contact analyses: once, in the normal build (the sanitizer
 # build runs the unit tests of the same code).
 set(MORTISE_TEST_LIBS mortise_run)

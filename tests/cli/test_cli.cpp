@@ -294,8 +294,12 @@ TEST_F(Cli, AnalyzeSetChangesTheSceneBeforeItIsRead) {
   // a path that leaves the scene, and a value the scene refuses: one error line each
   expect_failure("analyze " + scene + " --set bodies[3].material.E=2 -o " + path("x"),
                  "--set bodies[3].material.E=2: " + scene + ": bodies has 1 entries", path("x"));
+  // (a missing object on the path is made, as for --set solver.max_iterations=3 in a scene
+  // without "solver": a misspelt one is then an unknown key of the scene)
   expect_failure("analyze " + scene + " --set bodies[0].materal.E=2 -o " + path("x"),
-                 "bodies[0] has no \"materal\"", path("x"));
+                 "bodies[0]: unknown key \"materal\"", path("x"));
+  expect_failure("analyze " + scene + " --set bodies[0].refine.grade[0]=2 -o " + path("x"),
+                 "bodies[0].refine has no \"grade\"", path("x"));
   expect_failure("analyze " + scene + " --set steps=-1 -o " + path("x"), "steps", path("x"));
   expect_failure("analyze " + scene + " --set steps -o " + path("x"), "expected PATH=VALUE",
                  path("x"));
@@ -967,11 +971,14 @@ TEST_F(Cli, AShorterRunIntoTheSameFolderLeavesNoFileOfTheFirst) {
   EXPECT_TRUE(fs::exists(out + "/notes.txt"));
   std::ifstream in(out + "/manifest.txt");
   std::set<std::string> listed;
+  std::string signature;
+  std::getline(in, signature);
+  EXPECT_EQ(signature, "# mortise manifest 1");
   for (std::string name; std::getline(in, name);)
     listed.insert(name);
-  std::set<std::string> present;
+  std::set<std::string> present; // (beside the lock, .mortise.lock)
   for (const auto& entry : fs::directory_iterator(out))
-    if (entry.path().filename() != "notes.txt")
+    if (entry.path().filename() != "notes.txt" && entry.path().filename() != ".mortise.lock")
       present.insert(entry.path().filename().string());
   EXPECT_EQ(listed, present);
   for (const char* name : {"cube_0001.vtu", "cube_0002.vtu", "cube.pvd", "summary.json",
