@@ -15,6 +15,7 @@
 #include <sys/ioctl.h>
 #include <thread>
 #include <unistd.h>
+#include <vector>
 
 namespace mortise {
 namespace {
@@ -33,7 +34,7 @@ public:
     const std::lock_guard<std::mutex> lock(mutex_);
     if (shown_ && std::chrono::steady_clock::now() - drawn_ >= std::chrono::milliseconds(900)) {
       const char* phase = current_phase();
-      draw(phase ? std::string("  (") + phase + ")" : std::string());
+      draw(phase ? std::string("(") + phase + ")" : std::string());
     }
   }
   /// Clears the live line; true if there was one.
@@ -71,7 +72,7 @@ protected:
           left_ = -1.0;
         }
       }
-      last_ = first == 0 ? "" : "  " + text;
+      last_ = first == 0 ? "" : text;
       if (live) {
         draw("");
         shown_ = true;
@@ -82,12 +83,13 @@ protected:
   }
 
 private:
-  /// "\r" and "erase to the end of the line" (ANSI), then the step, its last line, `extra` and
-  /// the time; cut to the terminal's width (a line that wraps cannot be replaced).
-  void draw(const std::string& extra) {
-    std::string shown_text = step_ + last_ + extra;
+  /// "\r" and "erase to the end of the line" (ANSI), then the step, its last line, the phase
+  /// and the time, whole fields that fit the terminal's width (a line that wraps cannot be
+  /// replaced): fit_live_line.
+  void draw(const std::string& phase) {
+    std::string shown_text;
     const std::string time =
-        "  [" + readable_seconds(seconds_since_start()) +
+        "[" + readable_seconds(seconds_since_start()) +
         (left_ >= 0
              ? ", about " +
                    readable_seconds(std::max(0.0, left_ - (seconds_since_start() - step_start_))) +
@@ -95,10 +97,10 @@ private:
              : "") +
         "]";
     winsize size{};
-    if (ioctl(STDOUT_FILENO, TIOCGWINSZ, &size) == 0 && size.ws_col > time.size() + 1 &&
-        shown_text.size() + time.size() + 1 > size.ws_col)
-      shown_text.resize(size.ws_col - time.size() - 1);
-    shown_text = "\r\033[K" + shown_text + time;
+    // one column short of the width: a line that fills it makes some terminals wrap
+    const std::size_t width =
+        ioctl(STDOUT_FILENO, TIOCGWINSZ, &size) == 0 && size.ws_col > 1 ? size.ws_col - 1 : 0;
+    shown_text = "\r\033[K" + fit_live_line(step_, last_, phase, time, width);
     terminal_->sputn(shown_text.data(), static_cast<std::streamsize>(shown_text.size()));
     terminal_->pubsync();
     drawn_ = std::chrono::steady_clock::now();
@@ -217,6 +219,58 @@ void RunLog::end_live_line() {
 
 bool stdout_is_terminal() {
   return isatty(STDOUT_FILENO) == 1;
+}
+
+namespace {
+
+/// The runs of `text` between two or more spaces; "iteration" keeps its number.
+std::vector<std::string> live_fields(const std::string& text) {
+  std::vector<std::string> fields;
+  std::size_t at = text.find_first_not_of(' ');
+  while (at != std::string::npos) {
+    std::size_t end = text.find("  ", at);
+    std::string field = text.substr(at, end == std::string::npos ? end : end - at);
+    at = end == std::string::npos ? end : text.find_first_not_of(' ', end);
+    if (field == "iteration" && at != std::string::npos) { // "iteration  3": one field
+      end = text.find("  ", at);
+      field += " " + text.substr(at, end == std::string::npos ? end : end - at);
+      at = end == std::string::npos ? end : text.find_first_not_of(' ', end);
+    }
+    fields.push_back(std::move(field));
+  }
+  return fields;
+}
+
+} // namespace
+
+std::string fit_live_line(const std::string& step, const std::string& iteration,
+                          const std::string& phase, const std::string& time, std::size_t width) {
+  // Every field with its priority (0 first), in the order shown.
+  struct Field {
+    std::string text;
+    int priority;
+    bool kept = false;
+  };
+  std::vector<Field> fields;
+  for (std::string& f : live_fields(step))
+    fields.push_back({std::move(f), 0});
+  const std::vector<std::string> of_iteration = live_fields(iteration);
+  for (std::size_t k = 0; k < of_iteration.size(); ++k)
+    fields.push_back({of_iteration[k], k < 2 ? 1 : 3});
+  if (!phase.empty())
+    fields.push_back({phase, 2});
+  std::size_t used = time.size();
+  for (int priority = 0; priority <= 3; ++priority)
+    for (Field& f : fields)
+      if (f.priority == priority && (width == 0 || used + 2 + f.text.size() <= width)) {
+        f.kept = true;
+        used += 2 + f.text.size();
+      }
+  std::string line;
+  for (const Field& f : fields)
+    if (f.kept)
+      line += f.text + "  ";
+  return width != 0 && time.size() > width ? time.substr(0, width) : line + time;
 }
 
 } // namespace mortise

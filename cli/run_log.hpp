@@ -33,4 +33,11 @@ private:
 /// Whether standard output is a terminal.
 bool stdout_is_terminal();
 
+/// The live line in at most `width` columns (0: no limit), made of whole fields only (the runs
+/// of `step` and `iteration` between two spaces; a number is never cut): the step's fields, the
+/// iteration's number and residual, `phase`, then the iteration's other fields in order as they
+/// fit, and `time` at the end.
+std::string fit_live_line(const std::string& step, const std::string& iteration,
+                          const std::string& phase, const std::string& time, std::size_t width);
+
 } // namespace mortise

@@ -10,6 +10,7 @@ add_dependencies(test_output_folder mortise)
 # build runs the unit tests of the same code).
 set(MORTISE_TEST_LIBS mortise_run)
 mortise_test(test_failing_runs test_failing_runs.cpp)
+mortise_test(test_live_line test_live_line.cpp)
 if(NOT MORTISE_SANITIZE)
   set(MORTISE_TEST_LABEL sample)
   mortise_test(test_samples test_samples.cpp)
