@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Regenerates the geometry files of samples/geometry/ from mortise's constructors (the bodies of
-# the paper's five examples, ../shared/docs/benchmarks.md). Usage: scripts/make_samples.sh [mortise]
+# the paper's five examples, their dimensions in samples/README.md). Usage: scripts/make_samples.sh [mortise]
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 mortise=${1:-"$root/build/cli/mortise"}
