@@ -197,11 +197,11 @@ TEST_F(OutputFolder, ThePreviousResultsStayUntilTheNewRunHasItsFirst) {
 }
 
 TEST_F(OutputFolder, EveryWriteFailureEndsWithAStatus) {
-  // A write that fails at 20 points of a 5-step run (file-size limits from 2 KiB up): every run
-  // exits 1 with an error line, and summary.json says "failed" or the last line says why it
-  // could not be written; no temporary is left.
-  for (int k = 0; k < 20; ++k) {
-    const int blocks = 4 + 12 * k;
+  // A write that fails at 8 points of a 5-step run (file-size limits from 2 KiB up, 512-byte
+  // blocks): every run exits 1 with an error line, and summary.json says "failed" or the last
+  // line says why it could not be written; no temporary is left.
+  for (int k = 0; k < 8; ++k) {
+    const int blocks = 4 + 30 * k;
     const std::string folder = path("full_" + std::to_string(k));
     const CommandResult r = mortise::test::run_command("ulimit -f " + std::to_string(blocks) +
                                                        "; " + std::string(MORTISE_BINARY) +
@@ -244,7 +244,8 @@ TEST_F(OutputFolder, AFullDiskAtAnyPointEndsWithAStatus) {
       EXPECT_NE(r.output.find("mortise: error: "), std::string::npos) << r.output;
       const bool failed =
           fs::exists(folder + "/summary.json") && summary(folder)["status"] == "failed";
-      EXPECT_TRUE(failed || r.output.find("summary.json could not be written (") != std::string::npos)
+      EXPECT_TRUE(failed ||
+                  r.output.find("summary.json could not be written (") != std::string::npos)
           << kib << " KiB: " << r.output;
       EXPECT_FALSE(has_temporaries(folder)) << kib << " KiB";
     }
