@@ -699,6 +699,11 @@ std::string apply_overrides(const std::string& text, const std::string& source,
     return text;
   Json root = json::parse(text, source);
   for (const std::string& entry : overrides) {
+    try { // (a string that is not UTF-8 cannot be written back as JSON)
+      (void)Json(entry).dump();
+    } catch (const nlohmann::json::exception&) {
+      throw Error("--set: an override that is not valid UTF-8 text");
+    }
     const std::size_t equals = entry.find('=');
     MORTISE_CHECK(equals != std::string::npos && equals > 0,
                   "--set " << entry << ": expected PATH=VALUE, e.g. contact[0].eps_N=100");

@@ -301,6 +301,9 @@ TEST_F(Cli, AnalyzeSetChangesTheSceneBeforeItIsRead) {
   expect_failure("analyze " + scene + " --set bodies[0].refine.grade[0]=2 -o " + path("x"),
                  "bodies[0].refine has no \"grade\"", path("x"));
   expect_failure("analyze " + scene + " --set steps=-1 -o " + path("x"), "steps", path("x"));
+  // bytes that are not UTF-8 (fuzz_overrides' first finding: an internal error, exit 2)
+  expect_failure("analyze " + scene + " --set 'description=a\xff' -o " + path("x"),
+                 "--set: an override that is not valid UTF-8 text", path("x"));
   expect_failure("analyze " + scene + " --set steps -o " + path("x"), "expected PATH=VALUE",
                  path("x"));
 }
