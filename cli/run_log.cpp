@@ -87,7 +87,6 @@ private:
   /// and the time, whole fields that fit the terminal's width (a line that wraps cannot be
   /// replaced): fit_live_line.
   void draw(const std::string& phase) {
-    std::string shown_text;
     const std::string time =
         "[" + readable_seconds(seconds_since_start()) +
         (left_ >= 0
@@ -100,7 +99,7 @@ private:
     // one column short of the width: a line that fills it makes some terminals wrap
     const std::size_t width =
         ioctl(STDOUT_FILENO, TIOCGWINSZ, &size) == 0 && size.ws_col > 1 ? size.ws_col - 1 : 0;
-    shown_text = "\r\033[K" + fit_live_line(step_, last_, phase, time, width);
+    const std::string shown_text = "\r\033[K" + fit_live_line(step_, last_, phase, time, width);
     terminal_->sputn(shown_text.data(), static_cast<std::streamsize>(shown_text.size()));
     terminal_->pubsync();
     drawn_ = std::chrono::steady_clock::now();
@@ -226,18 +225,16 @@ namespace {
 /// The runs of `text` between two or more spaces; "iteration" keeps its number.
 std::vector<std::string> live_fields(const std::string& text) {
   std::vector<std::string> fields;
-  std::size_t at = text.find_first_not_of(' ');
-  while (at != std::string::npos) {
-    std::size_t end = text.find("  ", at);
-    std::string field = text.substr(at, end == std::string::npos ? end : end - at);
+  for (std::size_t at = text.find_first_not_of(' '); at != std::string::npos;) {
+    const std::size_t end = text.find("  ", at);
+    fields.push_back(text.substr(at, end == std::string::npos ? end : end - at));
     at = end == std::string::npos ? end : text.find_first_not_of(' ', end);
-    if (field == "iteration" && at != std::string::npos) { // "iteration  3": one field
-      end = text.find("  ", at);
-      field += " " + text.substr(at, end == std::string::npos ? end : end - at);
-      at = end == std::string::npos ? end : text.find_first_not_of(' ', end);
-    }
-    fields.push_back(std::move(field));
   }
+  for (std::size_t k = 0; k + 1 < fields.size(); ++k)
+    if (fields[k] == "iteration") { // "iteration  3": one field
+      fields[k] += " " + fields[k + 1];
+      fields.erase(fields.begin() + static_cast<long>(k) + 1);
+    }
   return fields;
 }
 

@@ -30,8 +30,8 @@ bool is_plain_name(const std::string& name) {
 
 /// The names mortise writes into an output folder: only those may a manifest have removed.
 bool is_output_name(const std::string& name) {
-  static const char* const endings[] = {".vtu",  ".pvd", ".csv", ".svg", ".json",
-                                        ".html", ".log", ".py",  ".png"};
+  static const char* const endings[] = {".vtu",  ".pvd",  ".csv", ".svg",
+                                        ".json", ".html", ".log", ".py"};
   if (!is_plain_name(name) || name.starts_with(".mortise"))
     return false;
   if (name == "manifest.txt")
@@ -48,20 +48,6 @@ std::string lock_holder(int fd) {
   while (!holder.empty() && (holder.back() == '\n' || holder.back() == '\0'))
     holder.pop_back();
   return holder;
-}
-
-/// Writes all of `text` to fd; false if it could not.
-bool write_all(int fd, const std::string& text) {
-  std::size_t done = 0;
-  while (done < text.size()) {
-    const ssize_t n = ::write(fd, text.data() + done, text.size() - done);
-    if (n < 0 && errno == EINTR)
-      continue;
-    if (n <= 0)
-      return false;
-    done += static_cast<std::size_t>(n);
-  }
-  return true;
 }
 
 } // namespace

@@ -335,7 +335,7 @@ void ResultWriter::set_summary_section(const std::string& key, const std::string
 
 void ResultWriter::finish(const StaticSolver& solver, const StepRecord* failed, double seconds) {
   const PhaseTimer timer(Phase::output);
-  std::string summary;
+  nlohmann::ordered_json summary;
   try {
     summary = write_summary(solver, failed, seconds); // the status first
   } catch (const Error&) {
@@ -365,16 +365,15 @@ void ResultWriter::finish(const StaticSolver& solver, const StepRecord* failed, 
   }
 }
 
-void ResultWriter::write_report(const std::string& summary) {
+void ResultWriter::write_report(const nlohmann::ordered_json& summary) {
   folder_.claim("report.html");
   std::vector<ReportFigure> figures;
   for (const std::string& name : folder_.claimed())
     if (name.size() > 4 && name.substr(name.size() - 4) == ".svg")
       figures.push_back({name, read_text_file(directory_ + "/" + name)});
   const std::set<std::string>& files = folder_.claimed();
-  write_text_file_atomically(
-      directory_ + "/report.html",
-      html_report(nlohmann::ordered_json::parse(summary), figures, {files.begin(), files.end()}));
+  write_text_file_atomically(directory_ + "/report.html",
+                             html_report(summary, figures, {files.begin(), files.end()}));
 }
 
 namespace {
@@ -447,8 +446,8 @@ OrderedJson failure_json(const StepRecord& failed) {
 
 } // namespace
 
-std::string ResultWriter::write_summary(const StaticSolver& solver, const StepRecord* failed,
-                                        double seconds) {
+nlohmann::ordered_json ResultWriter::write_summary(const StaticSolver& solver,
+                                                   const StepRecord* failed, double seconds) {
   using Json = nlohmann::ordered_json;
   Json summary;
   summary["scene"] = scene_.source;
@@ -491,9 +490,8 @@ std::string ResultWriter::write_summary(const StaticSolver& solver, const StepRe
   timing["peak_resident_mib"] = peak_resident_mebibytes();
   summary["timing"] = timing;
   folder_.claim("summary.json");
-  std::string text = summary.dump(1) + "\n";
-  write_text_file_atomically(directory_ + "/summary.json", text);
-  return text;
+  write_text_file_atomically(directory_ + "/summary.json", summary.dump(1) + "\n");
+  return summary;
 }
 
 } // namespace mortise

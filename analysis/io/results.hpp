@@ -13,6 +13,8 @@
 #include "analysis/scene.hpp"
 #include "analysis/static_solver.hpp"
 
+#include <nlohmann/json_fwd.hpp>
+
 #include <string>
 #include <vector>
 
@@ -61,9 +63,10 @@ public:
 private:
   /// reactions.csv and reactions.svg of the steps so far.
   void write_reaction_history();
-  /// summary.json ("running" if seconds < 0 and no step failed); returns its text.
-  std::string write_summary(const StaticSolver& solver, const StepRecord* failed, double seconds);
-  void write_report(const std::string& summary);
+  /// summary.json ("running" if seconds < 0 and no step failed); returns what it wrote.
+  nlohmann::ordered_json write_summary(const StaticSolver& solver, const StepRecord* failed,
+                                       double seconds);
+  void write_report(const nlohmann::ordered_json& summary);
   void write_paraview_script() const;
 
   const Scene& scene_;

@@ -25,6 +25,10 @@ void check_written(const std::string& temporary, const std::string& path,
 /// write never leaves a half-written output. Throws mortise::Error naming the file.
 void write_text_file_atomically(const std::string& path, const std::string& content);
 
+/// Writes all of `bytes` to the file descriptor `fd` (again after EINTR and short writes);
+/// false if it could not (errno says why).
+bool write_all(int fd, const std::string& bytes);
+
 /// Renames a finished temporary file to `path` (removing the temporary if that fails); throws
 /// mortise::Error naming `path`. The last step of every atomic write.
 void move_into_place(const std::string& temporary, const std::string& path);

@@ -2,6 +2,7 @@
 
 #include "core/error.hpp"
 #include "geometry/io/byte_stream.hpp"
+#include "geometry/io/file_utilities.hpp"
 
 #include <algorithm>
 #include <cerrno>
@@ -30,19 +31,6 @@ namespace {
 
 // Exit codes of the child (anything else, or a signal, is a crash).
 constexpr int child_ok = 0, child_error = 3, child_out_of_memory = 4, child_exception = 5;
-
-bool write_all(int fd, const std::string& bytes) {
-  std::size_t done = 0;
-  while (done < bytes.size()) {
-    const ssize_t n = ::write(fd, bytes.data() + done, bytes.size() - done);
-    if (n < 0 && errno == EINTR)
-      continue;
-    if (n <= 0)
-      return false;
-    done += static_cast<std::size_t>(n);
-  }
-  return true;
-}
 
 std::string read_all(const std::string& path) {
   std::string bytes;
